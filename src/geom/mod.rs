@@ -1,0 +1,1 @@
+//! Plane geometry: points, tolerance, transformations, intersections.

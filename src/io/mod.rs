@@ -1,0 +1,1 @@
+//! Reading drawings made in other tools.

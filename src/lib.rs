@@ -1,0 +1,12 @@
+//! mgr — a making-grammar language and its interpreter.
+//!
+//! Source text flows `syntax` (lex, parse) → `eval` (check, evaluate) → values, among them
+//! shapes of the `shape` algebra (maximal lines, arcs and labelled points), which `render` draws
+//! and `io` reads from drawings made elsewhere. See ARCHITECTURE.md for the map.
+
+pub mod diag;
+pub mod geom;
+pub mod io;
+pub mod render;
+pub mod shape;
+pub mod syntax;

@@ -1,0 +1,1 @@
+//! Pictures: shapes, labels, derivation strips as SVG (exact arcs) and PNG (tiny-skia).

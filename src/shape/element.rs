@@ -1,0 +1,113 @@
+//! Elements as users see them: the unit the shape algebra is read from and written to.
+//!
+//! A [`crate::shape::Shape`] stores its elements fused per carrier (maximal form); an
+//! [`Element`] is one maximal piece of it — or, on the way in, any raw piece a construction or an
+//! SVG file produced. Renderers, the SVG reader and listings speak only in elements.
+
+use glam::DVec2;
+
+/// A label: a short name such as `"x"`, `"+"`, `"o"` or `"A"`. Elements with the same label
+/// (and carrier) fuse; elements with different labels never do.
+pub type Label = std::sync::Arc<str>;
+
+/// The default weight of an element. Sum takes the larger weight, product the smaller.
+pub const DEFAULT_WEIGHT: f64 = 1.0;
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Geometry {
+    /// A point (U0).
+    Point(DVec2),
+    /// A straight segment from `a` to `b` (U1).
+    Segment { a: DVec2, b: DVec2 },
+    /// A circular arc, counter-clockwise from angle `start` to angle `end` (radians), with
+    /// `start` in [0, 2π) and `start < end < start + 2π` (U1).
+    Arc {
+        center: DVec2,
+        radius: f64,
+        start: f64,
+        end: f64,
+    },
+    /// A full circle (U1).
+    Circle { center: DVec2, radius: f64 },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Element {
+    pub geometry: Geometry,
+    pub label: Option<Label>,
+    pub weight: f64,
+}
+
+impl Element {
+    pub fn new(geometry: Geometry) -> Element {
+        Element {
+            geometry,
+            label: None,
+            weight: DEFAULT_WEIGHT,
+        }
+    }
+
+    pub fn labelled(geometry: Geometry, label: &str) -> Element {
+        Element {
+            geometry,
+            label: Some(label.into()),
+            weight: DEFAULT_WEIGHT,
+        }
+    }
+
+    pub fn point(p: DVec2) -> Element {
+        Element::new(Geometry::Point(p))
+    }
+
+    pub fn segment(a: DVec2, b: DVec2) -> Element {
+        Element::new(Geometry::Segment { a, b })
+    }
+
+    pub fn circle(center: DVec2, radius: f64) -> Element {
+        Element::new(Geometry::Circle { center, radius })
+    }
+
+    /// An arc; `start` is normalised into [0, 2π) and `end` follows it.
+    pub fn arc(center: DVec2, radius: f64, start: f64, end: f64) -> Element {
+        let tau = std::f64::consts::TAU;
+        let s = start.rem_euclid(tau);
+        let e = s + (end - start);
+        Element::new(Geometry::Arc {
+            center,
+            radius,
+            start: s,
+            end: e,
+        })
+    }
+
+    /// The axis-aligned bounding box `(min, max)` of the element.
+    pub fn bounds(&self) -> (DVec2, DVec2) {
+        match &self.geometry {
+            Geometry::Point(p) => (*p, *p),
+            Geometry::Segment { a, b } => (a.min(*b), a.max(*b)),
+            Geometry::Circle { center, radius } => {
+                let r = DVec2::splat(*radius);
+                (*center - r, *center + r)
+            }
+            Geometry::Arc {
+                center,
+                radius,
+                start,
+                end,
+            } => {
+                let at = |t: f64| *center + *radius * DVec2::new(t.cos(), t.sin());
+                let (mut lo, mut hi) = (at(*start).min(at(*end)), at(*start).max(at(*end)));
+                // Include every axis extreme the arc passes through.
+                let quarter = std::f64::consts::FRAC_PI_2;
+                let mut k = (start / quarter).ceil();
+                while k * quarter <= *end {
+                    let p = at(k * quarter);
+                    lo = lo.min(p);
+                    hi = hi.max(p);
+                    k += 1.0;
+                }
+                (lo, hi)
+            }
+        }
+    }
+}
