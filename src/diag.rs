@@ -143,10 +143,9 @@ impl Diagnostic {
     /// Render with miette's graphical handler: unicode, no colour, fixed width — stable for
     /// snapshots and readable on any terminal.
     pub fn render_plain(&self) -> String {
-        let handler = miette::GraphicalReportHandler::new_themed(
-            miette::GraphicalTheme::unicode_nocolor(),
-        )
-        .with_width(100);
+        let handler =
+            miette::GraphicalReportHandler::new_themed(miette::GraphicalTheme::unicode_nocolor())
+                .with_width(100);
         let mut out = String::new();
         // Rendering into a String cannot fail.
         let _ = handler.render_report(&mut out, self);
@@ -158,9 +157,8 @@ impl Diagnostic {
         if !color {
             return self.render_plain();
         }
-        let handler =
-            miette::GraphicalReportHandler::new_themed(miette::GraphicalTheme::unicode())
-                .with_width(100);
+        let handler = miette::GraphicalReportHandler::new_themed(miette::GraphicalTheme::unicode())
+            .with_width(100);
         let mut out = String::new();
         let _ = handler.render_report(&mut out, self);
         out

@@ -1,1 +1,13 @@
-//! Plane geometry: points, tolerance, transformations, intersections.
+//! Plane geometry: tolerance, similarity transformations, intersections of lines and circles.
+//!
+//! Points and vectors are both `glam::DVec2`; the language keeps them apart as different value
+//! types (a point minus a point is a vector, there is no point plus point), the geometry code
+//! keeps them apart by naming.
+
+pub mod intersect;
+pub mod tol;
+pub mod transform;
+
+pub use glam::DVec2;
+pub use tol::Tol;
+pub use transform::Similarity;
