@@ -5,6 +5,7 @@
 //! and `io` reads from drawings made elsewhere. See ARCHITECTURE.md for the map.
 
 pub mod diag;
+pub mod eval;
 pub mod geom;
 pub mod io;
 pub mod render;

@@ -15,6 +15,7 @@ use glam::DVec2;
 
 pub use element::{Element, Geometry, Label, DEFAULT_WEIGHT};
 pub use intervals::{IntervalSet, Op, Run};
+pub use listing::{element_line, num as listing_num};
 
 use crate::geom::tol::Bounds;
 use crate::geom::{Similarity, Tol};

@@ -1,0 +1,104 @@
+//! Field access `value.name`: coordinates of points and vectors, and the parts of one-element
+//! shapes (the centre and radius of a circle, the ends of a segment).
+
+use super::interp::CODE_TYPE;
+use super::value::{Number, Value};
+use crate::diag::{Diagnostic, Span};
+use crate::shape::Geometry;
+use crate::syntax::ast::Ident;
+
+fn unknown(v: &Value, name: &Ident, known: &str) -> Diagnostic {
+    Diagnostic::error(
+        "mgr::eval::unknown-field",
+        format!("{} has no field `{}`", v.type_name(), name.name),
+    )
+    .with_label(name.span, "unknown field")
+    .with_help(format!("the fields are {known}"))
+}
+
+pub fn field(v: &Value, name: &Ident, target: Span) -> Result<Value, Diagnostic> {
+    let n = name.name.as_str();
+    match v {
+        Value::Point(p) => match n {
+            "x" => Ok(Value::Num(Number::length(p.x))),
+            "y" => Ok(Value::Num(Number::length(p.y))),
+            _ => Err(unknown(v, name, "`x` and `y`")),
+        },
+        Value::Vector(p) => match n {
+            "x" => Ok(Value::Num(Number::length(p.x))),
+            "y" => Ok(Value::Num(Number::length(p.y))),
+            "length" => Ok(Value::Num(Number::length(p.length()))),
+            "angle" => Ok(Value::Num(Number::angle(p.y.atan2(p.x)))),
+            _ => Err(unknown(v, name, "`x`, `y`, `length` and `angle`")),
+        },
+        Value::List(items) => match n {
+            "len" => Ok(Value::Num(Number::scalar(items.len() as f64))),
+            _ => Err(unknown(v, name, "`len`")),
+        },
+        Value::Shape(s) => {
+            if n == "count" {
+                return Ok(Value::Num(Number::scalar(s.element_count() as f64)));
+            }
+            let els = s.elements();
+            let known = "`count`, and for a shape of one circle or arc `center` and `radius`, for one segment `start`, `end` and `length`";
+            if !matches!(n, "center" | "radius" | "start" | "end" | "length") {
+                return Err(unknown(v, name, known));
+            }
+            let one = match &els[..] {
+                [e] => &e.geometry,
+                _ => {
+                    return Err(Diagnostic::error(
+                        CODE_TYPE,
+                        format!(
+                            "`.{n}` needs a shape of one element, this one has {}",
+                            els.len()
+                        ),
+                    )
+                    .with_label(target, s.summary())
+                    .with_help("take one element first, e.g. `elements(s)[0]`"))
+                }
+            };
+            match (n, one) {
+                ("center", Geometry::Circle { center, .. } | Geometry::Arc { center, .. }) => {
+                    Ok(Value::Point(*center))
+                }
+                ("radius", Geometry::Circle { radius, .. } | Geometry::Arc { radius, .. }) => {
+                    Ok(Value::Num(Number::length(*radius)))
+                }
+                ("start", Geometry::Segment { a, .. }) => Ok(Value::Point(*a)),
+                ("end", Geometry::Segment { b, .. }) => Ok(Value::Point(*b)),
+                ("length", Geometry::Segment { a, b }) => {
+                    Ok(Value::Num(Number::length((*b - *a).length())))
+                }
+                (
+                    "start",
+                    Geometry::Arc {
+                        center,
+                        radius,
+                        start,
+                        ..
+                    },
+                ) => Ok(Value::Point(
+                    *center + *radius * glam::DVec2::new(start.cos(), start.sin()),
+                )),
+                (
+                    "end",
+                    Geometry::Arc {
+                        center,
+                        radius,
+                        end,
+                        ..
+                    },
+                ) => Ok(Value::Point(
+                    *center + *radius * glam::DVec2::new(end.cos(), end.sin()),
+                )),
+                _ => Err(unknown(v, name, known)),
+            }
+        }
+        _ => Err(unknown(
+            v,
+            name,
+            "none: only points, vectors, lists and shapes have fields",
+        )),
+    }
+}

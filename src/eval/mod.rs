@@ -1,0 +1,99 @@
+//! Checking and evaluating programs.
+//!
+//! `parse` (syntax) → [`check`] (names, arity, types that the text shows) → [`interp`]
+//! (evaluation, with run-time checks and spans) → an [`Outcome`]: the `emit`ted values, the
+//! printed lines, the diagnostics.
+
+pub mod builtins;
+pub mod check;
+mod fields;
+pub mod interp;
+pub mod modules;
+pub mod ops;
+pub mod value;
+
+use std::sync::Arc;
+
+pub use interp::{Emit, Env, Interp};
+pub use modules::Loader;
+pub use value::{Dim, Number, Value};
+
+use crate::diag::{Diagnostic, SourceFile};
+use crate::syntax::ast::Unit;
+
+/// The scope every module starts from. Builtins and constants are looked up after it, so a
+/// program may shadow them.
+pub fn root_env() -> Env {
+    Env::root()
+}
+
+/// The value of a number literal with its unit: lengths in mm, angles in radians.
+pub fn number_literal(v: f64, unit: Option<Unit>) -> Number {
+    match unit {
+        None => Number::scalar(v),
+        Some(Unit::Mm) => Number::length(v),
+        Some(Unit::Cm) => Number::length(v * 10.0),
+        Some(Unit::M) => Number::length(v * 1000.0),
+        Some(Unit::Deg) => Number::angle(v.to_radians()),
+        Some(Unit::Rad) => Number::angle(v),
+    }
+}
+
+/// What running a program gave.
+pub struct Outcome {
+    pub emits: Vec<Emit>,
+    pub printed: Vec<String>,
+    /// Errors and warnings, in the order found.
+    pub diagnostics: Vec<Diagnostic>,
+    /// The value of the program's last expression statement.
+    pub value: Option<Value>,
+}
+
+impl Outcome {
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(Diagnostic::is_error)
+    }
+}
+
+/// Parse and check a program without running it.
+pub fn check_source(file: &Arc<SourceFile>, loader: &Loader) -> Vec<Diagnostic> {
+    let (program, mut diags) = crate::syntax::parse(file);
+    if diags.iter().any(Diagnostic::is_error) {
+        return diags;
+    }
+    diags.extend(check::check(&program, file, loader));
+    diags
+}
+
+/// Parse, check and evaluate a program.
+pub fn run_source(file: &Arc<SourceFile>, loader: Loader) -> Outcome {
+    let (program, mut diagnostics) = crate::syntax::parse(file);
+    if !diagnostics.iter().any(Diagnostic::is_error) {
+        diagnostics.extend(check::check(&program, file, &loader));
+    }
+    if diagnostics.iter().any(Diagnostic::is_error) {
+        return Outcome {
+            emits: Vec::new(),
+            printed: Vec::new(),
+            diagnostics,
+            value: None,
+        };
+    }
+    let mut interp = Interp::new(loader);
+    let env = root_env();
+    let result = interp.run_program(&program, file, &env);
+    diagnostics.append(&mut interp.warnings);
+    let value = match result {
+        Ok(v) => Some(v),
+        Err(d) => {
+            diagnostics.push(d.in_file(file));
+            None
+        }
+    };
+    Outcome {
+        emits: std::mem::take(&mut interp.emits),
+        printed: std::mem::take(&mut interp.printed),
+        diagnostics,
+        value,
+    }
+}

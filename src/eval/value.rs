@@ -1,0 +1,161 @@
+//! Run-time values of the language.
+
+use std::fmt;
+use std::sync::Arc;
+
+use glam::DVec2;
+
+use super::interp::Closure;
+use crate::shape::listing_num as num;
+use crate::shape::Shape;
+
+/// The physical dimension of a number: powers of length and of angle. Lengths are held in
+/// millimetres, angles in radians.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Dim {
+    pub len: i8,
+    pub ang: i8,
+}
+
+impl Dim {
+    pub const SCALAR: Dim = Dim { len: 0, ang: 0 };
+    pub const LENGTH: Dim = Dim { len: 1, ang: 0 };
+    pub const ANGLE: Dim = Dim { len: 0, ang: 1 };
+
+    pub fn is_scalar(self) -> bool {
+        self == Dim::SCALAR
+    }
+
+    pub fn name(self) -> String {
+        match (self.len, self.ang) {
+            (0, 0) => "a plain number".into(),
+            (1, 0) => "a length".into(),
+            (0, 1) => "an angle".into(),
+            (2, 0) => "an area".into(),
+            (l, a) => format!("a number of unit mm^{l}·rad^{a}"),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Number {
+    pub v: f64,
+    pub dim: Dim,
+}
+
+impl Number {
+    pub fn scalar(v: f64) -> Number {
+        Number {
+            v,
+            dim: Dim::SCALAR,
+        }
+    }
+
+    pub fn length(v: f64) -> Number {
+        Number {
+            v,
+            dim: Dim::LENGTH,
+        }
+    }
+
+    pub fn angle(v: f64) -> Number {
+        Number { v, dim: Dim::ANGLE }
+    }
+}
+
+impl fmt::Display for Number {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.dim.len, self.dim.ang) {
+            (0, 0) => write!(f, "{}", trim(self.v)),
+            (1, 0) => write!(f, "{} mm", trim(self.v)),
+            (0, 1) => write!(f, "{}°", trim(self.v.to_degrees())),
+            (l, 0) => write!(f, "{} mm^{l}", trim(self.v)),
+            (l, a) => write!(f, "{} mm^{l}·rad^{a}", trim(self.v)),
+        }
+    }
+}
+
+/// Up to ten significant decimals, without trailing zeros.
+fn trim(x: f64) -> String {
+    if x == x.round() && x.abs() < 1e15 {
+        return format!("{}", x as i64);
+    }
+    let s = format!("{x:.10}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.to_string()
+    }
+}
+
+#[derive(Clone)]
+pub enum Value {
+    None,
+    Bool(bool),
+    Num(Number),
+    Str(Arc<str>),
+    Point(DVec2),
+    Vector(DVec2),
+    Shape(Arc<Shape>),
+    List(Arc<Vec<Value>>),
+    Func(Arc<Closure>),
+    Builtin(&'static super::builtins::Builtin),
+}
+
+impl Value {
+    pub fn shape(s: Shape) -> Value {
+        Value::Shape(Arc::new(s))
+    }
+
+    pub fn list(items: Vec<Value>) -> Value {
+        Value::List(Arc::new(items))
+    }
+
+    /// The type name used in diagnostics: "a shape", "a point", ...
+    pub fn type_name(&self) -> String {
+        match self {
+            Value::None => "`none`".into(),
+            Value::Bool(_) => "a boolean".into(),
+            Value::Num(n) => n.dim.name(),
+            Value::Str(_) => "a string".into(),
+            Value::Point(_) => "a point".into(),
+            Value::Vector(_) => "a vector".into(),
+            Value::Shape(_) => "a shape".into(),
+            Value::List(_) => "a list".into(),
+            Value::Func(_) | Value::Builtin(_) => "a function".into(),
+        }
+    }
+}
+
+impl fmt::Display for Value {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Value::None => f.write_str("none"),
+            Value::Bool(b) => write!(f, "{b}"),
+            Value::Num(n) => write!(f, "{n}"),
+            Value::Str(s) => f.write_str(s),
+            Value::Point(p) => write!(f, "point({}, {})", num(p.x), num(p.y)),
+            Value::Vector(v) => write!(f, "vec({}, {})", num(v.x), num(v.y)),
+            Value::Shape(s) => f.write_str(&s.summary()),
+            Value::List(items) => {
+                f.write_str("[")?;
+                for (i, v) in items.iter().enumerate() {
+                    if i > 0 {
+                        f.write_str(", ")?;
+                    }
+                    write!(f, "{v}")?;
+                }
+                f.write_str("]")
+            }
+            Value::Func(c) => write!(f, "fn {}", c.name),
+            Value::Builtin(b) => write!(f, "fn {}", b.name),
+        }
+    }
+}
+
+impl fmt::Debug for Value {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(self, f)
+    }
+}
