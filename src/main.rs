@@ -1,1 +1,76 @@
-fn main() {}
+//! The `mgr` command line.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use mgr::cli;
+
+#[derive(Parser)]
+#[command(
+    name = "mgr",
+    version,
+    about = "A making-grammar language: compass-and-straightedge layouts, shape rules over maximal lines and arcs, carving"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check a program without running it: syntax, names, arity, types. Exit 1 on errors.
+    Check {
+        /// The `.mgr` program.
+        file: PathBuf,
+    },
+    /// Run a program and write what it emits (SVG, PNG and an element listing per `emit`).
+    Run {
+        /// The `.mgr` program.
+        file: PathBuf,
+        /// The folder to write into (created if missing).
+        #[arg(long, short, default_value = "out")]
+        out: PathBuf,
+    },
+    /// Draw a program's emitted shape, or an SVG drawing in maximal form, as SVG or PNG.
+    Render {
+        /// A `.mgr` program or an `.svg` drawing.
+        file: PathBuf,
+        /// The picture to write: `.svg` or `.png`.
+        #[arg(long, short)]
+        output: PathBuf,
+        /// Which `emit` of the program to draw (default: the last one).
+        #[arg(long)]
+        name: Option<String>,
+        /// Width of the longer side of a PNG, in pixels.
+        #[arg(long, default_value_t = 800)]
+        size: u32,
+    },
+}
+
+fn main() -> ExitCode {
+    let args = Cli::parse();
+    let color = std::io::stderr().is_terminal();
+    // Evaluation recurses on the program's nesting: give it a generous stack of its own.
+    let worker = std::thread::Builder::new()
+        .stack_size(256 * 1024 * 1024)
+        .spawn(move || match args.command {
+            Command::Check { file } => cli::check(&file, color),
+            Command::Run { file, out } => cli::run(&file, &out, color),
+            Command::Render {
+                file,
+                output,
+                name,
+                size,
+            } => cli::render(&file, &output, name.as_deref(), size, color),
+        });
+    match worker.map(|h| h.join()) {
+        Ok(Ok(code)) => code,
+        _ => {
+            eprintln!("mgr: internal error: the evaluator stopped unexpectedly");
+            ExitCode::from(2)
+        }
+    }
+}

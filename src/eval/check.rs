@@ -173,10 +173,10 @@ impl Checker<'_> {
             match &s.kind {
                 StmtKind::Let { name, .. }
                 | StmtKind::Fn { name, .. }
-                | StmtKind::Rule { name, .. } => {
-                    if !name.name.starts_with('_') {
-                        names.push(name.name.clone());
-                    }
+                | StmtKind::Rule { name, .. }
+                    if !name.name.starts_with('_') =>
+                {
+                    names.push(name.name.clone());
                 }
                 StmtKind::Use { target } => {
                     // A module's own imports resolve relative to the module's file.

@@ -182,7 +182,7 @@ impl Interp {
             file: self.file(),
             span,
         };
-        env.set(&name.name, Value::Func(Arc::new(closure)));
+        env.set(&name.name, Value::Func(Rc::new(closure)));
     }
 
     fn exec(&mut self, stmt: &ast::Stmt, env: &Env) -> R<Value> {
@@ -424,7 +424,7 @@ impl Interp {
                 Ok(Value::list(out))
             }
             ExprKind::Block(b) => self.block(b, env),
-            ExprKind::Lambda { params, body } => Ok(Value::Func(Arc::new(Closure {
+            ExprKind::Lambda { params, body } => Ok(Value::Func(Rc::new(Closure {
                 name: "<anonymous>".into(),
                 params: params.clone(),
                 body: body.clone(),
@@ -609,7 +609,7 @@ impl Interp {
 
     fn call_closure(
         &mut self,
-        c: &Arc<Closure>,
+        c: &Rc<Closure>,
         args: Vec<(Option<ast::Ident>, ArgVal)>,
         span: Span,
     ) -> R<Value> {

@@ -1,8 +1,6 @@
 //! The binary operators on values: arithmetic with units, points and vectors, the shape
 //! operations (sum, difference, product, part relation, equality), list concatenation.
 
-use std::sync::Arc;
-
 use super::builtins::to_shape;
 use super::interp::{CODE_ALGEBRA, CODE_TYPE};
 use super::value::{Dim, Number, Value};
@@ -263,7 +261,7 @@ pub fn binary(op: BinOp, a: Value, b: Value, span: Span) -> R<Value> {
         (V::List(x), V::List(y)) if op == BinOp::Add => {
             let mut v: Vec<Value> = x.as_ref().clone();
             v.extend(y.iter().cloned());
-            Ok(V::List(Arc::new(v)))
+            Ok(V::List(std::rc::Rc::new(v)))
         }
         (V::Shape(_) | V::Point(_), V::Shape(_) | V::Point(_))
             if !(matches!(a, V::Point(_)) && matches!(b, V::Point(_))) =>

@@ -1,6 +1,7 @@
 //! Run-time values of the language.
 
 use std::fmt;
+use std::rc::Rc;
 use std::sync::Arc;
 
 use glam::DVec2;
@@ -98,8 +99,8 @@ pub enum Value {
     Point(DVec2),
     Vector(DVec2),
     Shape(Arc<Shape>),
-    List(Arc<Vec<Value>>),
-    Func(Arc<Closure>),
+    List(Rc<Vec<Value>>),
+    Func(Rc<Closure>),
     Builtin(&'static super::builtins::Builtin),
 }
 
@@ -109,7 +110,7 @@ impl Value {
     }
 
     pub fn list(items: Vec<Value>) -> Value {
-        Value::List(Arc::new(items))
+        Value::List(Rc::new(items))
     }
 
     /// The type name used in diagnostics: "a shape", "a point", ...

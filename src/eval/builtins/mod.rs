@@ -285,7 +285,7 @@ impl Args {
 
     pub fn positive_length(&self, i: usize) -> Result<f64, Diagnostic> {
         let r = self.length(i)?;
-        if !(r > 0.0) || !r.is_finite() {
+        if !(r.is_finite() && r > 0.0) {
             return Err(self.error(
                 i,
                 DEGENERATE,
@@ -333,7 +333,7 @@ impl Args {
         to_shape(v).ok_or_else(|| self.mismatch(i, "a shape", v))
     }
 
-    pub fn list(&self, i: usize) -> Result<Arc<Vec<Value>>, Diagnostic> {
+    pub fn list(&self, i: usize) -> Result<std::rc::Rc<Vec<Value>>, Diagnostic> {
         match self.need(i)? {
             Value::List(l) => Ok(l.clone()),
             v => Err(self.mismatch(i, "a list", v)),

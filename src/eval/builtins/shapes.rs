@@ -64,7 +64,7 @@ fn rotate(_: &mut Interp, a: &Args) -> R {
 
 fn scale(_: &mut Interp, a: &Args) -> R {
     let k = a.scalar(1)?;
-    if !(k > 0.0) || !k.is_finite() {
+    if !(k.is_finite() && k > 0.0) {
         return Err(a
             .error(
                 1,
@@ -181,7 +181,7 @@ fn labels(_: &mut Interp, a: &Args) -> R {
 
 fn weight(_: &mut Interp, a: &Args) -> R {
     let w = a.scalar(1)?;
-    if !(w > 0.0) || !w.is_finite() {
+    if !(w.is_finite() && w > 0.0) {
         return Err(a.error(
             1,
             RANGE,

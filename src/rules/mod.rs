@@ -1,0 +1,27 @@
+//! Shape rules `lhs => rhs`: emergent subshape matching, application, derivations.
+
+pub mod index;
+pub mod matcher;
+pub mod registration;
+
+pub use matcher::{check_determinate, find_matches, Group, GroupKind, Indeterminate, Matches};
+
+use crate::geom::Similarity;
+use crate::shape::Shape;
+
+/// `C' = (C − t(lhs)) + t(rhs)`: one application of a rule under `t`.
+pub fn apply_once(c: &Shape, lhs: &Shape, rhs: &Shape, t: &Similarity) -> Shape {
+    c.difference(&lhs.transform(t)).sum(&rhs.transform(t))
+}
+
+/// All matches at once on the same `C`: `C − Σ t(lhs) + Σ t(rhs)`.
+pub fn apply_parallel(c: &Shape, lhs: &Shape, rhs: &Shape, ts: &[Similarity]) -> Shape {
+    let mut removed = Vec::new();
+    let mut added = Vec::new();
+    for t in ts {
+        removed.extend(lhs.transform(t).elements());
+        added.extend(rhs.transform(t).elements());
+    }
+    c.difference(&Shape::from_elements(removed))
+        .sum(&Shape::from_elements(added))
+}
