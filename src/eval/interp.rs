@@ -201,20 +201,177 @@ impl Interp {
                 self.emit(value, name.as_ref(), over.as_ref(), env, stmt.span)?;
                 Ok(Value::None)
             }
-            StmtKind::Rule { rule, .. } => Err(self.rules_unsupported(rule.span)),
+            StmtKind::Rule { name, rule } => {
+                let v = self.make_rule(rule, &name.name, env)?;
+                env.set(&name.name, v);
+                Ok(Value::None)
+            }
             StmtKind::Expr(e) => self.eval(e, env),
             StmtKind::Error => Ok(Value::None),
         }
     }
 
-    fn rules_unsupported(&self, span: Span) -> Diagnostic {
-        err(
-            "mgr::eval::unsupported",
-            "shape rules cannot be applied by this version of mgr",
-            span,
-            "a rule",
-        )
-        .with_help("build the shape with constructions and the shape operators `+ - *`")
+    /// Evaluate a rule: its sides, its options, and the checks a rule must pass before it is
+    /// ever applied (finitely many matches; labels the grammar declares).
+    fn make_rule(&mut self, r: &ast::RuleExpr, name: &str, env: &Env) -> R<Value> {
+        use crate::rules::{check_determinate, Group, GroupKind};
+        let side = |me: &mut Interp, e: &ast::Expr, which: &str| -> R<Arc<crate::shape::Shape>> {
+            let v = me.eval(e, env)?;
+            builtins::to_shape(&v).ok_or_else(|| {
+                err(
+                    CODE_TYPE,
+                    format!(
+                        "the {which} side of a rule must be a shape, found {}",
+                        v.type_name()
+                    ),
+                    e.span,
+                    "not a shape",
+                )
+            })
+        };
+        let lhs = side(self, &r.lhs, "left")?;
+        let rhs = side(self, &r.rhs, "right")?;
+        super::ops::check_algebras(&lhs, &rhs, ast::BinOp::Add, r.span)?;
+        let mut group = Group::default();
+        let mut declared: Vec<crate::shape::Label> = Vec::new();
+        let mut scale_span = None;
+        for opt in &r.options {
+            let Some(key) = &opt.name else {
+                return Err(err(
+                    "mgr::rule::option",
+                    "rule options are named",
+                    opt.span,
+                    "no name",
+                )
+                .with_help("e.g. `with group: \"isometry\", reflections: false, scale: 0.5..2`"));
+            };
+            match key.name.as_str() {
+                "group" => {
+                    let v = self.eval(&opt.value, env)?;
+                    let Value::Str(s) = v else {
+                        return Err(err(
+                            CODE_TYPE,
+                            "`group` is a string",
+                            opt.value.span,
+                            "not a string",
+                        ));
+                    };
+                    group.kind = super::rule_value::group_from(&s, opt.value.span)?;
+                }
+                "reflections" => match self.eval(&opt.value, env)? {
+                    Value::Bool(b) => group.reflections = b,
+                    other => {
+                        return Err(err(
+                            CODE_TYPE,
+                            format!(
+                                "`reflections` is `true` or `false`, found {}",
+                                other.type_name()
+                            ),
+                            opt.value.span,
+                            "not a boolean",
+                        ))
+                    }
+                },
+                "scale" => {
+                    let (lo, hi) = self.scale_range(&opt.value, env)?;
+                    group.scale = Some((lo, hi));
+                    scale_span = Some(opt.value.span);
+                }
+                "labels" => {
+                    let v = self.eval(&opt.value, env)?;
+                    let items = match &v {
+                        Value::List(l) => l.iter().cloned().collect::<Vec<_>>(),
+                        Value::Str(_) => vec![v.clone()],
+                        _ => Vec::new(),
+                    };
+                    for it in items {
+                        match it {
+                            Value::Str(s) => declared.push(s.as_ref().into()),
+                            other => {
+                                return Err(err(
+                                    CODE_TYPE,
+                                    format!("`labels` lists strings, found {}", other.type_name()),
+                                    opt.value.span,
+                                    "not a string",
+                                ))
+                            }
+                        }
+                    }
+                }
+                other => {
+                    return Err(err(
+                        "mgr::rule::option",
+                        format!("rules have no option `{other}`"),
+                        key.span,
+                        "unknown option",
+                    )
+                    .with_help("the options are `group`, `reflections`, `scale` and `labels`"))
+                }
+            }
+        }
+        if let (GroupKind::Isometry, Some(span)) = (group.kind, scale_span) {
+            return Err(err(
+                "mgr::rule::option",
+                "an isometry keeps sizes: it has no scale range",
+                span,
+                "scale given here",
+            )
+            .with_help("use `group: \"similarity\"` to let the rule scale"));
+        }
+        if let Err(why) = check_determinate(&lhs, &group) {
+            return Err(err(
+                "mgr::rule::indeterminate",
+                why.message(),
+                r.lhs.span,
+                "this left side",
+            )
+            .with_help(why.help()));
+        }
+        let lhs_labels = super::rule_value::labels_of(&lhs);
+        for l in super::rule_value::labels_of(&rhs) {
+            if !lhs_labels.contains(&l) && !declared.contains(&l) {
+                return Err(err(
+                    "mgr::rule::undeclared-label",
+                    format!("the right side uses the label `{l}`, which the rule's grammar never declares"),
+                    r.rhs.span,
+                    "a label of the right side",
+                )
+                .with_help(format!(
+                    "labels come from the left side; to introduce a new one declare it: `with labels: [\"{l}\"]`"
+                )));
+            }
+        }
+        Ok(Value::Rule(Rc::new(super::rule_value::Rule {
+            name: name.to_string(),
+            lhs,
+            rhs,
+            group,
+            span: r.span,
+            file: self.file(),
+        })))
+    }
+
+    fn scale_range(&mut self, e: &ast::Expr, env: &Env) -> R<(f64, f64)> {
+        let (lo, hi) = match &e.kind {
+            ExprKind::Range { start, end, .. } => (self.eval(start, env)?, self.eval(end, env)?),
+            _ => match self.eval(e, env)? {
+                Value::List(l) if l.len() == 2 => (l[0].clone(), l[1].clone()),
+                v => (v.clone(), v),
+            },
+        };
+        let num = |v: &Value| match v {
+            Value::Num(n) if n.dim.is_scalar() => Some(n.v),
+            _ => None,
+        };
+        match (num(&lo), num(&hi)) {
+            (Some(a), Some(b)) if a > 0.0 && a <= b && b.is_finite() => Ok((a, b)),
+            _ => Err(err(
+                "mgr::rule::option",
+                "`scale` is a range of factors `lo..hi` with 0 < lo <= hi",
+                e.span,
+                "not a valid range",
+            )),
+        }
     }
 
     fn emit(
@@ -432,7 +589,7 @@ impl Interp {
                 file: self.file(),
                 span: e.span,
             }))),
-            ExprKind::Rule(r) => Err(self.rules_unsupported(r.span)),
+            ExprKind::Rule(r) => self.make_rule(r, "rule", env),
             ExprKind::Error => Err(err(
                 "mgr::eval::syntax-error",
                 "this expression could not be read",

@@ -102,6 +102,8 @@ pub enum Value {
     List(Rc<Vec<Value>>),
     Func(Rc<Closure>),
     Builtin(&'static super::builtins::Builtin),
+    Rule(Rc<super::rule_value::Rule>),
+    Derivation(Rc<super::rule_value::Derivation>),
 }
 
 impl Value {
@@ -125,6 +127,8 @@ impl Value {
             Value::Shape(_) => "a shape".into(),
             Value::List(_) => "a list".into(),
             Value::Func(_) | Value::Builtin(_) => "a function".into(),
+            Value::Rule(_) => "a rule".into(),
+            Value::Derivation(_) => "a derivation".into(),
         }
     }
 }
@@ -151,6 +155,8 @@ impl fmt::Display for Value {
             }
             Value::Func(c) => write!(f, "fn {}", c.name),
             Value::Builtin(b) => write!(f, "fn {}", b.name),
+            Value::Rule(r) => write!(f, "rule {} ({})", r.name, r.group.describe()),
+            Value::Derivation(d) => write!(f, "derivation of {} steps", d.steps.len()),
         }
     }
 }
