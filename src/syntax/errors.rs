@@ -61,11 +61,7 @@ pub fn collect(
         tokens: &lexer.tokens,
     };
     let mut last_end: Option<usize> = None;
-    for e in recovered
-        .into_iter()
-        .map(|r| r.error)
-        .chain(fatal.into_iter())
-    {
+    for e in recovered.into_iter().map(|r| r.error).chain(fatal) {
         // After the lexer gave up, the parser sees a truncated file: say nothing more.
         if lexer.aborted && matches!(e, ParseError::UnrecognizedEof { .. }) {
             continue;
@@ -148,7 +144,9 @@ fn unit_help(suffix: &str) -> String {
         "um" | "nm" | "km" => Some("write the length in mm, cm or m"),
         "degree" | "degrees" | "d" => Some("angles are written like `30deg`"),
         "radian" | "radians" | "r" => Some("angles in radians are written like `0.5rad`"),
-        "M" | "MM" | "CM" | "Deg" | "DEG" | "Rad" | "RAD" => Some("units are written in lower case"),
+        "M" | "MM" | "CM" | "Deg" | "DEG" | "Rad" | "RAD" => {
+            Some("units are written in lower case")
+        }
         _ => None,
     };
     match specific {
@@ -197,7 +195,9 @@ impl Context<'_> {
         let mut open: Vec<(Tok, Span)> = Vec::new();
         for (s, t, e) in &self.tokens[..i.min(self.tokens.len())] {
             match t {
-                Tok::LParen | Tok::LBracket | Tok::LBrace => open.push((t.clone(), Span::new(*s, *e))),
+                Tok::LParen | Tok::LBracket | Tok::LBrace => {
+                    open.push((t.clone(), Span::new(*s, *e)))
+                }
                 Tok::RParen | Tok::RBracket | Tok::RBrace => {
                     let want = opener_of(t);
                     if let Some(pos) = open.iter().rposition(|(o, _)| *o == want) {
@@ -208,6 +208,27 @@ impl Context<'_> {
             }
         }
         open
+    }
+
+    /// The keyword whose block should come at token `i`: the nearest `fn`, `if`, `for` or
+    /// `else` before it in the same statement and at the same bracket depth.
+    fn block_owner(&self, i: usize) -> Option<Tok> {
+        let mut depth = 0usize;
+        for (_, t, _) in self.tokens[..i.min(self.tokens.len())].iter().rev() {
+            match t {
+                Tok::RParen | Tok::RBracket | Tok::RBrace => depth += 1,
+                Tok::LParen | Tok::LBracket | Tok::LBrace => {
+                    if depth == 0 {
+                        return None;
+                    }
+                    depth -= 1;
+                }
+                Tok::Semi { .. } if depth == 0 => return None,
+                Tok::Fn | Tok::If | Tok::For | Tok::Else if depth == 0 => return Some(t.clone()),
+                _ => {}
+            }
+        }
+        None
     }
 
     /// How the user wrote token `i` (for literals: its text).
@@ -258,8 +279,8 @@ const EXPR_START: &[&str] = &[
 ];
 const STMT_ONLY_START: &[&str] = &["let", "use", "emit"];
 const OPERATORS: &[&str] = &[
-    "or", "and", "==", "!=", "<", "<=", ">", ">=", "..", "..=", "+", "-", "*", "/", "%", "^",
-    "(", "[", ".",
+    "or", "and", "==", "!=", "<", "<=", ">", ">=", "..", "..=", "+", "-", "*", "/", "%", "^", "(",
+    "[", ".",
 ];
 
 impl Expected {
@@ -287,6 +308,11 @@ impl Expected {
             tail.push("an operator".into());
             remove(&mut rest, OPERATORS);
         }
+        if tail.is_empty() {
+            // After an expression LALRPOP has often reduced as far as `or` before it notices
+            // the error; `and` and `or` alone are no useful suggestion.
+            remove(&mut rest, &["and", "or"]);
+        }
         for t in rest {
             match t {
                 "name" => items.push("a name".into()),
@@ -311,7 +337,11 @@ impl Expected {
         match self.items.len() {
             0 => "nothing more".into(),
             1 => self.items[0].clone(),
-            n => format!("{} or {}", self.items[..n - 1].join(", "), self.items[n - 1]),
+            n => format!(
+                "{} or {}",
+                self.items[..n - 1].join(", "),
+                self.items[n - 1]
+            ),
         }
     }
 }
@@ -331,13 +361,25 @@ fn parse_error(ctx: &Context<'_>, e: Error) -> Option<(Span, Diagnostic)> {
             let span = Span::new(l, r);
             Some((
                 span,
-                unexpected(ctx, UNEXPECTED_TOKEN, span, i, Some(&tok), &found, &expected),
+                unexpected(
+                    ctx,
+                    UNEXPECTED_TOKEN,
+                    span,
+                    i,
+                    Some(&tok),
+                    &found,
+                    &expected,
+                ),
             ))
         }
         ParseError::UnrecognizedEof { location, expected } => {
             let i = ctx.tokens.len();
             let expected = Expected::new(&expected);
-            let span = Span::new(location, location);
+            // Point at the last token: an empty span at the very end shows nothing.
+            let span = match ctx.tokens.last() {
+                Some((s, _, e)) => Span::new(*s, *e),
+                None => Span::new(location, location),
+            };
             Some((
                 span,
                 unexpected(ctx, UNEXPECTED_EOF, span, i, None, "end of file", &expected),
@@ -349,8 +391,11 @@ fn parse_error(ctx: &Context<'_>, e: Error) -> Option<(Span, Diagnostic)> {
             let span = Span::new(l, r);
             Some((
                 span,
-                Diagnostic::error(UNEXPECTED_TOKEN, format!("expected end of file, found {found}"))
-                    .with_label(span, format!("unexpected {found}")),
+                Diagnostic::error(
+                    UNEXPECTED_TOKEN,
+                    format!("expected end of file, found {found}"),
+                )
+                .with_label(span, format!("unexpected {found}")),
             ))
         }
         ParseError::InvalidToken { location } => {
@@ -379,13 +424,16 @@ fn unexpected(
         format!("unexpected {found}")
     };
     let label = match tok {
-        None => "the file ends here".to_string(),
+        None => "the file ends after this".to_string(),
         Some(_) => format!("unexpected {found}"),
     };
-    let mut d = Diagnostic::error(code, message).with_label(span, label);
     let hint = hint(ctx, i, tok, expected);
-    if let Some((open_span, text)) = hint.extra_label {
-        d = d.with_label(open_span, text);
+    let mut d = Diagnostic::error(code, message);
+    match hint.extra_label {
+        // The bracket left open is the token the file ends with: one label says both.
+        Some((open_span, text)) if open_span == span => d = d.with_label(span, text),
+        Some((open_span, text)) => d = d.with_label(span, label).with_label(open_span, text),
+        None => d = d.with_label(span, label),
     }
     match hint.help {
         Some(h) => d.with_help(h),
@@ -396,7 +444,6 @@ fn unexpected(
     }
 }
 
-#[derive(Default)]
 struct Hint {
     help: Option<String>,
     extra_label: Option<(Span, String)>,
@@ -437,102 +484,107 @@ fn starts_value(t: &Tok) -> bool {
     )
 }
 
-/// Targeted help for the mistakes people make most.
+/// Targeted help for the mistakes people make most, and a label on a bracket left open.
 fn hint(ctx: &Context<'_>, i: usize, tok: Option<&Tok>, expected: &Expected) -> Hint {
-    let prev = if i > 0 { ctx.tok(i - 1) } else { None };
-    let prev2 = if i > 1 { ctx.tok(i - 2) } else { None };
-    let help = |s: String| Hint {
-        help: Some(s),
-        extra_label: None,
+    let open = ctx.open_before(i);
+    // At the end of the file every open bracket is unclosed; so is a `(` or `[` before a
+    // newline that ends a statement (the lexer closes them when a line starts with `let`).
+    let unclosed = match (tok, open.last()) {
+        (None, Some(o)) => Some(o),
+        (Some(Tok::Semi { inserted: true }), Some(o)) if o.0 != Tok::LBrace => Some(o),
+        (Some(t), Some(o))
+            if matches!(t, Tok::RParen | Tok::RBracket | Tok::RBrace)
+                && expected.has(closer_of(&o.0)) =>
+        {
+            Some(o)
+        }
+        _ => None,
     };
-
-    // `let` / `fn` / `for` without a name, or a keyword where a name goes.
-    if expected.has("name") && !expected.has("number") {
-        if let Some(t) = tok {
-            if t.is_keyword() {
-                return help(format!(
-                    "`{}` is a keyword and cannot be used as a name",
-                    t.text()
+    let extra_label =
+        unclosed.map(|(opener, span)| (*span, format!("this `{}` is not closed", opener.text())));
+    let wrong_closer = matches!(tok, Some(Tok::RParen | Tok::RBracket | Tok::RBrace));
+    let mut help = match unclosed {
+        Some((opener, _)) if wrong_closer => Some(format!(
+            "the `{}` is closed with `{}`",
+            opener.text(),
+            closer_of(opener)
+        )),
+        _ => help_text(ctx, i, tok, expected, &open),
+    };
+    if help.is_none() {
+        if let Some((opener, _)) = unclosed {
+            let closer = closer_of(opener);
+            if expected.has(closer) {
+                help = Some(format!("add `{closer}` to close the `{}`", opener.text()));
+            } else if *opener != Tok::LBrace {
+                // The lexer ended the statement at a line starting with `let`, `use` or `emit`.
+                help = Some(format!(
+                    "finish the expression and close the `{}` with `{closer}` before the next \
+                     statement",
+                    opener.text()
                 ));
             }
         }
-        match prev {
-            Some(Tok::Let) => {
-                return help("`let` is followed by the name to define, as in `let r = 20mm`".into())
-            }
-            Some(Tok::Fn) if expected.has("(") => {
-                return help(
-                    "`fn` is followed by the function's name and parameters, as in \
-                     `fn double(x) { x * 2 }`, or by the parameters alone for an anonymous \
-                     function: `fn(x) { x * 2 }`"
-                        .into(),
-                )
-            }
-            _ => {}
-        }
     }
+    Hint { help, extra_label }
+}
 
-    // `let a 5` — the `=` is missing.
-    if expected.has("=") && matches!(prev2, Some(Tok::Let)) {
-        return help("a `let` gives a name a value: `let a = ...`".into());
-    }
-
-    // `fn f(a)` with no body (or the `{` on the next line).
-    if expected.raw == ["{"] {
-        let mut s = "a function needs a body in braces, as in `fn double(x) { x * 2 }`".to_string();
-        if matches!(tok, Some(Tok::Semi { inserted: true })) {
-            s.push_str("; the `{` must be on the same line as the `)`");
-        }
-        return help(s);
-    }
-    if expected.has("{") && matches!(tok, Some(Tok::Semi { inserted: true })) {
-        return help(
-            "a newline ends the statement here; put the block's `{` on the same line".into(),
-        );
-    }
-
-    // `fn f {` — no parameter list.
-    if expected.raw == ["("] && matches!(prev2, Some(Tok::Fn)) {
-        return help(
-            "a function lists its parameters in parentheses, even when it has none: \
-             `fn f() { ... }`"
-                .into(),
-        );
-    }
+fn help_text(
+    ctx: &Context<'_>,
+    i: usize,
+    tok: Option<&Tok>,
+    expected: &Expected,
+    open: &[(Tok, Span)],
+) -> Option<String> {
+    let prev = if i > 0 { ctx.tok(i - 1) } else { None };
+    let prev2 = if i > 1 { ctx.tok(i - 2) } else { None };
+    let wants_expression = expected
+        .items
+        .iter()
+        .any(|s| s == "an expression" || s == "a statement");
 
     match tok {
         // `if a = b` — `=` for `==`; `a = 3` — assignment.
         Some(Tok::Assign) if expected.has("==") => {
             let at_statement_start = matches!(prev, Some(Tok::Ident(_)))
                 && matches!(prev2, None | Some(Tok::Semi { .. }) | Some(Tok::LBrace));
-            let s = if at_statement_start {
+            return Some(if at_statement_start {
                 "to give a name a value write `let NAME = ...` (names are never reassigned); to \
                  compare two values use `==`"
             } else {
                 "to compare two values use `==`; a single `=` only follows `let NAME` and \
                  parameter names"
-            };
-            return help(s.into());
+            }
+            .into());
         }
-        Some(Tok::Bang) => return help("write `not` to negate a condition".into()),
-        Some(t) if is_comparison(t) && !expected.has("==") => {
-            return help(
+        Some(Tok::Bang) => return Some("write `not` to negate a condition".into()),
+        Some(t) if is_comparison(t) && !expected.has("==") && !wants_expression => {
+            return Some(
                 "comparisons do not chain: write `a < b and b < c`; put a comparison in \
                  parentheses to compare its result"
                     .into(),
             )
         }
+        Some(t)
+            if is_binary_operator(t)
+                && prev.is_some_and(is_binary_operator)
+                && wants_expression =>
+        {
+            return Some(format!(
+                "an operand is missing between `{}` and `{}`",
+                prev.map_or("", Tok::text),
+                t.text()
+            ))
+        }
         Some(Tok::With) if expected.has(",") => {
-            return help(
+            return Some(
                 "inside a list of arguments or items, put a rule with `with` options in \
                  parentheses: `(rule a => b with group: \"isometry\")`"
                     .into(),
             )
         }
-        Some(t)
-            if is_binary_operator(t) && matches!(prev, Some(Tok::Semi { inserted: true })) =>
-        {
-            return help(format!(
+        Some(t) if is_binary_operator(t) && matches!(prev, Some(Tok::Semi { inserted: true })) => {
+            return Some(format!(
                 "a newline ended the statement before this `{}`; to continue an expression on \
                  the next line, end the line with the operator",
                 t.text()
@@ -541,50 +593,150 @@ fn hint(ctx: &Context<'_>, i: usize, tok: Option<&Tok>, expected: &Expected) -> 
         _ => {}
     }
 
-    // Brackets: a missing closer, a stray closer, a missing comma.
-    let open = ctx.open_before(i);
-    if let Some((opener, open_span)) = open.last() {
-        let closer = closer_of(opener);
-        let wrong_closer = matches!(tok, Some(Tok::RParen | Tok::RBracket | Tok::RBrace));
-        let statement_word = matches!(
-            tok,
-            None | Some(Tok::Let | Tok::Use | Tok::Emit | Tok::Semi { .. })
-        );
-        if expected.has(closer) && (wrong_closer || statement_word) {
-            return Hint {
-                help: Some(format!("add `{closer}` to close the `{}`", opener.text())),
-                extra_label: Some((*open_span, format!("this `{}` is not closed", opener.text()))),
-            };
+    // `let` / `fn` / `for` without a name, or a keyword where a name goes.
+    if expected.has("name") && !expected.has("number") {
+        if let Some(t) = tok {
+            if t.is_keyword() {
+                return Some(format!(
+                    "`{}` is a keyword and cannot be used as a name",
+                    t.text()
+                ));
+            }
         }
-        if expected.has(",") && tok.is_some_and(starts_value) {
-            return help("separate the items with `,`".into());
+        match prev {
+            Some(Tok::Let) => {
+                return Some("`let` is followed by the name to define, as in `let r = 20mm`".into())
+            }
+            Some(Tok::Fn) if expected.has("(") => {
+                return Some(
+                    "`fn` is followed by the function's name and parameters, as in \
+                     `fn double(x) { x * 2 }`, or by the parameters alone for an anonymous \
+                     function: `fn(x) { x * 2 }`"
+                        .into(),
+                )
+            }
+            Some(Tok::For) => {
+                return Some(
+                    "`for` is followed by a name for each item: `for k in 0..6 { .. }`".into(),
+                )
+            }
+            _ => {}
+        }
+    }
+
+    // `let a 5` — the `=` is missing; `for k 0..6` — the `in` is missing.
+    if expected.has("=") && matches!(prev2, Some(Tok::Let)) {
+        return Some("a `let` gives a name a value: `let a = ...`".into());
+    }
+    if expected.has("in") && matches!(prev2, Some(Tok::For)) {
+        return Some("a loop is written `for NAME in ITEMS { ... }`".into());
+    }
+
+    // `fn f(a)` with no body, `if c` with no block, or the `{` on the next line.
+    let at_end_of_line = matches!(tok, None | Some(Tok::Semi { inserted: true }));
+    if expected.has("{")
+        && !wants_expression
+        && (at_end_of_line || expected.raw == ["{"] || matches!(prev, Some(Tok::Else)))
+    {
+        let (what, same_line) = match ctx.block_owner(i) {
+            Some(Tok::Fn) => (
+                "a function needs a body in braces, as in `fn double(x) { x * 2 }`",
+                "the `{` must be on the same line as the `)`",
+            ),
+            Some(Tok::If) => (
+                "`if` needs a block in braces after its condition, as in `if a < b { a }`",
+                "the `{` must be on the same line as the condition",
+            ),
+            Some(Tok::For) => (
+                "`for` needs a block in braces, as in `for k in 0..6 { k * 60deg }`",
+                "the `{` must be on the same line as `for`",
+            ),
+            Some(Tok::Else) => (
+                "`else` is followed by a block in braces or by another `if`",
+                "the `{` must be on the same line as `else`",
+            ),
+            _ => (
+                "a block in braces is needed here",
+                "the `{` must be on the same line",
+            ),
+        };
+        let mut s = what.to_string();
+        if matches!(tok, Some(Tok::Semi { inserted: true })) {
+            s.push_str("; ");
+            s.push_str(same_line);
+        }
+        return Some(s);
+    }
+
+    // `fn f {` — no parameter list; `emit fn g` — a lambda where a statement was meant.
+    if expected.raw == ["("] && matches!(prev2, Some(Tok::Fn)) {
+        return Some(
+            "a function lists its parameters in parentheses, even when it has none: \
+             `fn f() { ... }`"
+                .into(),
+        );
+    }
+    if expected.raw == ["("] && matches!(prev, Some(Tok::Fn)) {
+        return Some("here `fn` starts an anonymous function, written `fn(x) { x * 2 }`".into());
+    }
+
+    // `emit c as name`, `use 5`, `rule r a => b`.
+    if expected.has("string") && !wants_expression {
+        match prev {
+            Some(Tok::As) => {
+                return Some(
+                    "`as` is followed by the picture's name in quotes: `emit c as \"circle\"`"
+                        .into(),
+                )
+            }
+            Some(Tok::Use) => {
+                return Some(
+                    "`use` names a module, as in `use tessellation`, or a file in quotes, as in \
+                     `use \"lib/patterns.mgr\"`"
+                        .into(),
+                )
+            }
+            _ => {}
+        }
+    }
+    if expected.has(":") && matches!(prev2, Some(Tok::Rule)) {
+        return Some("a named rule is written `rule NAME: LHS => RHS`".into());
+    }
+    if expected.has("=>") {
+        return Some("a rule is written `LHS => RHS`".into());
+    }
+
+    // A missing comma, a stray closer, `()`.
+    if let Some(t) = tok {
+        if !open.is_empty() && expected.has(",") && starts_value(t) {
+            return Some("separate the items with `,`".into());
         }
     }
     if let Some(t @ (Tok::RParen | Tok::RBracket | Tok::RBrace)) = tok {
         let want = opener_of(t);
         if !open.iter().any(|(o, _)| *o == want) {
-            return help(format!(
+            return Some(format!(
                 "this `{}` has no matching `{}`; remove it",
                 t.text(),
                 want.text()
             ));
         }
-        if matches!(prev, Some(Tok::LParen)) && expected.has("number") {
-            return help("`()` is not a value; write `none` for no value".into());
+        if matches!(prev, Some(Tok::LParen)) && wants_expression {
+            return Some("`()` is not a value; write `none` for no value".into());
         }
     }
 
     // Two values side by side on one line.
     if let Some(t) = tok {
         if starts_value(t) && expected.has(";") && prev.is_some_and(|p| !p.is_keyword()) {
-            return help(
+            return Some(
                 "two expressions cannot stand side by side: join them with an operator, or \
                  start a new statement on a new line"
                     .into(),
             );
         }
     }
-    Hint::default()
+    None
 }
 
 /// Replace statements whose expressions nest deeper than [`MAX_DEPTH`] by `StmtKind::Error`.
@@ -597,7 +749,10 @@ pub fn limit_depth(file: &Arc<SourceFile>, program: Program) -> (Program, Vec<Di
             if stmt_depth(&stmt, 0) > MAX_DEPTH {
                 diags.push(
                     Diagnostic::error(TOO_DEEP, "expression nested too deeply")
-                        .with_label(stmt.span, format!("this nests more than {MAX_DEPTH} levels deep"))
+                        .with_label(
+                            stmt.span,
+                            format!("this nests more than {MAX_DEPTH} levels deep"),
+                        )
                         .with_help("name the inner parts with `let`")
                         .in_file(file),
                 );
@@ -632,11 +787,10 @@ fn stmt_depth(stmt: &Stmt, d: usize) -> usize {
         StmtKind::Emit { value, over, .. } => {
             expr_depth(value, d).max(over.as_ref().map_or(d, |e| expr_depth(e, d)))
         }
-        StmtKind::Rule { rule, .. } => rule
-            .options
-            .iter()
-            .map(|a| expr_depth(&a.value, d))
-            .fold(expr_depth(&rule.lhs, d).max(expr_depth(&rule.rhs, d)), usize::max),
+        StmtKind::Rule { rule, .. } => rule.options.iter().map(|a| expr_depth(&a.value, d)).fold(
+            expr_depth(&rule.lhs, d).max(expr_depth(&rule.rhs, d)),
+            usize::max,
+        ),
         StmtKind::Expr(e) => expr_depth(e, d),
         StmtKind::Use { .. } | StmtKind::Error => d,
     }
@@ -687,10 +841,9 @@ fn expr_depth(e: &Expr, d: usize) -> usize {
             .filter_map(|p| p.default.as_ref())
             .map(|e| expr_depth(e, d))
             .fold(block_depth(body, d), usize::max),
-        ExprKind::Rule(rule) => rule
-            .options
-            .iter()
-            .map(|a| expr_depth(&a.value, d))
-            .fold(expr_depth(&rule.lhs, d).max(expr_depth(&rule.rhs, d)), usize::max),
+        ExprKind::Rule(rule) => rule.options.iter().map(|a| expr_depth(&a.value, d)).fold(
+            expr_depth(&rule.lhs, d).max(expr_depth(&rule.rhs, d)),
+            usize::max,
+        ),
     }
 }

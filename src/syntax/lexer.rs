@@ -15,7 +15,9 @@
 //!    `]` or `}`,
 //! 3. the token after it does not continue the line: `.`, `=>`, `else`, `as`, `over`, `with`.
 //!
-//! A block comment that spans lines counts as a newline.
+//! A block comment that spans lines counts as a newline. One more rule helps error recovery:
+//! `let`, `use` or `emit` first on a line inside brackets closes them (they are left open by
+//! mistake, since those words can only start a statement) and ends the statement.
 
 use std::collections::VecDeque;
 use std::convert::Infallible;
@@ -649,6 +651,29 @@ impl<'src> Lexer<'src> {
         }
     }
 
+    /// `let`, `use` and `emit` can only begin a statement. First on a line inside `(` or `[`,
+    /// they show that a bracket was left open: close the brackets back to the innermost `{`
+    /// and end the statement there, so that the parser reports the open bracket and reads the
+    /// following statements as statements. Returns where to insert the separator.
+    fn unclosed_before_statement(&mut self, tok: &Tok, start: usize) -> Option<usize> {
+        if !matches!(tok, Tok::Let | Tok::Use | Tok::Emit) {
+            return Option::None;
+        }
+        let (_, prev_end) = self.prev.as_ref()?;
+        let (open, _) = self.open.last()?;
+        if *open == Tok::LBrace {
+            return Option::None;
+        }
+        let nl = self.src[*prev_end..start].find('\n')? + prev_end;
+        let keep = self
+            .open
+            .iter()
+            .rposition(|(t, _)| *t == Tok::LBrace)
+            .map_or(0, |p| p + 1);
+        self.open.truncate(keep);
+        Some(nl)
+    }
+
     fn produce(&mut self) -> Option<Spanned> {
         if self.aborted {
             return Option::None;
@@ -657,6 +682,10 @@ impl<'src> Lexer<'src> {
             return Some(tok);
         }
         let (start, tok, end) = self.next_raw()?;
+        if let Some(nl) = self.unclosed_before_statement(&tok, start) {
+            self.queue.push_back((start, tok, end));
+            return Some((nl, Tok::Semi { inserted: true }, nl + 1));
+        }
         if let Some((prev, prev_end)) = &self.prev {
             if prev.ends_statement() && !tok.continues_line() {
                 if let Some(nl) = self.newline_in(*prev_end, start) {
@@ -692,7 +721,10 @@ impl Iterator for Lexer<'_> {
 /// Lex a whole source: the parser's tokens and the lexical errors.
 pub fn tokenize(src: &str) -> (Vec<Spanned>, Vec<LexError>) {
     let mut lexer = Lexer::new(src);
-    let tokens: Vec<Spanned> = lexer.by_ref().map(|t| t.unwrap_or_else(|e| match e {})).collect();
+    let tokens: Vec<Spanned> = lexer
+        .by_ref()
+        .map(|t| t.unwrap_or_else(|e| match e {}))
+        .collect();
     (tokens, lexer.errors)
 }
 
@@ -745,7 +777,10 @@ mod tests {
     #[test]
     fn unknown_units_and_bad_numbers() {
         assert_eq!(errors("20px"), vec![LexErrorKind::UnknownUnit("px".into())]);
-        assert_eq!(errors("1e"), vec![LexErrorKind::InvalidNumber("the exponent has no digits")]);
+        assert_eq!(
+            errors("1e"),
+            vec![LexErrorKind::InvalidNumber("the exponent has no digits")]
+        );
         let (tokens, errs) = tokenize("20px");
         assert_eq!(tokens.len(), 1);
         assert_eq!(errs[0].span, Span::new(2, 4));
@@ -763,10 +798,7 @@ mod tests {
 
     #[test]
     fn strings() {
-        assert_eq!(
-            toks(r#""a\"b\\c\nd""#),
-            vec![Tok::Str("a\"b\\c\nd".into())]
-        );
+        assert_eq!(toks(r#""a\"b\\c\nd""#), vec![Tok::Str("a\"b\\c\nd".into())]);
         assert_eq!(toks("\"é ✓\""), vec![Tok::Str("é ✓".into())]);
         assert_eq!(errors("\"abc"), vec![LexErrorKind::UnterminatedString]);
         assert_eq!(errors("\""), vec![LexErrorKind::UnterminatedString]);
@@ -793,10 +825,13 @@ mod tests {
     #[test]
     fn bad_characters_merge() {
         let (tokens, errs) = tokenize("a @# b");
-        assert_eq!(errs, vec![LexError {
-            kind: LexErrorKind::InvalidChar("@#".into()),
-            span: Span::new(2, 4)
-        }]);
+        assert_eq!(
+            errs,
+            vec![LexError {
+                kind: LexErrorKind::InvalidChar("@#".into()),
+                span: Span::new(2, 4)
+            }]
+        );
         assert_eq!(tokens.len(), 3);
         assert_eq!(errors("café"), vec![LexErrorKind::InvalidChar("é".into())]);
     }
@@ -835,6 +870,14 @@ mod tests {
         assert_eq!(kinds("b\nwith g: 1"), "b with g : 1");
         // An operator at the start of a line does not continue it.
         assert_eq!(kinds("a\n- b"), "a NL - b");
+    }
+
+    #[test]
+    fn statement_keyword_closes_brackets() {
+        assert_eq!(kinds("f(a\nlet b = 1\nc"), "f ( a NL let b = 1 NL c");
+        assert_eq!(kinds("{ f([a,\nemit b\n}"), "{ f ( [ a , NL emit b NL }");
+        // Not on a new line: left to the parser.
+        assert_eq!(kinds("f(a let b)"), "f ( a let b )");
     }
 
     #[test]

@@ -44,7 +44,11 @@ fn stmt(out: &mut String, s: &Stmt, level: usize) {
             expr(out, value, level);
             out.push(')');
         }
-        StmtKind::Fn { name, params: ps, body } => {
+        StmtKind::Fn {
+            name,
+            params: ps,
+            body,
+        } => {
             let _ = write!(out, "(fn {} ", name.name);
             params(out, ps, level);
             out.push(' ');

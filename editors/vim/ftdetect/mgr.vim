@@ -1,0 +1,2 @@
+" mgr: a making-grammar language.
+autocmd BufRead,BufNewFile *.mgr setfiletype mgr
