@@ -247,8 +247,9 @@ fn check_expr(src: &str, parent: Span, e: &Expr) {
         | ExprKind::Str(_)
         | ExprKind::Bool(_)
         | ExprKind::None
-        | ExprKind::Name(_)
-        | ExprKind::Error => assert!(!sp.is_empty(), "empty literal span"),
+        | ExprKind::Name(_) => assert!(!sp.is_empty(), "empty literal span"),
+        // A recovered part may be empty (`f(,)`): the diagnostic points at the token.
+        ExprKind::Error => {}
         ExprKind::Tuple(items) | ExprKind::List(items) => {
             items.iter().for_each(|i| check_expr(src, sp, i))
         }

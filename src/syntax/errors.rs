@@ -307,6 +307,11 @@ impl Expected {
         if has("+") && has("*") && has("==") {
             tail.push("an operator".into());
             remove(&mut rest, OPERATORS);
+            // After a name in an argument list `:` would make it a named argument; among
+            // operators it is noise.
+            if has(",") {
+                remove(&mut rest, &[":"]);
+            }
         }
         if tail.is_empty() {
             // After an expression LALRPOP has often reduced as far as `or` before it notices
@@ -575,6 +580,16 @@ fn help_text(
                 prev.map_or("", Tok::text),
                 t.text()
             ))
+        }
+        Some(Tok::Comma) if matches!(prev, Some(Tok::LParen | Tok::LBracket | Tok::Comma)) => {
+            return Some("there is nothing before this `,`: remove it, or write the item".into())
+        }
+        Some(_) | None if wants_expression && matches!(prev, Some(Tok::Colon)) => {
+            if let Some(Tok::Ident(name)) = prev2 {
+                return Some(format!(
+                    "the named argument `{name}:` needs a value after it"
+                ));
+            }
         }
         Some(Tok::With) if expected.has(",") => {
             return Some(
