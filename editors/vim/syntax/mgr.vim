@@ -24,21 +24,21 @@ syn match mgrNamedArg   "\<[A-Za-z_][A-Za-z0-9_]*\>\ze\s*:"
 " Numbers, with a unit suffix (`20mm`, `30deg`); any other suffix is an error.
 syn match mgrNumber     "\<\d\+\(\.\d\+\)\=\([eE][+-]\=\d\+\)\=" nextgroup=mgrUnit,mgrBadUnit
 syn match mgrUnit       "\(mm\|cm\|m\|deg\|rad\)\>" contained
-syn match mgrBadUnit    "[A-Za-z_][A-Za-z0-9_]*" contained
+syn match mgrBadUnit    "\(\(mm\|cm\|m\|deg\|rad\)\>\)\@![A-Za-z_][A-Za-z0-9_]*" contained
 
 " Strings end on their line.
 syn region mgrString    start=+"+ skip=+\\\\\|\\"+ end=+"\|$+ contains=mgrEscape,mgrBadEscape oneline
 syn match mgrBadEscape  "\\." contained
 syn match mgrEscape     "\\[\"\\nt]" contained
 
-" Comments; block comments nest.
-syn keyword mgrTodo     TODO FIXME XXX NOTE contained
-syn match mgrLineComment "//.*$" contains=mgrTodo,@Spell
-syn region mgrBlockComment start="/\*" end="\*/" contains=mgrBlockComment,mgrTodo,@Spell
-
 " Operators.
 syn match mgrOperator   "=>\|\.\.=\=\|==\|!=\|<=\|>=\|[-+*/%^<>=]"
 syn match mgrError      "&&\|||\|!\ze[^=]"
+
+" Comments, defined last so that they win over `/` as an operator; block comments nest.
+syn keyword mgrTodo     TODO FIXME XXX NOTE contained
+syn match mgrLineComment "//.*$" contains=mgrTodo,@Spell
+syn region mgrBlockComment start="/\*" end="\*/" contains=mgrBlockComment,mgrTodo,@Spell
 
 hi def link mgrConditional  Conditional
 hi def link mgrRepeat       Repeat
