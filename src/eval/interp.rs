@@ -497,6 +497,12 @@ impl Interp {
     }
 
     pub fn eval(&mut self, e: &ast::Expr, env: &Env) -> R<Value> {
+        // Deep recursion in a program must end in a diagnostic, never a stack overflow: grow
+        // the stack on demand, whatever thread evaluates.
+        stacker::maybe_grow(128 * 1024, 4 * 1024 * 1024, || self.eval_inner(e, env))
+    }
+
+    fn eval_inner(&mut self, e: &ast::Expr, env: &Env) -> R<Value> {
         self.step(e.span)?;
         match &e.kind {
             ExprKind::Number { value, unit } => {

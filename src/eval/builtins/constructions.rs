@@ -503,7 +503,16 @@ fn polygon_cycle(pts: &[DVec2], ends: &[(DVec2, DVec2)], tol: &Tol) -> Option<Ve
         return None;
     }
     let centroid = pts.iter().copied().sum::<DVec2>() / pts.len() as f64;
-    let angle = |p: DVec2| (p - centroid).y.atan2(p.x - centroid.x).rem_euclid(TAU);
+    // Angles within a hair of a full turn count as 0, so that rounding in the centroid does
+    // not move the start from the corner at 0° to the last one.
+    let angle = |p: DVec2| {
+        let a = (p - centroid).y.atan2(p.x - centroid.x).rem_euclid(TAU);
+        if a > TAU - 1e-9 {
+            0.0
+        } else {
+            a
+        }
+    };
     let first = (0..pts.len()).min_by(|&i, &j| angle(pts[i]).total_cmp(&angle(pts[j])))?;
     // Walk counter-clockwise: the neighbour with the smaller angle step.
     let step = |from: usize, to: usize| (angle(pts[to]) - angle(pts[from])).rem_euclid(TAU);

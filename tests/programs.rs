@@ -1,0 +1,81 @@
+//! Programs with mistakes, one per kind: each must fail with a diagnostic (never a panic), and
+//! what the user sees is snapshotted. Also the `mgr` binary's exit status on them.
+
+use std::path::Path;
+
+use mgr::diag::SourceFile;
+use mgr::eval::{run_source, Loader};
+
+fn diagnostics_of(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).expect("fixture is readable");
+    let name = format!(
+        "tests/fixtures/check/{}",
+        path.file_name().unwrap().to_string_lossy()
+    );
+    let file = SourceFile::new(name, text);
+    let out = run_source(&file, Loader::default());
+    assert!(
+        out.has_errors(),
+        "{} should fail but ran cleanly",
+        path.display()
+    );
+    out.diagnostics
+        .iter()
+        .map(|d| format!("[{}]\n{}", d.code, d.render_plain()))
+        .collect()
+}
+
+#[test]
+fn broken_programs_get_diagnostics() {
+    let mut paths: Vec<_> = std::fs::read_dir("tests/fixtures/check")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "mgr"))
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 15);
+    for p in paths {
+        let name = p.file_stem().unwrap().to_string_lossy().to_string();
+        insta::assert_snapshot!(format!("check__{name}"), diagnostics_of(&p));
+    }
+}
+
+#[test]
+fn the_binary_exits_1_on_a_broken_program() {
+    let exe = env!("CARGO_BIN_EXE_mgr");
+    let out_dir = std::env::temp_dir().join(format!("mgr-exit-{}", std::process::id()));
+    let out_dir = out_dir.to_string_lossy().to_string();
+    for args in [
+        vec!["check", "tests/fixtures/check/undefined-name.mgr"],
+        vec![
+            "run",
+            "tests/fixtures/check/zero-radius.mgr",
+            "--out",
+            &out_dir,
+        ],
+        vec![
+            "run",
+            "tests/fixtures/parse/err/unterminated_string.mgr",
+            "--out",
+            &out_dir,
+        ],
+        vec![
+            "run",
+            "tests/fixtures/check/no-such-file.mgr",
+            "--out",
+            &out_dir,
+        ],
+    ] {
+        let out = std::process::Command::new(exe)
+            .args(&args)
+            .output()
+            .expect("mgr runs");
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            stderr.contains("mgr::"),
+            "a diagnostic code is shown: {stderr}"
+        );
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+}
