@@ -1,1 +1,5 @@
 //! Reading drawings made in other tools.
+
+pub mod svg_read;
+
+pub use svg_read::read_svg;
