@@ -10,7 +10,8 @@
 //! transforms), `text` (a point labelled with the text), and the point groups the SVG writer
 //! makes (`<g data-mgr-label=".." data-x=".." data-y="..">`, `data-mgr-point` for unlabelled
 //! points, coordinates in mgr space). `data-mgr-label` on a line, path or circle labels it and
-//! `data-mgr-weight` gives a weight. Consecutive arcs of one path on the same circle are joined
+//! `data-mgr-weight` gives a weight; `data-mgr-center` on an arc's path gives its exact centre
+//! when it agrees with the path data. Consecutive arcs of one path on the same circle are joined
 //! into one arc (or a circle when they close). Ignored: everything inside `defs`, `clipPath`,
 //! `mask`, `symbol`, `marker`, `pattern`; `title`, `desc`, `metadata`, `style`; elements with
 //! `display="none"`; elements of other namespaces (editor data). Everything else that draws —
@@ -364,7 +365,7 @@ impl Reader<'_> {
             node,
             "mgr::svg::degenerate",
             format!("{} {what}", describe(node)),
-            "degenerate",
+            &format!("this {} {what}", node.tag_name().name()),
             help,
         )
     }
@@ -622,6 +623,50 @@ impl Reader<'_> {
         self.emit(node, Geometry::Point(to_mgr(t, DVec2::new(x, -y))))
     }
 
+    /// Use the centre the SVG writer records with an arc (`data-mgr-center`, mgr space) when it
+    /// agrees with the path data: it is exact where the centre recovered from the rounded end
+    /// points is not. A file edited since keeps its path data's own arc.
+    fn recorded_center(
+        &self,
+        node: Node,
+        t: DAffine2,
+        arc: &mut ArcPiece,
+    ) -> Result<(), Diagnostic> {
+        let Some(text) = node.attribute("data-mgr-center") else {
+            return Ok(());
+        };
+        let nums: Vec<f64> = text
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|s| !s.is_empty())
+            .map(|s| s.parse::<f64>().ok().filter(|v| v.is_finite()))
+            .collect::<Option<_>>()
+            .unwrap_or_default();
+        let [x, y] = nums[..] else {
+            return Err(self.attr_error(
+                node,
+                "data-mgr-center",
+                format!(
+                    "`data-mgr-center` of {} is `{}`, not two numbers",
+                    describe(node),
+                    text.trim()
+                ),
+                "remove the attribute: the path data alone describes the arc",
+            ));
+        };
+        let c = to_mgr(t, DVec2::new(x, -y));
+        let r = arc.radius;
+        let tol = ARC_JOIN_REL * r + ARC_JOIN_ABS;
+        let on_circle = |p: DVec2| ((p - c).length() - r).abs() <= tol;
+        if on_circle(arc.from) && on_circle(arc.to) && (c - arc.center).length() <= 0.1 * r {
+            let sweep = ccw_sweep(c, arc.from, arc.to);
+            if (sweep - arc.sweep).abs() <= 0.1 {
+                arc.center = c;
+                arc.sweep = sweep;
+            }
+        }
+        Ok(())
+    }
+
     fn path(&mut self, node: Node, t: DAffine2) -> Result<(), Diagnostic> {
         let Some(d) = node.attribute("d") else {
             return Err(self.attr_error(
@@ -766,6 +811,9 @@ impl Reader<'_> {
                     ));
                 }
             }
+        }
+        if let [Piece::Arc(arc)] = pieces.as_mut_slice() {
+            self.recorded_center(node, t, arc)?;
         }
         let pieces = join_arcs(pieces);
         if pieces.is_empty() {

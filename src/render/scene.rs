@@ -168,24 +168,57 @@ impl Picture {
         set.into_iter().cloned().collect()
     }
 
-    /// The display list of the picture, with marks and text sized by `m`.
+    /// The elements in the order they are drawn (and written to SVG, and so read back): the
+    /// lines, arcs and circles of every layer, layer by layer, then the points of every layer,
+    /// so that no mark hides under a later layer's line. Elements with a non-finite coordinate
+    /// are left out.
+    pub fn drawn_elements(&self) -> Vec<&Element> {
+        let is_point = |e: &&Element| matches!(e.geometry, Geometry::Point(_));
+        let curves = self.elements().filter(|e| !is_point(e));
+        let points = self.elements().filter(is_point);
+        curves.chain(points).filter(|e| is_finite(e)).collect()
+    }
+
+    /// The display list of the picture, with marks and text sized by `m`, in the order of
+    /// [`Picture::drawn_elements`]: a group per layer for its curves, then one per layer for
+    /// its points.
     pub(crate) fn to_drawing(&self, m: &Metrics) -> Drawing {
         let labels = self.line_labels();
-        let mut items = Vec::new();
+        let mut curves = Vec::new();
+        let mut points = Vec::new();
         for layer in &self.layers {
             let color = layer.style.color();
-            let mut layer_items = Vec::new();
+            let (mut c, mut p) = (Vec::new(), Vec::new());
             for e in layer.elements.iter().filter(|e| is_finite(e)) {
-                layer_items.push(element_item(e, layer.style, &labels, m));
+                let item = element_item(e, layer.style, &labels, m);
+                if matches!(e.geometry, Geometry::Point(_)) {
+                    p.push(item);
+                } else {
+                    c.push(item);
+                }
             }
-            items.push(Item::Group {
-                attrs: vec![("data-mgr-layer".into(), layer.style.name())],
-                stroke: Some((color, m.line_width)),
-                items: layer_items,
-            });
+            let name = layer.style.name();
+            if !c.is_empty() {
+                curves.push(Item::Group {
+                    attrs: vec![("data-mgr-layer".into(), name.clone())],
+                    stroke: Some((color, m.line_width)),
+                    items: c,
+                });
+            }
+            if !p.is_empty() {
+                points.push(Item::Group {
+                    attrs: vec![
+                        ("data-mgr-layer".into(), name),
+                        ("data-mgr-marks".into(), String::new()),
+                    ],
+                    stroke: Some((color, m.line_width)),
+                    items: p,
+                });
+            }
         }
+        curves.extend(points);
         let content = self.content_bounds();
-        Drawing::framed(items, content, m)
+        Drawing::framed(curves, content, m)
     }
 }
 
@@ -242,7 +275,7 @@ impl Metrics {
         Metrics {
             extent: e,
             line_width: e * 0.004,
-            mark: e * 0.022,
+            mark: e * 0.028,
             text_height: e * 0.04,
             margin: e * 0.05,
         }
@@ -319,17 +352,25 @@ fn point_item(p: DVec2, label: Option<&Label>, weight: f64, color: Color, m: &Me
         radius: r,
         color,
     };
+    // Crosses get a white halo, so that they read where lines meet under them.
+    let halo = |curve: &Curve| Item::Stroke {
+        curve: curve.clone(),
+        width: lw + 2.0 * m.line_width,
+        color: WHITE,
+        source: None,
+    };
+    let cross = |curve: Curve| vec![halo(&curve), stroke(curve)];
     let marks = match label.map(|l| &**l) {
-        Some("+") => vec![stroke(Curve::Polylines(vec![
+        Some("+") => cross(Curve::Polylines(vec![
             vec![p - DVec2::new(s, 0.0), p + DVec2::new(s, 0.0)],
             vec![p - DVec2::new(0.0, s), p + DVec2::new(0.0, s)],
-        ]))],
+        ])),
         Some("x") => {
             let d = s * std::f64::consts::FRAC_1_SQRT_2;
-            vec![stroke(Curve::Polylines(vec![
+            cross(Curve::Polylines(vec![
                 vec![p + DVec2::new(-d, -d), p + DVec2::new(d, d)],
                 vec![p + DVec2::new(-d, d), p + DVec2::new(d, -d)],
-            ]))]
+            ]))
         }
         Some("o") => vec![stroke(Curve::Circle {
             center: p,

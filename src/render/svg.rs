@@ -9,7 +9,7 @@
 //! a point is a `<g data-mgr-label="x" data-x=".." data-y="..">` group (or `data-mgr-point` when
 //! it has no label) holding the marks that show it, with its coordinates in mgr space; a line,
 //! arc or circle with a label carries `data-mgr-label`; a weight other than 1 is recorded as
-//! `data-mgr-weight`.
+//! `data-mgr-weight`; an arc's path records its centre as `data-mgr-center` (mgr space).
 
 use std::fmt::Write;
 
@@ -79,11 +79,6 @@ pub(crate) fn escape(s: &str) -> String {
     }
     out
 }
-
-/// The largest arc piece written as one `A` command. Arcs are split into equal pieces no larger
-/// than this, so the centre a reader recovers from each piece's end points is well conditioned
-/// (a near-semicircle's centre moves a lot when its end points are rounded).
-pub const MAX_ARC_PIECE: f64 = std::f64::consts::FRAC_PI_3;
 
 /// Ratio of font size to cap height for the generic sans-serif fonts viewers use.
 const FONT_SIZE_PER_CAP: f64 = 1.4;
@@ -275,8 +270,12 @@ fn curve_svg(curve: &Curve, attrs: &str) -> String {
             start,
             end,
         } => format!(
-            "<path d=\"{}\"{attrs}/>",
-            arc_path(*center, *radius, *start, *end)
+            // The centre is recorded too: recovering it from rounded end points is ill
+            // conditioned for short arcs and near-semicircles.
+            "<path d=\"{}\" data-mgr-center=\"{} {}\"{attrs}/>",
+            arc_path(*center, *radius, *start, *end),
+            num(center.x),
+            num(center.y)
         ),
         Curve::Polylines(lines) => {
             let mut d = String::new();
@@ -295,28 +294,21 @@ fn curve_svg(curve: &Curve, attrs: &str) -> String {
     }
 }
 
-/// Path data for a counter-clockwise arc (mgr orientation) in equal pieces of at most
-/// [`MAX_ARC_PIECE`]. With y negated, counter-clockwise in mgr is sweep flag 0 in SVG.
+/// Path data for a counter-clockwise arc (mgr orientation): one `A` command, with the large-arc
+/// flag for arcs over half a turn. With y negated, counter-clockwise in mgr is sweep flag 0.
 pub fn arc_path(center: DVec2, radius: f64, start: f64, end: f64) -> String {
-    let sweep = end - start;
-    let n = if sweep.is_finite() && sweep > 0.0 {
-        ((sweep / MAX_ARC_PIECE) - 1e-9).ceil().clamp(1.0, 64.0) as usize
-    } else {
-        1
-    };
     let at = |t: f64| center + radius * DVec2::new(t.cos(), t.sin());
-    let mut d = format!("M {}", pt(at(start)));
-    let piece = sweep / n as f64;
-    let large = if piece > std::f64::consts::PI { 1 } else { 0 };
-    for i in 1..=n {
-        let t = if i == n {
-            end
-        } else {
-            start + piece * i as f64
-        };
-        let _ = write!(d, " A {r} {r} 0 {large} 0 {}", pt(at(t)), r = num(radius));
-    }
-    d
+    let large = if end - start > std::f64::consts::PI {
+        1
+    } else {
+        0
+    };
+    format!(
+        "M {} A {r} {r} 0 {large} 0 {}",
+        pt(at(start)),
+        pt(at(end)),
+        r = num(radius)
+    )
 }
 
 #[cfg(test)]
@@ -337,22 +329,13 @@ mod tests {
     }
 
     #[test]
-    fn arcs_are_split_into_small_pieces_counter_clockwise() {
-        // A quarter arc in two pieces, sweep flag 0, from (1, 0) to (0, 1) — written (0, -1).
+    fn arcs_are_one_command_with_the_large_arc_flag() {
+        // A quarter arc, sweep flag 0, from (1, 0) to (0, 1) — written (0, -1).
         let d = arc_path(DVec2::ZERO, 1.0, 0.0, PI / 2.0);
-        assert_eq!(
-            d,
-            "M 1.0000 0.0000 A 1.0000 1.0000 0 0 0 0.7071 -0.7071 A 1.0000 1.0000 0 0 0 0.0000 -1.0000"
-        );
-        assert_eq!(
-            arc_path(DVec2::ZERO, 1.0, 0.0, PI / 3.0)
-                .matches(" A ")
-                .count(),
-            1
-        );
+        assert_eq!(d, "M 1.0000 0.0000 A 1.0000 1.0000 0 0 0 0.0000 -1.0000");
+        // Three quarters: the large arc.
         let d = arc_path(DVec2::ZERO, 1.0, 0.0, 1.5 * PI);
-        assert_eq!(d.matches(" A ").count(), 5);
-        assert!(!d.contains(" 1 0 "), "pieces are never large arcs");
+        assert_eq!(d, "M 1.0000 0.0000 A 1.0000 1.0000 0 1 0 0.0000 1.0000");
     }
 
     #[test]
