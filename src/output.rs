@@ -1,14 +1,202 @@
-pub fn write_emits(
-    _: &[crate::eval::Emit],
-    _: &std::path::Path,
-) -> Result<Vec<std::path::PathBuf>, crate::diag::Diagnostic> {
-    Ok(vec![])
+//! Turning what a program emits into files: a picture (SVG and PNG) and a canonical listing of
+//! the maximal elements per `emit`; a list of shapes becomes a derivation strip.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use crate::diag::{Diagnostic, SourceFile};
+use crate::eval::{self, Emit, Loader, Value};
+use crate::render::{
+    picture_to_png, picture_to_svg, strip_to_png, strip_to_svg, Picture, PngOptions, Strip, Style,
+    SvgOptions,
+};
+use crate::shape::Shape;
+
+/// What one `emit` draws.
+pub enum Drawing {
+    Picture(Picture),
+    Strip(Strip),
 }
+
+fn shape_of(v: &Value) -> Option<Arc<Shape>> {
+    eval::builtins::to_shape(v)
+}
+
+/// A picture of `shape` in black over `reference` in grey.
+pub fn picture_over(shape: &Shape, reference: Option<&Shape>) -> Picture {
+    let mut p = Picture::new();
+    match reference {
+        Some(r) => {
+            p.push(Style::Reference, r.elements());
+            p.push(Style::New, shape.difference(r).elements());
+        }
+        None => p.push(Style::New, shape.elements()),
+    }
+    p
+}
+
+/// Panels of a derivation: each step draws what it shares with the step before in grey and
+/// what is new in it in black, as the thesis's figures do.
+pub fn steps_strip(shapes: &[Arc<Shape>], separators: Vec<String>) -> Strip {
+    let mut panels = Vec::with_capacity(shapes.len());
+    for (k, s) in shapes.iter().enumerate() {
+        let mut p = Picture::new();
+        if k == 0 {
+            p.push(Style::New, s.elements());
+        } else {
+            let prev = &shapes[k - 1];
+            p.push(Style::Reference, s.product(prev).elements());
+            p.push(Style::New, s.difference(prev).elements());
+        }
+        panels.push(p);
+    }
+    Strip::new(panels, separators)
+}
+
+/// The drawing and listing of one emitted value.
+pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
+    let over = e.over.as_ref().and_then(shape_of);
+    match &e.value {
+        Value::List(items) => {
+            let shapes: Vec<Arc<Shape>> = items.iter().filter_map(shape_of).collect();
+            let mut listing = String::new();
+            for (k, s) in shapes.iter().enumerate() {
+                listing.push_str(&format!("-- step {k}\n{}", s.listing()));
+            }
+            let seps = vec!["⇒".to_string(); shapes.len().saturating_sub(1)];
+            Ok((Drawing::Strip(steps_strip(&shapes, seps)), listing))
+        }
+        v => {
+            let s = shape_of(v).ok_or_else(|| {
+                Diagnostic::error(
+                    "mgr::eval::type-mismatch",
+                    format!("`emit` draws shapes, found {}", v.type_name()),
+                )
+                .with_label(e.span, "emitted here")
+                .in_file(&e.file)
+            })?;
+            Ok((
+                Drawing::Picture(picture_over(&s, over.as_deref())),
+                s.listing(),
+            ))
+        }
+    }
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<(), Diagnostic> {
+    std::fs::write(path, bytes).map_err(|e| {
+        Diagnostic::error(
+            "mgr::io::write",
+            format!("cannot write `{}`: {e}", path.display()),
+        )
+    })
+}
+
+fn svg_of(d: &Drawing) -> String {
+    match d {
+        Drawing::Picture(p) => picture_to_svg(p, &SvgOptions::default()),
+        Drawing::Strip(s) => strip_to_svg(s, &SvgOptions::default()),
+    }
+}
+
+fn png_of(d: &Drawing, size: u32) -> Result<Vec<u8>, Diagnostic> {
+    let opts = PngOptions { size };
+    match d {
+        Drawing::Picture(p) => picture_to_png(p, &opts),
+        Drawing::Strip(s) => strip_to_png(s, &opts),
+    }
+}
+
+/// Write `NAME.svg`, `NAME.png` and `NAME.txt` for every emit into `dir`.
+pub fn write_emits(emits: &[Emit], dir: &Path) -> Result<Vec<PathBuf>, Diagnostic> {
+    std::fs::create_dir_all(dir).map_err(|e| {
+        Diagnostic::error(
+            "mgr::io::write",
+            format!("cannot create `{}`: {e}", dir.display()),
+        )
+    })?;
+    let mut written = Vec::new();
+    for e in emits {
+        let (drawing, listing) = drawing_of(e)?;
+        let svg = dir.join(format!("{}.svg", e.name));
+        write(&svg, svg_of(&drawing).as_bytes())?;
+        let png = dir.join(format!("{}.png", e.name));
+        // Strips hold many panels: a smaller panel keeps the file a sensible size.
+        let size = if matches!(drawing, Drawing::Strip(_)) { 360 } else { 800 };
+        write(&png, &png_of(&drawing, size)?)?;
+        let txt = dir.join(format!("{}.txt", e.name));
+        write(&txt, listing.as_bytes())?;
+        written.extend([svg, png, txt]);
+    }
+    Ok(written)
+}
+
+fn unsupported_output(to: &Path) -> Diagnostic {
+    Diagnostic::error(
+        "mgr::render::format",
+        format!("cannot tell the picture format of `{}`", to.display()),
+    )
+    .with_help("name the output `.svg` or `.png`")
+}
+
+/// `mgr render`: draw an SVG drawing in maximal form, or the chosen emit of a program.
 pub fn render_file(
-    _: &std::path::Path,
-    _: &std::path::Path,
-    _: Option<&str>,
-    _: u32,
-) -> Result<(), Vec<crate::diag::Diagnostic>> {
-    Ok(())
+    path: &Path,
+    to: &Path,
+    name: Option<&str>,
+    size: u32,
+) -> Result<(), Vec<Diagnostic>> {
+    let ext = |p: &Path| {
+        p.extension()
+            .map(|e| e.to_string_lossy().to_lowercase())
+            .unwrap_or_default()
+    };
+    let out_ext = ext(to);
+    if out_ext != "svg" && out_ext != "png" {
+        return Err(vec![unsupported_output(to)]);
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        vec![Diagnostic::error(
+            "mgr::io::unreadable",
+            format!("cannot read `{}`: {e}", path.display()),
+        )]
+    })?;
+    let file = SourceFile::new(path.display().to_string(), text);
+    let drawing = if ext(path) == "svg" {
+        let elements = crate::io::read_svg(&file).map_err(|d| vec![d])?;
+        Drawing::Picture(picture_over(&Shape::from_elements(elements), None))
+    } else {
+        let outcome = eval::run_source(&file, Loader::default());
+        if outcome.has_errors() {
+            return Err(outcome.diagnostics);
+        }
+        let chosen = match name {
+            Some(n) => outcome.emits.iter().find(|e| e.name == n),
+            None => outcome.emits.last(),
+        };
+        let Some(e) = chosen else {
+            let names: Vec<String> = outcome.emits.iter().map(|e| format!("`{}`", e.name)).collect();
+            let d = match name {
+                Some(n) => Diagnostic::error(
+                    "mgr::render::no-such-output",
+                    format!("the program emits no `{n}`"),
+                )
+                .with_help(if names.is_empty() {
+                    "it emits nothing".to_string()
+                } else {
+                    format!("it emits {}", names.join(", "))
+                }),
+                None => Diagnostic::error("mgr::render::nothing", "the program emits nothing")
+                    .with_help("add `emit SHAPE` to the program"),
+            };
+            return Err(vec![d]);
+        };
+        drawing_of(e).map_err(|d| vec![d])?.0
+    };
+    let bytes = if out_ext == "svg" {
+        svg_of(&drawing).into_bytes()
+    } else {
+        png_of(&drawing, size).map_err(|d| vec![d])?
+    };
+    write(to, &bytes).map_err(|d| vec![d])
 }

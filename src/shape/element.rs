@@ -70,7 +70,11 @@ impl Element {
     /// An arc; `start` is normalised into [0, 2π) and `end` follows it.
     pub fn arc(center: DVec2, radius: f64, start: f64, end: f64) -> Element {
         let tau = std::f64::consts::TAU;
-        let s = start.rem_euclid(tau);
+        let mut s = start.rem_euclid(tau);
+        // A tiny negative angle rounds to exactly 2π; keep the start in [0, 2π).
+        if s >= tau {
+            s -= tau;
+        }
         let e = s + (end - start);
         Element::new(Geometry::Arc {
             center,

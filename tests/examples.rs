@@ -1,0 +1,72 @@
+//! Every example runs without a diagnostic; what it emits is snapshotted (listing and SVG), and
+//! the pictures checked in under `examples/out/` are what the program makes now.
+
+use std::path::{Path, PathBuf};
+
+use mgr::diag::SourceFile;
+use mgr::eval::{run_source, Loader};
+use mgr::output;
+
+fn examples() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir("examples")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "mgr"))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn every_example_runs_cleanly_and_its_outputs_are_current() {
+    let fresh = std::env::temp_dir().join(format!("mgr-examples-{}", std::process::id()));
+    let mut stale = Vec::new();
+    for path in examples() {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let file = SourceFile::new(path.display().to_string(), text);
+        let out = run_source(&file, Loader::default());
+        let rendered: String = out.diagnostics.iter().map(|d| d.render_plain()).collect();
+        assert!(!out.has_errors(), "{}:\n{rendered}", path.display());
+        assert!(!out.emits.is_empty(), "{} emits nothing", path.display());
+        let stem = path.file_stem().unwrap().to_string_lossy().to_string();
+        for e in &out.emits {
+            let (drawing, listing) = output::drawing_of(e).unwrap();
+            insta::assert_snapshot!(format!("{stem}__{}__listing", e.name), listing);
+            let svg = match &drawing {
+                output::Drawing::Picture(p) => {
+                    mgr::render::picture_to_svg(p, &mgr::render::SvgOptions::default())
+                }
+                output::Drawing::Strip(s) => {
+                    mgr::render::strip_to_svg(s, &mgr::render::SvgOptions::default())
+                }
+            };
+            insta::assert_snapshot!(format!("{stem}__{}__svg", e.name), svg);
+        }
+        let written = output::write_emits(&out.emits, &fresh).unwrap();
+        for w in written {
+            let checked_in = Path::new("examples/out").join(w.file_name().unwrap());
+            let same = std::fs::read(&checked_in).ok() == std::fs::read(&w).ok();
+            if !same {
+                stale.push(checked_in.display().to_string());
+            }
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "examples/out is out of date: {stale:?}\nregenerate with: for f in examples/*.mgr; do cargo run --release -- run \"$f\" --out examples/out; done"
+    );
+}
+
+#[test]
+fn running_twice_gives_byte_identical_files() {
+    let dir = |k: u32| std::env::temp_dir().join(format!("mgr-determinism-{}-{k}", std::process::id()));
+    for path in examples() {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let file = SourceFile::new(path.display().to_string(), text);
+        let a = output::write_emits(&run_source(&file, Loader::default()).emits, &dir(1)).unwrap();
+        let b = output::write_emits(&run_source(&file, Loader::default()).emits, &dir(2)).unwrap();
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!(std::fs::read(x).unwrap(), std::fs::read(y).unwrap(), "{}", x.display());
+        }
+    }
+}
