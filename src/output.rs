@@ -57,6 +57,43 @@ pub fn steps_strip(shapes: &[Arc<Shape>], separators: Vec<String>) -> Strip {
 pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
     let over = e.over.as_ref().and_then(shape_of);
     match &e.value {
+        Value::Rule(r) => {
+            let lhs = picture_over(&r.lhs, None);
+            let rhs = picture_over(&r.rhs, None);
+            let listing = format!(
+                "rule {} ({})
+-- lhs
+{}-- rhs
+{}",
+                r.name,
+                r.group.describe(),
+                r.lhs.listing(),
+                r.rhs.listing()
+            );
+            Ok((
+                Drawing::Strip(Strip::rule(lhs, rhs, Some(&r.name))),
+                listing,
+            ))
+        }
+        Value::Derivation(d) => {
+            let shapes = d.shapes();
+            let seps: Vec<String> = d
+                .steps
+                .iter()
+                .map(|s| format!("⇒ {}", s.rule.name))
+                .collect();
+            let mut listing = format!("-- initial\n{}", d.initial.listing());
+            for (k, s) in d.steps.iter().enumerate() {
+                listing.push_str(&format!(
+                    "-- step {}: rule {}, match {}\n{}",
+                    k + 1,
+                    s.rule.name,
+                    s.index,
+                    s.after.listing()
+                ));
+            }
+            Ok((Drawing::Strip(steps_strip(&shapes, seps)), listing))
+        }
         Value::List(items) => {
             let shapes: Vec<Arc<Shape>> = items.iter().filter_map(shape_of).collect();
             let mut listing = String::new();
@@ -122,11 +159,23 @@ pub fn write_emits(emits: &[Emit], dir: &Path) -> Result<Vec<PathBuf>, Diagnosti
         write(&svg, svg_of(&drawing).as_bytes())?;
         let png = dir.join(format!("{}.png", e.name));
         // Strips hold many panels: a smaller panel keeps the file a sensible size.
-        let size = if matches!(drawing, Drawing::Strip(_)) { 360 } else { 800 };
+        let size = if matches!(drawing, Drawing::Strip(_)) {
+            360
+        } else {
+            800
+        };
         write(&png, &png_of(&drawing, size)?)?;
         let txt = dir.join(format!("{}.txt", e.name));
         write(&txt, listing.as_bytes())?;
         written.extend([svg, png, txt]);
+        if let Value::Derivation(d) = &e.value {
+            // A derivation is also saved to be replayed: as a program and as a record.
+            let mgr = dir.join(format!("{}.replay.mgr", e.name));
+            write(&mgr, eval::replay::to_program(d, &e.name).as_bytes())?;
+            let json = dir.join(format!("{}.json", e.name));
+            write(&json, eval::replay::to_json(d).as_bytes())?;
+            written.extend([mgr, json]);
+        }
     }
     Ok(written)
 }
@@ -175,7 +224,11 @@ pub fn render_file(
             None => outcome.emits.last(),
         };
         let Some(e) = chosen else {
-            let names: Vec<String> = outcome.emits.iter().map(|e| format!("`{}`", e.name)).collect();
+            let names: Vec<String> = outcome
+                .emits
+                .iter()
+                .map(|e| format!("`{}`", e.name))
+                .collect();
             let d = match name {
                 Some(n) => Diagnostic::error(
                     "mgr::render::no-such-output",

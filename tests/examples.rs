@@ -59,14 +59,20 @@ fn every_example_runs_cleanly_and_its_outputs_are_current() {
 
 #[test]
 fn running_twice_gives_byte_identical_files() {
-    let dir = |k: u32| std::env::temp_dir().join(format!("mgr-determinism-{}-{k}", std::process::id()));
+    let dir =
+        |k: u32| std::env::temp_dir().join(format!("mgr-determinism-{}-{k}", std::process::id()));
     for path in examples() {
         let text = std::fs::read_to_string(&path).unwrap();
         let file = SourceFile::new(path.display().to_string(), text);
         let a = output::write_emits(&run_source(&file, Loader::default()).emits, &dir(1)).unwrap();
         let b = output::write_emits(&run_source(&file, Loader::default()).emits, &dir(2)).unwrap();
         for (x, y) in a.iter().zip(&b) {
-            assert_eq!(std::fs::read(x).unwrap(), std::fs::read(y).unwrap(), "{}", x.display());
+            assert_eq!(
+                std::fs::read(x).unwrap(),
+                std::fs::read(y).unwrap(),
+                "{}",
+                x.display()
+            );
         }
     }
 }

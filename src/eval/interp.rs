@@ -868,7 +868,7 @@ fn param_list(ps: &[ast::Param]) -> String {
 
 fn check_emittable(v: &Value, span: Span) -> R<()> {
     match v {
-        Value::Shape(_) | Value::Point(_) => Ok(()),
+        Value::Shape(_) | Value::Point(_) | Value::Rule(_) | Value::Derivation(_) => Ok(()),
         Value::List(items)
             if items
                 .iter()
@@ -882,7 +882,9 @@ fn check_emittable(v: &Value, span: Span) -> R<()> {
             span,
             "not a shape",
         )
-        .with_help("emit a shape, or a list of shapes for a derivation strip")),
+        .with_help(
+            "emit a shape, a list of shapes (a strip), a rule (its diagram) or a derivation",
+        )),
     }
 }
 

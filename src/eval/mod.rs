@@ -10,6 +10,7 @@ mod fields;
 pub mod interp;
 pub mod modules;
 pub mod ops;
+pub mod replay;
 pub mod rule_value;
 pub mod value;
 

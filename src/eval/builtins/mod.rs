@@ -3,6 +3,7 @@
 
 mod constructions;
 mod core;
+pub mod rules;
 mod shapes;
 
 use std::collections::HashMap;
@@ -132,6 +133,7 @@ fn all() -> Vec<&'static Builtin> {
     v.extend(core::BUILTINS.iter());
     v.extend(constructions::BUILTINS.iter());
     v.extend(shapes::BUILTINS.iter());
+    v.extend(rules::BUILTINS.iter());
     v
 }
 

@@ -1,0 +1,294 @@
+//! Applying shape rules: matches, one application, all at once, repetition, random choice,
+//! and derivations that record every step.
+
+use std::rc::Rc;
+use std::sync::Arc;
+
+use super::{opt, req, Args, Builtin, Ty, RANGE, TYPE};
+use crate::diag::Diagnostic;
+use crate::eval::interp::Interp;
+use crate::eval::rule_value::{Derivation, Rule, Step};
+use crate::eval::value::Value;
+use crate::rules::{apply_once, apply_parallel, find_matches, Matches};
+use crate::shape::Shape;
+
+type R = Result<Value, Diagnostic>;
+
+pub const NO_MATCH: &str = "mgr::rule::no-match";
+pub const EMPTY_DESIGN: &str = "mgr::rule::empty-design";
+pub const STEP_LIMIT: &str = "mgr::rule::step-limit";
+
+fn rule_arg(a: &Args, i: usize) -> Result<Rc<Rule>, Diagnostic> {
+    match a.value(i) {
+        Some(Value::Rule(r)) => Ok(r.clone()),
+        Some(v) => Err(a.error(
+            i,
+            TYPE,
+            format!("`{}` needs a rule, found {}", a.builtin.name, v.type_name()),
+        )),
+        None => Err(a.error(i, TYPE, format!("`{}` needs a rule", a.builtin.name))),
+    }
+}
+
+/// The matches of a rule on a design; an empty design is a mistake worth saying.
+pub fn rule_matches(rule: &Rule, design: &Shape) -> Result<Matches, String> {
+    if design.is_empty() {
+        return Err("the design is empty: there is nothing to match".into());
+    }
+    // The rule was checked when it was made, so this cannot be indeterminate.
+    find_matches(&rule.lhs, design, &rule.group).map_err(|why| why.message().to_string())
+}
+
+fn matches_of(a: &Args, rule: &Rule, design: &Shape, i: usize) -> Result<Matches, Diagnostic> {
+    rule_matches(rule, design).map_err(|m| a.error(i, EMPTY_DESIGN, m))
+}
+
+/// `matches(rule, shape)`: the image of the left side under every matching transformation.
+fn matches(_: &mut Interp, a: &Args) -> R {
+    let rule = rule_arg(a, 0)?;
+    let design = a.shape(1)?;
+    let m = matches_of(a, &rule, &design, 1)?;
+    Ok(Value::list(
+        m.transforms
+            .iter()
+            .map(|t| Value::shape(rule.lhs.transform(t)))
+            .collect(),
+    ))
+}
+
+/// `subshapes(rule, shape)`: the distinct parts the left side matches (symmetric
+/// transformations giving the same part count once).
+fn subshapes(_: &mut Interp, a: &Args) -> R {
+    let rule = rule_arg(a, 0)?;
+    let design = a.shape(1)?;
+    let m = matches_of(a, &rule, &design, 1)?;
+    Ok(Value::list(
+        first_of_each(&m)
+            .into_iter()
+            .map(|t| Value::shape(rule.lhs.transform(&t)))
+            .collect(),
+    ))
+}
+
+fn first_of_each(m: &Matches) -> Vec<crate::geom::Similarity> {
+    let mut out = Vec::with_capacity(m.subshapes);
+    for (i, t) in m.transforms.iter().enumerate() {
+        if i == 0 || m.subshape_of[i] != m.subshape_of[i - 1] {
+            out.push(*t);
+        }
+    }
+    out
+}
+
+fn no_match(a: &Args, rule: &Rule) -> Diagnostic {
+    a.error(
+        1,
+        NO_MATCH,
+        format!(
+            "rule `{}` does not match: no {} copy of its left side is part of the shape",
+            rule.name,
+            rule.group.describe()
+        ),
+    )
+    .with_help("look at the shape with `print`, or try a larger group (`similarity`, reflections)")
+}
+
+/// One step: apply match `k` of `rule` to `design`.
+pub fn step(rule: &Rc<Rule>, design: &Arc<Shape>, k: usize) -> Result<Step, String> {
+    let m = rule_matches(rule, design)?;
+    let Some(t) = m.transforms.get(k) else {
+        return Err(format!(
+            "rule `{}` has {} match{} here, so there is no match {k}",
+            rule.name,
+            m.transforms.len(),
+            if m.transforms.len() == 1 { "" } else { "es" }
+        ));
+    };
+    Ok(Step {
+        rule: rule.clone(),
+        index: k,
+        transform: *t,
+        before: design.clone(),
+        after: Arc::new(apply_once(design, &rule.lhs, &rule.rhs, t)),
+    })
+}
+
+/// `apply(rule, shape, k)`: apply the k-th match (default the first).
+fn apply(_: &mut Interp, a: &Args) -> R {
+    let rule = rule_arg(a, 0)?;
+    let design = a.shape(1)?;
+    let k = if a.has(2) {
+        a.int_in(2, 0, i64::MAX / 2)? as usize
+    } else {
+        0
+    };
+    let m = matches_of(a, &rule, &design, 1)?;
+    if m.transforms.is_empty() {
+        return Err(no_match(a, &rule));
+    }
+    let Some(t) = m.transforms.get(k) else {
+        return Err(a.error(
+            2,
+            RANGE,
+            format!(
+                "rule `{}` has {} matches here, numbered 0 to {}",
+                rule.name,
+                m.transforms.len(),
+                m.transforms.len() - 1
+            ),
+        ));
+    };
+    Ok(Value::shape(apply_once(&design, &rule.lhs, &rule.rhs, t)))
+}
+
+/// `apply_all(rule, shape)`: every distinct match at once, on the same shape.
+fn apply_all(_: &mut Interp, a: &Args) -> R {
+    let rule = rule_arg(a, 0)?;
+    let design = a.shape(1)?;
+    let m = matches_of(a, &rule, &design, 1)?;
+    if m.transforms.is_empty() {
+        return Err(no_match(a, &rule));
+    }
+    let ts = first_of_each(&m);
+    Ok(Value::shape(apply_parallel(
+        &design, &rule.lhs, &rule.rhs, &ts,
+    )))
+}
+
+/// `repeat(rule, shape, limit)`: apply the first match until none is left.
+fn repeat(_: &mut Interp, a: &Args) -> R {
+    let rule = rule_arg(a, 0)?;
+    let mut design = a.shape(1)?;
+    let limit = if a.has(2) {
+        a.int_in(2, 1, 1_000_000)? as usize
+    } else {
+        100
+    };
+    for _ in 0..limit {
+        let m = matches_of(a, &rule, &design, 1)?;
+        let Some(t) = m.transforms.first() else {
+            return Ok(Value::Shape(design));
+        };
+        design = Arc::new(apply_once(&design, &rule.lhs, &rule.rhs, t));
+    }
+    Err(a.error(
+        2,
+        STEP_LIMIT,
+        format!("rule `{}` still matches after {limit} steps", rule.name),
+    )
+    .with_help("the rule may never stop matching (its right side contains its left side); raise `limit` if it should stop later"))
+}
+
+/// A small deterministic generator: the same seed picks the same matches.
+fn splitmix(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// `apply_random(rule, shape, seed)`: apply a match chosen by the seed.
+fn apply_random(_: &mut Interp, a: &Args) -> R {
+    let rule = rule_arg(a, 0)?;
+    let design = a.shape(1)?;
+    let mut seed = a.int_in(2, 0, i64::MAX)? as u64;
+    let m = matches_of(a, &rule, &design, 1)?;
+    if m.transforms.is_empty() {
+        return Err(no_match(a, &rule));
+    }
+    let k = (splitmix(&mut seed) % m.transforms.len() as u64) as usize;
+    Ok(Value::shape(apply_once(
+        &design,
+        &rule.lhs,
+        &rule.rhs,
+        &m.transforms[k],
+    )))
+}
+
+/// `derive(shape, rules, mode, seed)`: apply a sequence of rules, one step each, recording
+/// every step. `mode` picks the match: "first" (default) or "random" (by `seed`).
+fn derive(_: &mut Interp, a: &Args) -> R {
+    let initial = a.shape(0)?;
+    let list = a.list(1)?;
+    let mode = if a.has(2) {
+        a.string(2)?.to_string()
+    } else {
+        "first".into()
+    };
+    if mode != "first" && mode != "random" {
+        return Err(a.error(
+            2,
+            RANGE,
+            format!("`mode` is \"first\" or \"random\", found \"{mode}\""),
+        ));
+    }
+    let mut seed = if a.has(3) {
+        a.int_in(3, 0, i64::MAX)? as u64
+    } else {
+        0
+    };
+    let mut rules = Vec::with_capacity(list.len());
+    for v in list.iter() {
+        match v {
+            Value::Rule(r) => rules.push(r.clone()),
+            other => {
+                return Err(a.error(
+                    1,
+                    TYPE,
+                    format!(
+                        "`derive` takes a list of rules, but it holds {}",
+                        other.type_name()
+                    ),
+                ))
+            }
+        }
+    }
+    let mut d = Derivation {
+        initial: initial.clone(),
+        steps: Vec::new(),
+    };
+    for rule in &rules {
+        let current = d.last();
+        let m = matches_of(a, rule, &current, 0)?;
+        if m.transforms.is_empty() {
+            return Err(a.error(
+                1,
+                NO_MATCH,
+                format!(
+                    "step {} of the derivation: rule `{}` does not match",
+                    d.steps.len() + 1,
+                    rule.name
+                ),
+            ));
+        }
+        let k = if mode == "random" {
+            (splitmix(&mut seed) % m.transforms.len() as u64) as usize
+        } else {
+            0
+        };
+        let s = step(rule, &current, k).map_err(|msg| a.error(1, NO_MATCH, msg))?;
+        d.steps.push(s);
+    }
+    Ok(Value::Derivation(Rc::new(d)))
+}
+
+fn lhs(_: &mut Interp, a: &Args) -> R {
+    Ok(Value::Shape(rule_arg(a, 0)?.lhs.clone()))
+}
+
+fn rhs(_: &mut Interp, a: &Args) -> R {
+    Ok(Value::Shape(rule_arg(a, 0)?.rhs.clone()))
+}
+
+pub static BUILTINS: &[Builtin] = &[
+    Builtin { name: "matches", params: &[req("rule", Ty::Any), req("shape", Ty::Shape)], variadic: false, ret: Ty::List, doc: "the matched part for every transformation that embeds the rule's left side, in canonical order", run: matches },
+    Builtin { name: "subshapes", params: &[req("rule", Ty::Any), req("shape", Ty::Shape)], variadic: false, ret: Ty::List, doc: "the distinct parts the rule's left side matches", run: subshapes },
+    Builtin { name: "apply", params: &[req("rule", Ty::Any), req("shape", Ty::Shape), opt("k", Ty::Number)], variadic: false, ret: Ty::Shape, doc: "apply match k (default 0): (C − t(lhs)) + t(rhs)", run: apply },
+    Builtin { name: "apply_all", params: &[req("rule", Ty::Any), req("shape", Ty::Shape)], variadic: false, ret: Ty::Shape, doc: "apply every distinct match at once, on the same shape", run: apply_all },
+    Builtin { name: "repeat", params: &[req("rule", Ty::Any), req("shape", Ty::Shape), opt("limit", Ty::Number)], variadic: false, ret: Ty::Shape, doc: "apply the first match until there is none (at most `limit` steps, default 100)", run: repeat },
+    Builtin { name: "apply_random", params: &[req("rule", Ty::Any), req("shape", Ty::Shape), req("seed", Ty::Number)], variadic: false, ret: Ty::Shape, doc: "apply a match chosen by the seed (the same seed, the same match)", run: apply_random },
+    Builtin { name: "derive", params: &[req("shape", Ty::Shape), req("rules", Ty::List), opt("mode", Ty::Str), opt("seed", Ty::Number)], variadic: false, ret: Ty::Any, doc: "apply the rules in order, one step each, recording the derivation; `mode` \"first\" or \"random\"", run: derive },
+    Builtin { name: "lhs", params: &[req("rule", Ty::Any)], variadic: false, ret: Ty::Shape, doc: "a rule's left side", run: lhs },
+    Builtin { name: "rhs", params: &[req("rule", Ty::Any)], variadic: false, ret: Ty::Shape, doc: "a rule's right side", run: rhs },
+];

@@ -1,0 +1,255 @@
+//! Saving a derivation so that it can be replayed exactly: as a `.mgr` program (shapes as
+//! literals with every digit, rules by their sides and group, steps by match index) and as a
+//! JSON record.
+//!
+//! Matching is deterministic, so match `k` of a rule on a shape is the same transformation
+//! on every run: the program reproduces the derivation step for step, and checks it.
+
+use std::fmt::Write;
+
+use super::rule_value::{Derivation, Rule};
+use crate::geom::Similarity;
+use crate::rules::GroupKind;
+use crate::shape::{Element, Geometry, Shape};
+
+/// A number with every digit needed to read back the same `f64`.
+fn n(x: f64) -> String {
+    let x = if x == 0.0 { 0.0 } else { x };
+    format!("{x:?}")
+}
+
+fn pt(p: glam::DVec2) -> String {
+    format!("({}, {})", n(p.x), n(p.y))
+}
+
+fn element_literal(e: &Element) -> String {
+    let base = match &e.geometry {
+        Geometry::Point(p) => format!("point{}", pt(*p)),
+        Geometry::Segment { a, b } => format!("segment({}, {})", pt(*a), pt(*b)),
+        Geometry::Circle { center, radius } => format!("circle({}, {})", pt(*center), n(*radius)),
+        Geometry::Arc {
+            center,
+            radius,
+            start,
+            end,
+        } => format!(
+            "arc({}, {}, {}rad, {}rad)",
+            pt(*center),
+            n(*radius),
+            n(*start),
+            n(*end)
+        ),
+    };
+    let labelled = match &e.label {
+        Some(l) => format!("label({base}, {l:?})"),
+        None => base,
+    };
+    if e.weight != crate::shape::DEFAULT_WEIGHT {
+        format!("weight({labelled}, {})", n(e.weight))
+    } else {
+        labelled
+    }
+}
+
+/// A shape as an expression that evaluates to the same maximal form.
+pub fn shape_literal(s: &Shape) -> String {
+    let items: Vec<String> = s.elements().iter().map(element_literal).collect();
+    if items.is_empty() {
+        return "empty".into();
+    }
+    format!("shape([\n    {},\n])", items.join(",\n    "))
+}
+
+fn ident(name: &str, k: usize) -> String {
+    let clean: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if clean.is_empty() || clean.starts_with(|c: char| c.is_ascii_digit()) {
+        format!("rule_{k}")
+    } else {
+        clean
+    }
+}
+
+fn rule_literal(r: &Rule) -> String {
+    let group = match r.group.kind {
+        GroupKind::Isometry => "isometry",
+        GroupKind::Similarity => "similarity",
+    };
+    let mut opts = format!("group: \"{group}\", reflections: {}", r.group.reflections);
+    if let Some((lo, hi)) = r.group.scale {
+        let _ = write!(opts, ", scale: {}..{}", n(lo), n(hi));
+    }
+    let labels = super::rule_value::labels_of(&r.rhs);
+    if !labels.is_empty() {
+        let l: Vec<String> = labels.iter().map(|l| format!("{l:?}")).collect();
+        let _ = write!(opts, ", labels: [{}]", l.join(", "));
+    }
+    format!(
+        "{} => {} with {opts}",
+        shape_literal(&r.lhs),
+        shape_literal(&r.rhs)
+    )
+}
+
+/// The derivation as a program that replays it and checks each step's result.
+pub fn to_program(d: &Derivation, name: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "// A derivation recorded by mgr. Replay it with `mgr run`."
+    );
+    let _ = writeln!(
+        out,
+        "// Each step applies match k of a rule; matching is deterministic.\n"
+    );
+    let _ = writeln!(out, "let s0 = {}\n", shape_literal(&d.initial));
+    let mut names: Vec<(String, *const Rule)> = Vec::new();
+    for (k, s) in d.steps.iter().enumerate() {
+        let ptr = std::rc::Rc::as_ptr(&s.rule);
+        if !names.iter().any(|(_, p)| *p == ptr) {
+            let mut id = ident(&s.rule.name, k);
+            while names.iter().any(|(n, _)| *n == id) {
+                id.push('_');
+            }
+            let _ = writeln!(out, "rule {id}: {}\n", rule_literal(&s.rule));
+            names.push((id, ptr));
+        }
+    }
+    for (k, s) in d.steps.iter().enumerate() {
+        let ptr = std::rc::Rc::as_ptr(&s.rule);
+        let id = &names
+            .iter()
+            .find(|(_, p)| *p == ptr)
+            .map(|(n, _)| n.clone())
+            .unwrap_or_default();
+        let _ = writeln!(out, "let s{} = apply({id}, s{k}, {})", k + 1, s.index);
+        let _ = writeln!(
+            out,
+            "assert(s{} == {}, \"step {} replays\")",
+            k + 1,
+            shape_literal(&s.after).replace('\n', "\n    "),
+            k + 1
+        );
+    }
+    let all: Vec<String> = (0..=d.steps.len()).map(|k| format!("s{k}")).collect();
+    let _ = writeln!(out, "\nemit [{}] as \"{name}\"", all.join(", "));
+    out
+}
+
+fn json_str(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            c if (c as u32) < 0x20 => {
+                let _ = write!(out, "\\u{:04x}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+fn json_num(x: f64) -> String {
+    if x.is_finite() {
+        n(x)
+    } else {
+        "null".into()
+    }
+}
+
+pub fn json_matrix(t: &Similarity) -> String {
+    let r = t.to_rows();
+    format!(
+        "[[{}, {}, {}], [{}, {}, {}]]",
+        json_num(r[0][0]),
+        json_num(r[0][1]),
+        json_num(r[0][2]),
+        json_num(r[1][0]),
+        json_num(r[1][1]),
+        json_num(r[1][2])
+    )
+}
+
+fn json_elements(s: &Shape) -> String {
+    let items: Vec<String> = s
+        .elements()
+        .iter()
+        .map(|e| {
+            let label = e.label.as_ref().map_or("null".into(), |l| json_str(l));
+            let g = match &e.geometry {
+                Geometry::Point(p) => {
+                    format!("\"point\", \"at\": [{}, {}]", json_num(p.x), json_num(p.y))
+                }
+                Geometry::Segment { a, b } => format!(
+                    "\"segment\", \"from\": [{}, {}], \"to\": [{}, {}]",
+                    json_num(a.x),
+                    json_num(a.y),
+                    json_num(b.x),
+                    json_num(b.y)
+                ),
+                Geometry::Circle { center, radius } => format!(
+                    "\"circle\", \"center\": [{}, {}], \"radius\": {}",
+                    json_num(center.x),
+                    json_num(center.y),
+                    json_num(*radius)
+                ),
+                Geometry::Arc {
+                    center,
+                    radius,
+                    start,
+                    end,
+                } => format!(
+                    "\"arc\", \"center\": [{}, {}], \"radius\": {}, \"start\": {}, \"end\": {}",
+                    json_num(center.x),
+                    json_num(center.y),
+                    json_num(*radius),
+                    json_num(*start),
+                    json_num(*end)
+                ),
+            };
+            format!(
+                "{{\"kind\": {g}, \"label\": {label}, \"weight\": {}}}",
+                json_num(e.weight)
+            )
+        })
+        .collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// The derivation as a JSON record: the initial shape, and per step the rule, the match index,
+/// the transformation (a 2×3 matrix, rows `[a, b, tx]`, `[c, d, ty]`) and the shape after it.
+pub fn to_json(d: &Derivation) -> String {
+    let mut out = String::from("{\n");
+    let _ = writeln!(out, "  \"initial\": {},", json_elements(&d.initial));
+    out.push_str("  \"steps\": [");
+    for (k, s) in d.steps.iter().enumerate() {
+        if k > 0 {
+            out.push(',');
+        }
+        let _ = write!(
+            out,
+            "\n    {{\"rule\": {}, \"group\": {}, \"match\": {}, \"transformation\": {}, \"lhs\": {}, \"rhs\": {}, \"after\": {}}}",
+            json_str(&s.rule.name),
+            json_str(&s.rule.group.describe()),
+            s.index,
+            json_matrix(&s.transform),
+            json_elements(&s.rule.lhs),
+            json_elements(&s.rule.rhs),
+            json_elements(&s.after)
+        );
+    }
+    out.push_str("\n  ]\n}\n");
+    out
+}
