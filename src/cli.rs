@@ -79,3 +79,117 @@ pub fn render(path: &Path, to: &Path, name: Option<&str>, size: u32, color: bool
         Err(diags) => exit(report(&diags, color)),
     }
 }
+
+/// A shape from an `.svg` drawing, or the last shape a `.mgr` program emits.
+pub fn load_shape(path: &Path) -> Result<crate::shape::Shape, Vec<Diagnostic>> {
+    let file = load(path).map_err(|d| vec![d])?;
+    let is_svg = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    if is_svg {
+        let elements = crate::io::read_svg(&file).map_err(|d| vec![d])?;
+        return Ok(crate::shape::Shape::from_elements(elements));
+    }
+    let outcome = eval::run_source(&file, Loader::default());
+    if outcome.has_errors() {
+        return Err(outcome.diagnostics);
+    }
+    let shape = outcome
+        .emits
+        .iter()
+        .rev()
+        .find_map(|e| eval::builtins::to_shape(&e.value));
+    shape.map(|s| (*s).clone()).ok_or_else(|| {
+        vec![Diagnostic::error(
+            "mgr::match::no-shape",
+            format!("`{}` emits no shape", path.display()),
+        )
+        .with_help("end the program with `emit SHAPE`")]
+    })
+}
+
+/// `mgr match`: where does the left shape occur in the design?
+pub fn match_files(
+    lhs: &Path,
+    design: &Path,
+    group: crate::rules::Group,
+    json: bool,
+    list: bool,
+    color: bool,
+) -> ExitCode {
+    let (a, c) = match (load_shape(lhs), load_shape(design)) {
+        (Ok(a), Ok(c)) => (a, c),
+        (a, c) => {
+            let mut diags = a.err().unwrap_or_default();
+            diags.extend(c.err().unwrap_or_default());
+            return exit(report(&diags, color));
+        }
+    };
+    if c.is_empty() {
+        let d = Diagnostic::error(
+            "mgr::rule::empty-design",
+            format!("`{}` is empty: there is nothing to match", design.display()),
+        );
+        return exit(report(&[d], color));
+    }
+    let m = match crate::rules::find_matches(&a, &c, &group) {
+        Ok(m) => m,
+        Err(why) => {
+            let d = Diagnostic::error(
+                "mgr::rule::indeterminate",
+                format!("`{}`: {}", lhs.display(), why.message()),
+            )
+            .with_help(why.help());
+            return exit(report(&[d], color));
+        }
+    };
+    if json {
+        let mut out = format!(
+            "{{\"subshapes\": {}, \"transformations\": {}, \"group\": \"{}\"",
+            m.subshapes,
+            m.transforms.len(),
+            group.describe()
+        );
+        if list {
+            let items: Vec<String> = m
+                .transforms
+                .iter()
+                .zip(&m.subshape_of)
+                .map(|(t, s)| {
+                    format!(
+                        "{{\"subshape\": {s}, \"matrix\": {}}}",
+                        eval::replay::json_matrix(t)
+                    )
+                })
+                .collect();
+            out.push_str(&format!(", \"matches\": [{}]", items.join(", ")));
+        }
+        out.push('}');
+        println!("{out}");
+    } else {
+        println!(
+            "{} distinct subshape{}, {} transformation{} ({})",
+            m.subshapes,
+            if m.subshapes == 1 { "" } else { "s" },
+            m.transforms.len(),
+            if m.transforms.len() == 1 { "" } else { "s" },
+            group.describe()
+        );
+        if list {
+            for (k, (t, s)) in m.transforms.iter().zip(&m.subshape_of).enumerate() {
+                let r = t.to_rows();
+                let f = crate::shape::listing_num;
+                println!(
+                    "{k:>5}  subshape {s:>4}  [[{}, {}, {}], [{}, {}, {}]]",
+                    f(r[0][0]),
+                    f(r[0][1]),
+                    f(r[0][2]),
+                    f(r[1][0]),
+                    f(r[1][1]),
+                    f(r[1][2])
+                );
+            }
+        }
+    }
+    ExitCode::SUCCESS
+}

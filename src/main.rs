@@ -48,6 +48,31 @@ enum Command {
         #[arg(long, default_value_t = 800)]
         size: u32,
     },
+    /// Find where a shape occurs in a drawing, emergent parts included.
+    Match {
+        /// The shape to look for: an `.svg` drawing or a `.mgr` program (its last emit).
+        lhs: PathBuf,
+        /// The drawing to look in: `.svg` or `.mgr`.
+        design: PathBuf,
+        /// The transformations allowed.
+        #[arg(long, value_enum, default_value_t = GroupArg::Similarity)]
+        group: GroupArg,
+        /// Leave out reflections.
+        #[arg(long)]
+        no_reflections: bool,
+        /// Print one JSON object: `subshapes` and `transformations` (counts).
+        #[arg(long)]
+        json: bool,
+        /// Also list every transformation as a 2×3 matrix.
+        #[arg(long)]
+        list: bool,
+    },
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum GroupArg {
+    Isometry,
+    Similarity,
 }
 
 fn main() -> ExitCode {
@@ -65,6 +90,25 @@ fn main() -> ExitCode {
                 name,
                 size,
             } => cli::render(&file, &output, name.as_deref(), size, color),
+            Command::Match {
+                lhs,
+                design,
+                group,
+                no_reflections,
+                json,
+                list,
+            } => {
+                let kind = match group {
+                    GroupArg::Isometry => mgr::rules::GroupKind::Isometry,
+                    GroupArg::Similarity => mgr::rules::GroupKind::Similarity,
+                };
+                let group = mgr::rules::Group {
+                    kind,
+                    reflections: !no_reflections,
+                    scale: None,
+                };
+                cli::match_files(&lhs, &design, group, json, list, color)
+            }
         });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,

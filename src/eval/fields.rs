@@ -95,10 +95,25 @@ pub fn field(v: &Value, name: &Ident, target: Span) -> Result<Value, Diagnostic>
                 _ => Err(unknown(v, name, known)),
             }
         }
+        Value::Derivation(d) => match n {
+            "shape" => Ok(Value::Shape(d.last())),
+            "initial" => Ok(Value::Shape(d.initial.clone())),
+            "shapes" => Ok(Value::list(
+                d.shapes().into_iter().map(Value::Shape).collect(),
+            )),
+            "steps" => Ok(Value::Num(Number::scalar(d.steps.len() as f64))),
+            _ => Err(unknown(v, name, "`shape`, `initial`, `shapes` and `steps`")),
+        },
+        Value::Rule(r) => match n {
+            "lhs" => Ok(Value::Shape(r.lhs.clone())),
+            "rhs" => Ok(Value::Shape(r.rhs.clone())),
+            "name" => Ok(Value::Str(r.name.as_str().into())),
+            _ => Err(unknown(v, name, "`lhs`, `rhs` and `name`")),
+        },
         _ => Err(unknown(
             v,
             name,
-            "none: only points, vectors, lists and shapes have fields",
+            "none: only points, vectors, lists, shapes, rules and derivations have fields",
         )),
     }
 }

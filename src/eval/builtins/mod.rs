@@ -33,6 +33,8 @@ pub enum Ty {
     List,
     Func,
     None,
+    /// What transformations move: a shape, a point, a vector or a list of them.
+    Movable,
 }
 
 impl Ty {
@@ -50,6 +52,7 @@ impl Ty {
             Ty::List => "a list",
             Ty::Func => "a function",
             Ty::None => "`none`",
+            Ty::Movable => "a shape, a point or a list of them",
         }
     }
 
@@ -63,6 +66,7 @@ impl Ty {
                 !matches!((self, actual), (Length, Angle) | (Angle, Length))
             }
             (Shape, Shape | Point) => true,
+            (Movable, Shape | Point | Vector | List) => true,
             (a, b) => a == b,
         }
     }

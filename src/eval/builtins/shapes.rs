@@ -212,10 +212,10 @@ fn algebra(_: &mut Interp, a: &Args) -> R {
 }
 
 pub static BUILTINS: &[Builtin] = &[
-    Builtin { name: "translate", params: &[req("x", Ty::Any), req("by", Ty::Vector)], variadic: false, ret: Ty::Any, doc: "move a shape, point or list by a vector", run: translate },
-    Builtin { name: "rotate", params: &[req("x", Ty::Any), req("angle", Ty::Angle), opt("about", Ty::Point)], variadic: false, ret: Ty::Any, doc: "rotate counter-clockwise about a point (default the origin)", run: rotate },
-    Builtin { name: "scale", params: &[req("x", Ty::Any), req("factor", Ty::Number), opt("about", Ty::Point)], variadic: false, ret: Ty::Any, doc: "scale about a point (default the origin)", run: scale },
-    Builtin { name: "reflect", params: &[req("x", Ty::Any), req("a", Ty::Point), req("b", Ty::Point)], variadic: false, ret: Ty::Any, doc: "mirror in the line through a and b", run: reflect },
+    Builtin { name: "translate", params: &[req("x", Ty::Movable), req("by", Ty::Vector)], variadic: false, ret: Ty::Any, doc: "move a shape, point or list by a vector", run: translate },
+    Builtin { name: "rotate", params: &[req("x", Ty::Movable), req("angle", Ty::Angle), opt("about", Ty::Point)], variadic: false, ret: Ty::Any, doc: "rotate counter-clockwise about a point (default the origin)", run: rotate },
+    Builtin { name: "scale", params: &[req("x", Ty::Movable), req("factor", Ty::Number), opt("about", Ty::Point)], variadic: false, ret: Ty::Any, doc: "scale about a point (default the origin)", run: scale },
+    Builtin { name: "reflect", params: &[req("x", Ty::Movable), req("a", Ty::Point), req("b", Ty::Point)], variadic: false, ret: Ty::Any, doc: "mirror in the line through a and b", run: reflect },
     Builtin { name: "label", params: &[req("x", Ty::Any), req("name", Ty::Str)], variadic: false, ret: Ty::Shape, doc: "give every element the label; a labelled point marks a drawing (\"+\", \"x\", \"o\" are drawn as marks)", run: label },
     Builtin { name: "unlabel", params: &[req("x", Ty::Any)], variadic: false, ret: Ty::Shape, doc: "drop the labels (and the label points of a drawing)", run: unlabel },
     Builtin { name: "labelled", params: &[req("shape", Ty::Shape), req("name", Ty::Any)], variadic: false, ret: Ty::Shape, doc: "the part of a shape with the label (`none`: the unlabelled part)", run: labelled },

@@ -1,0 +1,107 @@
+//! The `mgr` binary as users call it: what it prints, what it writes, its exit status.
+
+use std::process::Command;
+
+fn mgr(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mgr"))
+        .args(args)
+        .output()
+        .expect("mgr runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn match_counts_squares_in_a_grid_program() {
+    let (code, out, _) = mgr(&[
+        "match",
+        "tests/fixtures/match/square.svg",
+        "tests/fixtures/match/grid-4.mgr",
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    // 4·5·9/6 squares of all sizes, 8 transformations each.
+    insta::assert_snapshot!(out, @r#"{"subshapes": 30, "transformations": 240, "group": "similarity with reflections"}
+"#);
+}
+
+#[test]
+fn match_finds_the_emergent_square_and_lists_it() {
+    let (code, out, _) = mgr(&[
+        "match",
+        "tests/fixtures/match/square.svg",
+        "tests/fixtures/match/overlap.svg",
+        "--group",
+        "isometry",
+        "--list",
+    ]);
+    assert_eq!(code, 0);
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn match_reports_an_indeterminate_left_side() {
+    let (code, _, err) = mgr(&[
+        "match",
+        "tests/fixtures/svg/one-line.svg",
+        "tests/fixtures/match/overlap.svg",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("mgr::rule::indeterminate"), "{err}");
+}
+
+#[test]
+fn check_accepts_every_example() {
+    for e in std::fs::read_dir("examples").unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "mgr") {
+            let (code, _, err) = mgr(&["check", p.to_str().unwrap()]);
+            assert_eq!(code, 0, "{}: {err}", p.display());
+        }
+    }
+}
+
+#[test]
+fn render_draws_an_svg_drawing_and_a_program() {
+    let dir = std::env::temp_dir().join(format!("mgr-cli-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("overlap.png");
+    let (code, _, err) = mgr(&[
+        "render",
+        "tests/fixtures/match/overlap.svg",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG");
+    let svg = dir.join("grid.svg");
+    let (code, _, err) = mgr(&[
+        "render",
+        "examples/six-fold-grid.mgr",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(
+        text.matches("<circle").count(),
+        7,
+        "seven circles of the grid"
+    );
+    let (code, _, err) = mgr(&["render", "examples/six-fold-grid.mgr", "-o", "x.gif"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("mgr::render::format"));
+}
+
+#[test]
+fn every_command_has_help() {
+    for cmd in ["check", "run", "render", "match"] {
+        let (code, out, _) = mgr(&[cmd, "--help"]);
+        assert_eq!(code, 0);
+        assert!(out.contains("Usage"), "{cmd}: {out}");
+    }
+}

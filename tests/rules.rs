@@ -1,0 +1,145 @@
+//! Rules in the language: application modes, derivations and their replay, rule checks.
+
+use mgr::diag::SourceFile;
+use mgr::eval::{run_source, Loader, Outcome, Value};
+
+fn run(src: &str) -> Outcome {
+    run_source(&SourceFile::new("test.mgr", src), Loader::default())
+}
+
+fn ok(src: &str) -> Outcome {
+    let out = run(src);
+    let shown: String = out.diagnostics.iter().map(|d| d.render_plain()).collect();
+    assert!(!out.has_errors(), "{shown}");
+    out
+}
+
+fn error_code(src: &str) -> &'static str {
+    let out = run(src);
+    out.diagnostics
+        .iter()
+        .find(|d| d.is_error())
+        .map(|d| d.code)
+        .unwrap_or("no error")
+}
+
+const SQUARES: &str = r#"
+let sq = polygon([(0, 0), (10, 0), (10, 10), (0, 10)])
+let diamond = polygon([(5, 0), (10, 5), (5, 10), (0, 5)])
+rule inset: sq => sq + diamond with group: "isometry"
+"#;
+
+#[test]
+fn parallel_application_equals_sequential_when_matches_do_not_overlap() {
+    // The label is used up by each application, so the first match moves on each time.
+    let out = ok(&format!(
+        "{SQUARES}
+let marked = sq + label((5, 5), \"x\")
+rule fill: marked => sq + diamond with group: \"isometry\"
+let three = marked + translate(marked, vec(20, 0)) + translate(marked, vec(40, 0))
+let all = apply_all(fill, three)
+let one_by_one = apply(fill, apply(fill, apply(fill, three, 0), 0), 0)
+assert(len(subshapes(fill, three)) == 3)
+all == one_by_one"
+    ));
+    assert!(
+        matches!(out.value, Some(Value::Bool(true))),
+        "{:?}",
+        out.value
+    );
+}
+
+#[test]
+fn a_derivation_replays_exactly() {
+    let out = ok(&format!(
+        "{SQUARES}
+let two = sq + translate(sq, vec(5, 5))
+let d = derive(two, [inset, inset, inset])
+emit d as \"d\"
+d.steps"
+    ));
+    assert!(matches!(out.value, Some(Value::Num(n)) if n.v == 3.0));
+    let dir = std::env::temp_dir().join(format!("mgr-replay-{}", std::process::id()));
+    mgr::output::write_emits(&out.emits, &dir).unwrap();
+    let replay = std::fs::read_to_string(dir.join("d.replay.mgr")).unwrap();
+    // The replay asserts every step's result itself.
+    let again = run_source(&SourceFile::new("d.replay.mgr", replay), Loader::default());
+    let shown: String = again.diagnostics.iter().map(|d| d.render_plain()).collect();
+    assert!(!again.has_errors(), "{shown}");
+    let json = std::fs::read_to_string(dir.join("d.json")).unwrap();
+    assert_eq!(json.matches("\"rule\": \"inset\"").count(), 3);
+}
+
+#[test]
+fn repeat_stops_at_the_step_limit_with_a_diagnostic() {
+    // The right side contains the left side: the rule never stops matching.
+    assert_eq!(
+        error_code(&format!("{SQUARES}\nlet s = repeat(inset, sq, 5)")),
+        "mgr::rule::step-limit"
+    );
+}
+
+#[test]
+fn repeat_runs_until_no_match() {
+    let out = ok(r#"
+let sq = polygon([(0, 0), (10, 0), (10, 10), (0, 10)])
+let mark = label((5, 5), "x")
+rule unmark: sq + mark => sq with group: "isometry"
+let marked = sq + mark + translate(sq + mark, vec(20, 0))
+let clean = repeat(unmark, marked)
+len(labels(clean))
+"#);
+    assert!(matches!(out.value, Some(Value::Num(n)) if n.v == 0.0));
+}
+
+#[test]
+fn rule_mistakes_are_diagnostics() {
+    assert_eq!(
+        error_code(&format!(
+            "{SQUARES}\nlet s = apply(inset, circle((0, 0), 5))"
+        )),
+        "mgr::rule::no-match"
+    );
+    assert_eq!(
+        error_code(&format!("{SQUARES}\nlet s = apply(inset, empty)")),
+        "mgr::rule::empty-design"
+    );
+    assert_eq!(
+        error_code(&format!("{SQUARES}\nlet s = apply(inset, sq, 99)")),
+        "mgr::eval::out-of-range"
+    );
+    assert_eq!(
+        error_code("rule r: polygon([(0,0),(1,0),(0,1)]) => empty with group: \"affine\""),
+        "mgr::rule::unknown-group"
+    );
+    assert_eq!(
+        error_code(
+            "rule r: polygon([(0,0),(1,0),(0,1)]) => empty with group: \"isometry\", scale: 1..2"
+        ),
+        "mgr::rule::option"
+    );
+    assert_eq!(
+        error_code("rule r: circle((0, 0), 1) => empty"),
+        "mgr::rule::indeterminate"
+    );
+}
+
+#[test]
+fn declared_labels_may_be_introduced() {
+    ok(r#"
+let sq = polygon([(0, 0), (10, 0), (10, 10), (0, 10)])
+rule mark: sq => sq + label((5, 5), "y") with labels: ["y"]
+let s = apply(mark, sq)
+assert(len(labels(s)) == 1)
+"#);
+}
+
+#[test]
+fn random_application_is_reproducible() {
+    let out = ok(&format!(
+        "{SQUARES}
+let grid = sum(for i in 0..3 {{ translate(sq, vec(i * 10, 0)) }})
+apply_random(inset, grid, 7) == apply_random(inset, grid, 7)"
+    ));
+    assert!(matches!(out.value, Some(Value::Bool(true))));
+}
