@@ -193,3 +193,28 @@ pub fn match_files(
     }
     ExitCode::SUCCESS
 }
+
+/// The builtins with signatures and one-line docs, as text or a Markdown table.
+pub fn builtins_listing(markdown: bool) -> String {
+    let mut out = String::new();
+    if markdown {
+        out.push_str("| function | what it gives |\n| --- | --- |\n");
+    }
+    for b in eval::builtins::list() {
+        if markdown {
+            out.push_str(&format!("| `{}` | {} |\n", b.signature(), b.doc));
+        } else {
+            out.push_str(&format!("{:<44} {}\n", b.signature(), b.doc));
+        }
+    }
+    if markdown {
+        out.push_str("\nConstants: ");
+        let names: Vec<String> = eval::builtins::CONSTANTS
+            .iter()
+            .map(|(n, _)| format!("`{n}`"))
+            .collect();
+        out.push_str(&names.join(", "));
+        out.push_str(".\n");
+    }
+    out
+}

@@ -48,6 +48,12 @@ enum Command {
         #[arg(long, default_value_t = 800)]
         size: u32,
     },
+    /// List the builtin functions with their parameters.
+    Builtins {
+        /// As a Markdown table (the language reference's format).
+        #[arg(long)]
+        markdown: bool,
+    },
     /// Find where a shape occurs in a drawing, emergent parts included.
     Match {
         /// The shape to look for: an `.svg` drawing or a `.mgr` program (its last emit).
@@ -90,6 +96,10 @@ fn main() -> ExitCode {
                 name,
                 size,
             } => cli::render(&file, &output, name.as_deref(), size, color),
+            Command::Builtins { markdown } => {
+                print!("{}", cli::builtins_listing(markdown));
+                ExitCode::SUCCESS
+            }
             Command::Match {
                 lhs,
                 design,

@@ -105,3 +105,33 @@ fn every_command_has_help() {
         assert!(out.contains("Usage"), "{cmd}: {out}");
     }
 }
+
+#[test]
+fn the_language_reference_lists_every_builtin() {
+    let (code, table, _) = mgr(&["builtins", "--markdown"]);
+    assert_eq!(code, 0);
+    let reference = std::fs::read_to_string("grammar/README.md").unwrap();
+    assert!(
+        reference.contains(&table),
+        "grammar/README.md is out of date: paste the output of `mgr builtins --markdown` into its Builtins section"
+    );
+}
+
+#[test]
+fn the_readme_tour_runs() {
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    let start = readme.find("```mgr").expect("a tour") + "```mgr".len();
+    let end = start + readme[start..].find("```").unwrap();
+    let dir = std::env::temp_dir().join(format!("mgr-tour-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("tour.mgr");
+    std::fs::write(&file, &readme[start..end]).unwrap();
+    let (code, out, err) = mgr(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.trim(), "3", "two drawn squares and the emergent one");
+}

@@ -121,8 +121,18 @@ impl<'a> DesignIndex<'a> {
 
     /// Whether the segment `p q` (label, weight) is part of the design.
     pub fn has_segment(&self, p: DVec2, q: DVec2, label: &Option<Label>, w: f64) -> bool {
-        let d = q - p;
-        let theta = canonical_angle(d);
+        self.has_segment_at(p, q, canonical_angle(q - p), label, w)
+    }
+
+    /// [`Self::has_segment`] when the folded direction angle of `q − p` is already known.
+    pub fn has_segment_at(
+        &self,
+        p: DVec2,
+        q: DVec2,
+        theta: f64,
+        label: &Option<Label>,
+        w: f64,
+    ) -> bool {
         // Near the fold at 0 / π a direction may sit in the bundle at the other end.
         let other = if theta < 4.0 * REL {
             self.bundle_for(theta + PI)

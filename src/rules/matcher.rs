@@ -6,12 +6,16 @@
 //! on one carrier line of `A`, their images lie on one carrier of `C`, so candidates are pairs
 //! of points along each carrier of `C` rather than all pairs of points.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
+
+use std::collections::HashSet;
+use std::hash::BuildHasherDefault;
 
 use glam::DVec2;
 
 use super::index::DesignIndex;
-use super::registration::{registration, PointLookup, RegPoint, Registration};
+use super::registration::{registration, CellHasher, PointLookup, RegPoint, Registration};
+use crate::geom::tol::REL;
 use crate::geom::{Similarity, Tol};
 use crate::shape::{Geometry, Label, Shape};
 
@@ -143,7 +147,8 @@ enum Frame {
 
 /// What one element of `A` must find in `C`.
 enum Need {
-    Segment(DVec2, DVec2, Option<Label>, f64),
+    /// Ends, label, weight, and the direction angle of `b − a`.
+    Segment(DVec2, DVec2, Option<Label>, f64, f64),
     Arc(DVec2, f64, f64, f64, Option<Label>, f64),
     Point(DVec2, Option<Label>, f64),
 }
@@ -152,7 +157,10 @@ fn needs(a: &Shape) -> Vec<Need> {
     let mut out = Vec::new();
     for e in a.elements() {
         out.push(match e.geometry {
-            Geometry::Segment { a, b } => Need::Segment(a, b, e.label, e.weight),
+            Geometry::Segment { a, b } => {
+                let d = b - a;
+                Need::Segment(a, b, e.label, e.weight, d.y.atan2(d.x))
+            }
             Geometry::Circle { center, radius } => {
                 Need::Arc(center, radius, 0.0, TAU, e.label, e.weight)
             }
@@ -176,8 +184,14 @@ fn needs(a: &Shape) -> Vec<Need> {
 
 fn verify(t: &Similarity, needs: &[Need], idx: &DesignIndex) -> bool {
     let k = t.scale_factor();
+    // Image directions follow from the transformation's angle: no arctangent per segment.
+    let phi = t.rotation_angle();
+    let refl = t.is_reflection();
     needs.iter().all(|n| match n {
-        Need::Segment(p, q, l, w) => idx.has_segment(t.apply(*p), t.apply(*q), l, *w),
+        Need::Segment(p, q, l, w, theta) => {
+            let image = if refl { phi - theta } else { phi + theta };
+            idx.has_segment_at(t.apply(*p), t.apply(*q), fold_angle(image), l, *w)
+        }
         Need::Arc(c, r, s, sweep, l, w) => {
             let center = t.apply(*c);
             let (start, sweep) = if *sweep >= TAU {
@@ -192,6 +206,16 @@ fn verify(t: &Similarity, needs: &[Need], idx: &DesignIndex) -> bool {
         }
         Need::Point(p, l, w) => idx.has_point(t.apply(*p), l, *w),
     })
+}
+
+/// A direction angle folded into [−REL, π − REL), as the design's bundles are.
+fn fold_angle(theta: f64) -> f64 {
+    let t = theta.rem_euclid(PI);
+    if t >= PI - REL {
+        t - PI
+    } else {
+        t
+    }
 }
 
 /// Choose a frame, or say why the left side is indeterminate for the group.
@@ -269,6 +293,16 @@ pub fn check_determinate(a: &Shape, group: &Group) -> Result<(), Indeterminate> 
 
 /// Every transformation in `group` that embeds `a` in `c`.
 pub fn find_matches(a: &Shape, c: &Shape, group: &Group) -> Result<Matches, Indeterminate> {
+    find_matches_in(a, c, group, false)
+}
+
+/// `self_search` is set when looking for the symmetries of `a` (in `a` itself).
+fn find_matches_in(
+    a: &Shape,
+    c: &Shape,
+    group: &Group,
+    self_search: bool,
+) -> Result<Matches, Indeterminate> {
     let ta = a.tol();
     let reg_a = registration(a, &ta);
     let fr = frame(a, &reg_a, group)?;
@@ -278,25 +312,108 @@ pub fn find_matches(a: &Shape, c: &Shape, group: &Group) -> Result<Matches, Inde
     };
     let reg_c = registration(c, &tc);
     let idx = DesignIndex::new(c, tc);
-    let needs = needs(a);
+    let all_needs = needs(a);
+    // With a frame on a line of `A`, the segments on that line land on the candidate's carrier
+    // by construction: check them against its runs directly, and the rest through the index.
+    let (on_frame, needs): (Vec<Need>, Vec<Need>) = match fr {
+        Frame::OnLine { line, .. } => {
+            let l = &a.lines()[line];
+            let n = DVec2::new(-l.dir.y, l.dir.x);
+            all_needs.into_iter().partition(|need| match need {
+                Need::Segment(p, q, label, ..) => {
+                    label == &l.label
+                        && n.dot(*p - l.base).abs() <= ta.eps
+                        && n.dot(*q - l.base).abs() <= ta.eps
+                }
+                _ => false,
+            })
+        }
+        _ => (Vec::new(), all_needs),
+    };
     let reflections: &[bool] = if group.reflections {
         &[false, true]
     } else {
         &[false]
     };
     let rel = 1e-6;
-    let mut found: Vec<(Similarity, u32, u32, bool)> = Vec::new();
     let lookup = PointLookup::new(&reg_c, &tc);
-    let try_pair = |c1: usize, c2: usize, a1: &RegPoint, a2: &RegPoint, found: &mut Vec<_>| {
+    let slack = 4.0 * tc.eps;
+    let frame_ok = |t: &Similarity, m: Option<usize>| {
+        let Some(m) = m else { return true };
+        let carrier = &c.lines()[m];
+        on_frame.iter().all(|need| match need {
+            Need::Segment(p, q, _, w, _) => {
+                let (t0, t1) = (carrier.dir.dot(t.apply(*p)), carrier.dir.dot(t.apply(*q)));
+                super::index::covers(&carrier.runs, t0.min(t1), t0.max(t1), *w, slack)
+            }
+            _ => true,
+        })
+    };
+    // Symmetries of the left side: once one transformation of a subshape is verified, the
+    // others follow as t∘s without verifying them again.
+    let syms = match fr {
+        Frame::OnLine { .. } | Frame::Pair { .. } if !self_search => {
+            symmetries(a, &reg_a, &ta, group)
+        }
+        _ => Vec::new(),
+    };
+    let (fa1, fa2) = match fr {
+        Frame::OnLine { a1, a2, .. } | Frame::Pair { a1, a2 } => (a1, a2),
+        Frame::PointDir { a1, .. } => (a1, usize::MAX),
+    };
+    let k_reg = reg_a.points.len();
+    let mut found = Found {
+        items: Vec::new(),
+        ids: Vec::new(),
+        done: Done::new(reg_c.points.len()),
+    };
+    let try_pair = |c1: usize,
+                    c2: usize,
+                    a1: &RegPoint,
+                    a2: &RegPoint,
+                    m: Option<usize>,
+                    found: &mut Found| {
         let (p1, p2) = (reg_c.points[c1].pos, reg_c.points[c2].pos);
         let k = (p2 - p1).length() / (a2.pos - a1.pos).length();
         if !group.allows_scale(k, rel) {
             return;
         }
         for &refl in reflections {
-            if let Some(t) = Similarity::from_pairs(a1.pos, a2.pos, p1, p2, refl) {
-                if verify(&t, &needs, &idx) {
-                    found.push((t, c1 as u32, c2 as u32, refl));
+            if found.done.contains(c1 as u32, c2 as u32, refl) {
+                continue;
+            }
+            let Some(t) = Similarity::from_pairs(a1.pos, a2.pos, p1, p2, refl) else {
+                continue;
+            };
+            if !(frame_ok(&t, m) && verify(&t, &needs, &idx)) {
+                continue;
+            }
+            let start = found.ids.len();
+            for j in 0..k_reg {
+                let id = if j == fa1 {
+                    c1 as u32
+                } else if j == fa2 {
+                    c2 as u32
+                } else {
+                    lookup
+                        .find(t.apply(reg_a.points[j].pos))
+                        .unwrap_or(u32::MAX)
+                };
+                found.ids.push(id);
+            }
+            found.items.push((t, c1 as u32, c2 as u32, refl));
+            if found.ids[start..].contains(&u32::MAX) {
+                continue;
+            }
+            for (sym, perm) in &syms {
+                let u = t.then_after(sym);
+                let (d1, d2) = (found.ids[start + perm[fa1]], found.ids[start + perm[fa2]]);
+                if found.done.insert(d1, d2, u.is_reflection()) {
+                    for &j in perm {
+                        let id = found.ids[start + j];
+                        found.ids.push(id);
+                    }
+                    found.items.push((u, d1, d2, u.is_reflection()));
                 }
             }
         }
@@ -325,14 +442,14 @@ pub fn find_matches(a: &Shape, c: &Shape, group: &Group) -> Result<Matches, Inde
                                     break;
                                 }
                                 if j != i && ra2.fits_into(&reg_c.points[on[j]]) {
-                                    try_pair(c1, on[j], ra1, ra2, &mut found);
+                                    try_pair(c1, on[j], ra1, ra2, Some(m), &mut found);
                                 }
                             }
                         }
                     } else {
                         for (j, &c2) in on.iter().enumerate() {
                             if j != i && ra2.fits_into(&reg_c.points[c2]) {
-                                try_pair(c1, c2, ra1, ra2, &mut found);
+                                try_pair(c1, c2, ra1, ra2, Some(m), &mut found);
                             }
                         }
                     }
@@ -347,7 +464,7 @@ pub fn find_matches(a: &Shape, c: &Shape, group: &Group) -> Result<Matches, Inde
                 }
                 for c2 in 0..reg_c.points.len() {
                     if c2 != c1 && ra2.fits_into(&reg_c.points[c2]) {
-                        try_pair(c1, c2, ra1, ra2, &mut found);
+                        try_pair(c1, c2, ra1, ra2, None, &mut found);
                     }
                 }
             }
@@ -385,7 +502,14 @@ pub fn find_matches(a: &Shape, c: &Shape, group: &Group) -> Result<Matches, Inde
                                     Similarity::from_pairs(ra1.pos, a2, rp.pos, c2, refl)
                                 {
                                     if verify(&t, &needs, &idx) {
-                                        found.push((t, c1 as u32, m as u32, refl));
+                                        let ids: Vec<u32> = reg_a
+                                            .points
+                                            .iter()
+                                            .map(|p| {
+                                                lookup.find(t.apply(p.pos)).unwrap_or(u32::MAX)
+                                            })
+                                            .collect();
+                                        found.push(t, c1 as u32, m as u32, refl, &ids);
                                     }
                                 }
                             }
@@ -395,12 +519,11 @@ pub fn find_matches(a: &Shape, c: &Shape, group: &Group) -> Result<Matches, Inde
             }
         }
     }
-    // The frame's points map onto the candidate's points: no lookup needed for them.
-    let known = match fr {
-        Frame::OnLine { a1, a2, .. } | Frame::Pair { a1, a2 } => Some((a1, a2)),
-        Frame::PointDir { .. } => None,
-    };
-    Ok(order(found, &reg_a, &lookup, known, tc.eps))
+    Ok(order(found, k_reg, tc.eps))
+}
+
+fn same_key(a: &[u32], b: &[u32]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y)
 }
 
 /// Whether two transformations are the same within the tolerance (`eps` at the design's size).
@@ -414,29 +537,117 @@ fn same_transform(s: &Similarity, t: &Similarity, eps: f64) -> bool {
         && (s.t - t.t).length() <= eps
 }
 
+/// Transformations found so far, with the design's registration point that each of `A`'s
+/// registration points lands on.
+struct Found {
+    items: Vec<(Similarity, u32, u32, bool)>,
+    ids: Vec<u32>,
+    done: Done,
+}
+
+/// The frames `(c1, c2, reflection)` already accounted for: a bitmap when the design has few
+/// enough registration points (its zeroed pages cost nothing until touched), else a hash set.
+enum Done {
+    Bits { bits: Vec<u64>, n: usize },
+    Set(HashSet<u64, BuildHasherDefault<CellHasher>>),
+}
+
+impl Done {
+    fn new(points: usize) -> Done {
+        let slots = points.saturating_mul(points).saturating_mul(2);
+        if slots <= 1 << 31 {
+            Done::Bits {
+                bits: vec![0; slots.div_ceil(64)],
+                n: points,
+            }
+        } else {
+            Done::Set(HashSet::default())
+        }
+    }
+
+    fn slot(n: usize, c1: u32, c2: u32, refl: bool) -> usize {
+        (c1 as usize * n + c2 as usize) * 2 + refl as usize
+    }
+
+    fn contains(&self, c1: u32, c2: u32, refl: bool) -> bool {
+        match self {
+            Done::Bits { bits, n } => {
+                let i = Self::slot(*n, c1, c2, refl);
+                bits[i / 64] >> (i % 64) & 1 == 1
+            }
+            Done::Set(set) => set.contains(&tie_key(c1, c2, refl)),
+        }
+    }
+
+    /// Mark; `false` when it was marked already.
+    fn insert(&mut self, c1: u32, c2: u32, refl: bool) -> bool {
+        match self {
+            Done::Bits { bits, n } => {
+                let i = Self::slot(*n, c1, c2, refl);
+                let fresh = bits[i / 64] >> (i % 64) & 1 == 0;
+                bits[i / 64] |= 1 << (i % 64);
+                fresh
+            }
+            Done::Set(set) => set.insert(tie_key(c1, c2, refl)),
+        }
+    }
+}
+
+impl Found {
+    fn push(&mut self, t: Similarity, c1: u32, c2: u32, refl: bool, ids: &[u32]) {
+        self.items.push((t, c1, c2, refl));
+        self.ids.extend_from_slice(ids);
+    }
+}
+
+fn tie_key(c1: u32, c2: u32, refl: bool) -> u64 {
+    ((c1 as u64) << 33) | ((c2 as u64) << 1) | refl as u64
+}
+
+/// The symmetries of `a` within the group (other than the identity), each with the permutation
+/// it makes of `a`'s registration points.
+fn symmetries(
+    a: &Shape,
+    reg_a: &Registration,
+    ta: &Tol,
+    group: &Group,
+) -> Vec<(Similarity, Vec<usize>)> {
+    let Ok(m) = find_matches_in(a, a, group, true) else {
+        return Vec::new();
+    };
+    let lookup = PointLookup::new(reg_a, ta);
+    let mut out = Vec::new();
+    for s in m.transforms {
+        if (s.scale_factor() - 1.0).abs() > 1e-6 {
+            continue;
+        }
+        let perm: Option<Vec<usize>> = reg_a
+            .points
+            .iter()
+            .map(|p| lookup.find(s.apply(p.pos)).map(|i| i as usize))
+            .collect();
+        let Some(perm) = perm else {
+            // A symmetry that does not permute the registration points: do without them all.
+            return Vec::new();
+        };
+        if perm.iter().enumerate().all(|(i, &j)| i == j) {
+            continue;
+        }
+        out.push((s, perm));
+    }
+    out
+}
+
 /// Canonical order and subshape classes. Two transformations give the same subshape when they
 /// map `A`'s registration points onto the same set of the design's registration points; the
 /// design's points are numbered, so classes are found by exact integer keys, not float hashing.
-fn order(
-    found: Vec<(Similarity, u32, u32, bool)>,
-    reg_a: &Registration,
-    lookup: &PointLookup,
-    known: Option<(usize, usize)>,
-    eps: f64,
-) -> Matches {
-    let k = reg_a.points.len();
-    let mut keys: Vec<u32> = Vec::with_capacity(found.len() * k);
-    for &(t, c1, c2, _) in &found {
-        let start = keys.len();
-        for (j, p) in reg_a.points.iter().enumerate() {
-            let id = match known {
-                Some((a1, _)) if j == a1 => c1,
-                Some((_, a2)) if j == a2 => c2,
-                _ => lookup.find(t.apply(p.pos)).unwrap_or(u32::MAX),
-            };
-            keys.push(id);
-        }
-        keys[start..].sort_unstable();
+fn order(found: Found, k: usize, eps: f64) -> Matches {
+    let Found {
+        items: found, ids, ..
+    } = found;
+    let mut keys = ids;
+    for chunk in keys.chunks_mut(k.max(1)) {
+        chunk.sort_unstable();
     }
     let key = |i: usize| &keys[i * k..(i + 1) * k];
     let tie =
@@ -464,7 +675,7 @@ fn order(
     let mut subshapes = 0usize;
     let mut class_start = 0usize;
     for (n, &i) in ids.iter().enumerate() {
-        if n == 0 || key(i) != key(ids[n - 1]) {
+        if n == 0 || !same_key(key(i), key(ids[n - 1])) {
             subshapes += 1;
             class_start = transforms.len();
         }
