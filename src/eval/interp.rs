@@ -109,6 +109,9 @@ pub struct Interp {
     steps: u64,
     modules: HashMap<String, Env>,
     loading: Vec<String>,
+    /// The user-function calls in progress: name, call span, and the caller's file — so that a
+    /// schema can blame its caller for a bad parameter (`require`).
+    calls: Vec<(String, Span, Arc<SourceFile>)>,
 }
 
 type R<T> = Result<T, Diagnostic>;
@@ -129,7 +132,13 @@ impl Interp {
             steps: 0,
             modules: HashMap::new(),
             loading: Vec::new(),
+            calls: Vec::new(),
         }
+    }
+
+    /// The innermost user-function call: its name, span, and the file it was made from.
+    pub fn current_call(&self) -> Option<&(String, Span, Arc<SourceFile>)> {
+        self.calls.last()
     }
 
     fn file(&self) -> Arc<SourceFile> {
@@ -832,6 +841,7 @@ impl Interp {
             }
             given[slot] = Some(a.value);
         }
+        self.calls.push((c.name.clone(), span, self.file()));
         self.files.push(c.file.clone());
         self.depth += 1;
         let result = (|| {
@@ -853,6 +863,7 @@ impl Interp {
             self.block_in(&c.body, &scope)
         })();
         self.depth -= 1;
+        self.calls.pop();
         self.files.pop();
         // Errors inside the body point into the function's file; errors of this call into ours.
         result.map_err(|d| d.in_file(&c.file))

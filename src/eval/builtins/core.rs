@@ -239,6 +239,22 @@ fn assert(_: &mut Interp, a: &Args) -> R {
     Err(Diagnostic::error("mgr::eval::assertion", msg).with_label(a.span(0), "this is false"))
 }
 
+/// `require(condition, message)`: a parameter check for library functions. When it fails, the
+/// diagnostic points at the call of the enclosing function in the caller's code — the place
+/// the wrong value came from — not at the library's text.
+fn require(i: &mut Interp, a: &Args) -> R {
+    if a.bool(0)? {
+        return Ok(Value::None);
+    }
+    let msg = a.string(1)?.to_string();
+    match i.current_call() {
+        Some((name, span, file)) => Err(Diagnostic::error("mgr::eval::parameter", msg)
+            .with_label(*span, format!("in this call of `{name}`"))
+            .in_file(file)),
+        None => Err(Diagnostic::error("mgr::eval::parameter", msg).with_label(a.span(0), "this is false")),
+    }
+}
+
 fn to_str(_: &mut Interp, a: &Args) -> R {
     let v = a.value(0).cloned().unwrap_or(Value::None);
     Ok(Value::Str(v.to_string().into()))
@@ -392,6 +408,14 @@ pub static BUILTINS: &[Builtin] = &[
         ret: Ty::None,
         doc: "stop with an error when the condition is false",
         run: assert,
+    },
+    Builtin {
+        name: "require",
+        params: &[req("condition", Ty::Bool), req("message", Ty::Str)],
+        variadic: false,
+        ret: Ty::None,
+        doc: "in a function: stop with an error at the function's call when the condition is false (parameter checks)",
+        run: require,
     },
     Builtin {
         name: "str",

@@ -4,6 +4,7 @@
 mod constructions;
 mod core;
 pub mod rules;
+pub mod schemas;
 mod shapes;
 
 use std::collections::HashMap;
@@ -138,6 +139,7 @@ fn all() -> Vec<&'static Builtin> {
     v.extend(constructions::BUILTINS.iter());
     v.extend(shapes::BUILTINS.iter());
     v.extend(rules::BUILTINS.iter());
+    v.extend(schemas::BUILTINS.iter());
     v
 }
 

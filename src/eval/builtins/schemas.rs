@@ -1,0 +1,661 @@
+//! Primitives the seven transformation schemas of `stdlib/` are written with: parallel offsets
+//! and extensions of lines (translation, extrusion), circles moved towards their centres,
+//! clipping by a boundary (planar tessellation, subtraction by a region), arcs through points
+//! (curving), and the symmetry of a shape.
+
+use std::f64::consts::{PI, TAU};
+
+use glam::DVec2;
+
+use super::{opt, req, Args, Builtin, Ty, DEGENERATE, RANGE, TYPE};
+use crate::diag::Diagnostic;
+use crate::eval::interp::Interp;
+use crate::eval::value::{Number, Value};
+use crate::geom::{intersect, Similarity, Tol};
+use crate::shape::{Element, Geometry, Shape};
+
+type R = Result<Value, Diagnostic>;
+
+fn side_of(a: &Args, i: usize) -> Result<&'static str, Diagnostic> {
+    if !a.has(i) {
+        return Ok("both");
+    }
+    let s = a.string(i)?;
+    match s.as_ref() {
+        "both" => Ok("both"),
+        "left" => Ok("left"),
+        "right" => Ok("right"),
+        other => Err(a.error(
+            i,
+            RANGE,
+            format!("`side` is \"both\", \"left\" or \"right\", found \"{other}\""),
+        )),
+    }
+}
+
+/// `offset(shape, distance, side)`: every segment moved parallel to itself by the distance, to
+/// its left, right or both sides (the thesis's translation of lines, e.g. by a third of a
+/// hexagon's edge); the segments themselves are not kept.
+fn offset(_: &mut Interp, a: &Args) -> R {
+    let s = a.shape(0)?;
+    let d = a.length(1)?;
+    if !(d.is_finite() && d > 0.0) {
+        return Err(a.error(1, RANGE, format!("`distance` must be greater than 0, found {}", Number::length(d))));
+    }
+    let side = side_of(a, 2)?;
+    let mut out = Vec::new();
+    for e in s.elements() {
+        match e.geometry {
+            Geometry::Segment { a: p, b: q } => {
+                let u = (q - p).normalize();
+                let n = DVec2::new(-u.y, u.x) * d;
+                let mut add = |v: DVec2| {
+                    out.push(Element {
+                        geometry: Geometry::Segment { a: p + v, b: q + v },
+                        ..e.clone()
+                    })
+                };
+                if side != "right" {
+                    add(n);
+                }
+                if side != "left" {
+                    add(-n);
+                }
+            }
+            Geometry::Point(_) => out.push(e),
+            _ => {
+                return Err(a.error(
+                    0,
+                    TYPE,
+                    "`offset` moves lines; for circles use `shrink` (towards their centres)",
+                ))
+            }
+        }
+    }
+    Ok(Value::shape(Shape::from_elements(out)))
+}
+
+/// `shrink(shape, distance)`: every circle and arc moved towards its centre by the distance
+/// (the thesis's translation of circles, which is also a scaling about each centre).
+fn shrink(_: &mut Interp, a: &Args) -> R {
+    let s = a.shape(0)?;
+    let d = a.length(1)?;
+    let mut out = Vec::new();
+    for mut e in s.elements() {
+        match &mut e.geometry {
+            Geometry::Circle { radius, .. } | Geometry::Arc { radius, .. } => {
+                let r = *radius - d;
+                if !(r.is_finite() && r > 0.0) {
+                    return Err(a.error(
+                        1,
+                        RANGE,
+                        format!(
+                            "moving a circle of radius {} by {} leaves nothing: the distance must be less than every radius",
+                            Number::length(*radius),
+                            Number::length(d)
+                        ),
+                    ));
+                }
+                *radius = r;
+            }
+            _ => {}
+        }
+        out.push(e);
+    }
+    Ok(Value::shape(Shape::from_elements(out)))
+}
+
+fn cross(a: DVec2, b: DVec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// `extend(shape, by?, until?, ends?)`: segments lengthened at their ends ("both", "start",
+/// "end") by a length, or until they meet the nearest line or circle of `until`.
+fn extend(_: &mut Interp, a: &Args) -> R {
+    let s = a.shape(0)?;
+    let by = if a.has(1) { Some(a.length(1)?) } else { None };
+    let until = if a.has(2) { Some(a.shape(2)?) } else { None };
+    let ends = if a.has(3) { a.string(3)?.to_string() } else { "both".into() };
+    if !matches!(ends.as_str(), "both" | "start" | "end") {
+        return Err(a.error(3, RANGE, format!("`ends` is \"both\", \"start\" or \"end\", found \"{ends}\"")));
+    }
+    if by.is_none() == until.is_none() {
+        return Err(a.error(1, TYPE, "give `by` (a length) or `until` (a shape), one of them"));
+    }
+    if let Some(b) = by {
+        if !(b.is_finite() && b > 0.0) {
+            return Err(a.error(1, RANGE, format!("`by` must be greater than 0, found {}", Number::length(b))));
+        }
+    }
+    let tol = match &until {
+        Some(u) => s.bounds().union(u.bounds()).tol(),
+        None => s.tol(),
+    };
+    let mut out = Vec::new();
+    for e in s.elements() {
+        let Geometry::Segment { a: p, b: q } = e.geometry else {
+            out.push(e);
+            continue;
+        };
+        let u = (q - p).normalize();
+        // How far to go beyond an end in direction `dir` from `from`.
+        let reach = |from: DVec2, dir: DVec2| -> Option<f64> {
+            if let Some(b) = by {
+                return Some(b);
+            }
+            let target = until.as_ref()?;
+            let mut best: Option<f64> = None;
+            let mut consider = |pt: DVec2| {
+                let t = (pt - from).dot(dir);
+                if t > tol.eps && best.is_none_or(|b| t < b) {
+                    best = Some(t);
+                }
+            };
+            for el in target.elements() {
+                match el.geometry {
+                    Geometry::Segment { a: c, b: d } => {
+                        let v = d - c;
+                        let den = cross(dir, v);
+                        if den.abs() <= 1e-12 * v.length() {
+                            continue;
+                        }
+                        let t = cross(c - from, v) / den;
+                        let w = cross(c - from, dir) / den;
+                        if (-1e-9..=1.0 + 1e-9).contains(&w) {
+                            consider(from + t * dir);
+                        }
+                    }
+                    Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. } => {
+                        for pt in intersect::line_circle(from, dir, center, radius, &tol) {
+                            if on_arc(&el.geometry, pt, &tol) {
+                                consider(pt);
+                            }
+                        }
+                    }
+                    Geometry::Point(_) => {}
+                }
+            }
+            best
+        };
+        let start = if ends != "end" { reach(p, -u).unwrap_or(0.0) } else { 0.0 };
+        let end = if ends != "start" { reach(q, u).unwrap_or(0.0) } else { 0.0 };
+        out.push(Element {
+            geometry: Geometry::Segment {
+                a: p - start * u,
+                b: q + end * u,
+            },
+            ..e
+        });
+    }
+    Ok(Value::shape(Shape::from_elements(out)))
+}
+
+fn on_arc(g: &Geometry, p: DVec2, tol: &Tol) -> bool {
+    match g {
+        Geometry::Arc {
+            center,
+            radius,
+            start,
+            end,
+        } => {
+            let slack = tol.eps / radius;
+            let mut t = (p - *center).y.atan2((p - *center).x);
+            while t < *start - slack {
+                t += TAU;
+            }
+            t <= *end + slack
+        }
+        _ => true,
+    }
+}
+
+/// Whether `p` is inside the closed boundary made of `edges` (even–odd rule on a ray).
+fn inside(p: DVec2, edges: &[Element]) -> bool {
+    let mut crossings = 0usize;
+    // A ray in a direction unlikely to pass through vertices of drawn patterns.
+    let dir = DVec2::new(0.8191520442889918, 0.5735764363510462);
+    for e in edges {
+        match e.geometry {
+            Geometry::Segment { a, b } => {
+                let v = b - a;
+                let den = cross(dir, v);
+                if den.abs() < 1e-300 {
+                    continue;
+                }
+                let t = cross(a - p, v) / den;
+                let w = cross(a - p, dir) / den;
+                if t > 0.0 && (0.0..1.0).contains(&w) {
+                    crossings += 1;
+                }
+            }
+            Geometry::Circle { center, radius } => {
+                if (p - center).length() < radius {
+                    crossings += 1;
+                }
+            }
+            Geometry::Arc { center, radius, .. } => {
+                let tol = Tol { eps: 1e-12 * radius };
+                for pt in intersect::line_circle(p, dir, center, radius, &tol) {
+                    if (pt - p).dot(dir) > 0.0 && on_arc(&e.geometry, pt, &tol) {
+                        crossings += 1;
+                    }
+                }
+            }
+            Geometry::Point(_) => {}
+        }
+    }
+    crossings % 2 == 1
+}
+
+/// Cut parameters along an element where the boundary crosses it.
+fn cuts(g: &Geometry, boundary: &[Element], tol: &Tol) -> Vec<f64> {
+    let mut ts = Vec::new();
+    for b in boundary {
+        match (g, &b.geometry) {
+            (Geometry::Segment { a, b: q }, Geometry::Segment { a: c, b: d }) => {
+                let (u, v) = (*q - *a, *d - *c);
+                let den = cross(u, v);
+                if den.abs() <= 1e-12 * u.length() * v.length() {
+                    continue;
+                }
+                let t = cross(*c - *a, v) / den;
+                let w = cross(*c - *a, u) / den;
+                if (0.0..=1.0).contains(&t) && (-1e-12..=1.0 + 1e-12).contains(&w) {
+                    ts.push(t);
+                }
+            }
+            (Geometry::Segment { a, b: q }, Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. }) => {
+                let d = *q - *a;
+                for pt in intersect::line_circle(*a, d, *center, *radius, tol) {
+                    if on_arc(&b.geometry, pt, tol) {
+                        ts.push((pt - *a).dot(d) / d.length_squared());
+                    }
+                }
+            }
+            (Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. }, other) => {
+                let pts = match other {
+                    Geometry::Segment { a: c, b: d } => intersect::line_circle(*c, *d - *c, *center, *radius, tol)
+                        .into_iter()
+                        .filter(|pt| {
+                            let t = (*pt - *c).dot(*d - *c) / (*d - *c).length_squared();
+                            (-1e-12..=1.0 + 1e-12).contains(&t)
+                        })
+                        .collect::<Vec<_>>(),
+                    Geometry::Circle { center: k, radius: s } | Geometry::Arc { center: k, radius: s, .. } => {
+                        intersect::circle_circle(*center, *radius, *k, *s, tol)
+                            .into_iter()
+                            .filter(|pt| on_arc(other, *pt, tol))
+                            .collect()
+                    }
+                    Geometry::Point(_) => Vec::new(),
+                };
+                for pt in pts {
+                    ts.push((pt - *center).y.atan2((pt - *center).x).rem_euclid(TAU));
+                }
+            }
+            _ => {}
+        }
+    }
+    ts
+}
+
+/// `clip(shape, boundary, keep)`: the parts of a shape inside (or outside) a closed boundary
+/// of segments and arcs — for a tessellation kept within a stone's outline, or subtraction by a
+/// region. Pieces are cut where the boundary crosses them and kept by their midpoints.
+fn clip(_: &mut Interp, a: &Args) -> R {
+    let s = a.shape(0)?;
+    let boundary = a.shape(1)?;
+    let keep_inside = if a.has(2) {
+        match a.string(2)?.as_ref() {
+            "inside" => true,
+            "outside" => false,
+            other => {
+                return Err(a.error(2, RANGE, format!("`keep` is \"inside\" or \"outside\", found \"{other}\"")))
+            }
+        }
+    } else {
+        true
+    };
+    let edges: Vec<Element> = boundary
+        .elements()
+        .into_iter()
+        .filter(|e| !matches!(e.geometry, Geometry::Point(_)))
+        .collect();
+    if edges.is_empty() {
+        return Err(a.error(1, DEGENERATE, "the boundary has no lines or arcs to enclose anything"));
+    }
+    let tol = s.bounds().union(boundary.bounds()).tol();
+    let mut out = Vec::new();
+    for e in s.elements() {
+        let keep = |p: DVec2| inside(p, &edges) == keep_inside;
+        match e.geometry {
+            Geometry::Point(p) => {
+                if keep(p) {
+                    out.push(e);
+                }
+            }
+            Geometry::Segment { a: p, b: q } => {
+                let mut ts = cuts(&e.geometry, &edges, &tol);
+                ts.extend([0.0, 1.0]);
+                ts.sort_by(f64::total_cmp);
+                for w in ts.windows(2) {
+                    if w[1] - w[0] <= 1e-12 {
+                        continue;
+                    }
+                    let mid = p.lerp(q, 0.5 * (w[0] + w[1]));
+                    if keep(mid) {
+                        out.push(Element {
+                            geometry: Geometry::Segment {
+                                a: p.lerp(q, w[0]),
+                                b: p.lerp(q, w[1]),
+                            },
+                            ..e.clone()
+                        });
+                    }
+                }
+            }
+            Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. } => {
+                let (s0, s1) = match e.geometry {
+                    Geometry::Arc { start, end, .. } => (start, end),
+                    _ => (0.0, TAU),
+                };
+                let mut ts: Vec<f64> = cuts(&e.geometry, &edges, &tol)
+                    .into_iter()
+                    .map(|t| {
+                        let mut t = t;
+                        while t < s0 {
+                            t += TAU;
+                        }
+                        t
+                    })
+                    .filter(|t| *t < s1)
+                    .collect();
+                ts.extend([s0, s1]);
+                ts.sort_by(f64::total_cmp);
+                for w in ts.windows(2) {
+                    if w[1] - w[0] <= 1e-12 {
+                        continue;
+                    }
+                    let m = 0.5 * (w[0] + w[1]);
+                    if keep(center + radius * DVec2::new(m.cos(), m.sin())) {
+                        let geometry = if w[1] - w[0] >= TAU - 1e-12 {
+                            Geometry::Circle { center, radius }
+                        } else {
+                            Element::arc(center, radius, w[0], w[1]).geometry
+                        };
+                        out.push(Element {
+                            geometry,
+                            ..e.clone()
+                        });
+                    }
+                }
+            }
+        }
+    }
+    Ok(Value::shape(Shape::from_elements(out)))
+}
+
+/// The circle through three points, or `None` when they are on a line.
+fn circumcircle(p: DVec2, q: DVec2, r: DVec2) -> Option<(DVec2, f64)> {
+    let d = 2.0 * cross(q - p, r - p);
+    if d.abs() <= 1e-12 * (q - p).length_squared().max((r - p).length_squared()) {
+        return None;
+    }
+    let (b, c) = (q - p, r - p);
+    let ux = (c.y * b.length_squared() - b.y * c.length_squared()) / d;
+    let uy = (b.x * c.length_squared() - c.x * b.length_squared()) / d;
+    let center = p + DVec2::new(ux, uy);
+    Some((center, (p - center).length()))
+}
+
+/// The arc from `p` through `q` to `r`.
+fn arc_element(p: DVec2, q: DVec2, r: DVec2) -> Option<Element> {
+    let (c, rad) = circumcircle(p, q, r)?;
+    let ang = |x: DVec2| (x - c).y.atan2((x - c).x);
+    let (a0, a1, a2) = (ang(p), ang(q), ang(r));
+    // Counter-clockwise from p: does it meet q before r?
+    let ccw = |from: f64, to: f64| (to - from).rem_euclid(TAU);
+    let (s, e) = if ccw(a0, a1) < ccw(a0, a2) {
+        (a0, a0 + ccw(a0, a2))
+    } else {
+        (a2, a2 + ccw(a2, a0))
+    };
+    Some(Element::arc(c, rad, s, e))
+}
+
+fn arc_through(_: &mut Interp, a: &Args) -> R {
+    let (p, q, r) = (a.point(0)?, a.point(1)?, a.point(2)?);
+    match arc_element(p, q, r) {
+        Some(e) => Ok(Value::shape(Shape::from_elements([e]))),
+        None => Err(a.error(1, DEGENERATE, "the three points are on one line: no arc passes through them")),
+    }
+}
+
+/// The arc from `p` to `q` leaving `p` in direction `t`.
+fn arc_with_tangent(p: DVec2, t: DVec2, q: DVec2) -> Option<Element> {
+    let chord = q - p;
+    let n = DVec2::new(-t.y, t.x);
+    let den = 2.0 * n.dot(chord);
+    if den.abs() <= 1e-12 * chord.length() {
+        // Tangent along the chord: a straight piece.
+        return Some(Element::segment(p, q));
+    }
+    let rad_signed = chord.length_squared() / den;
+    let c = p + n * rad_signed;
+    let r = rad_signed.abs();
+    let ang = |x: DVec2| (x - c).y.atan2((x - c).x);
+    let (a0, a1) = (ang(p), ang(q));
+    Some(if rad_signed > 0.0 {
+        // Centre to the left: the arc turns counter-clockwise from p to q.
+        Element::arc(c, r, a0, a0 + (a1 - a0).rem_euclid(TAU))
+    } else {
+        Element::arc(c, r, a1, a1 + (a0 - a1).rem_euclid(TAU))
+    })
+}
+
+/// Tangent-continuous arcs through points: a biarc between each pair of neighbours, with the
+/// tangent at each point along the line from its previous to its next neighbour.
+fn smooth_chain(pts: &[DVec2], closed: bool) -> Vec<Element> {
+    let n = pts.len();
+    let tangent = |i: usize| -> DVec2 {
+        let (prev, next) = if closed {
+            (pts[(i + n - 1) % n], pts[(i + 1) % n])
+        } else if i == 0 {
+            (pts[0], pts[1])
+        } else if i == n - 1 {
+            (pts[n - 2], pts[n - 1])
+        } else {
+            (pts[i - 1], pts[i + 1])
+        };
+        (next - prev).normalize()
+    };
+    let mut out = Vec::new();
+    let pieces = if closed { n } else { n - 1 };
+    for i in 0..pieces {
+        let (p, q) = (pts[i], pts[(i + 1) % n]);
+        let (t0, t1) = (tangent(i), tangent((i + 1) % n));
+        // Biarc with the joint where the two arcs have equal tangent length d.
+        let v = q - p;
+        let tt = t0 + t1;
+        let a_coef = 2.0 * (1.0 - t0.dot(t1));
+        let b_coef = 2.0 * v.dot(tt);
+        let c_coef = -v.length_squared();
+        let d = if a_coef.abs() < 1e-12 {
+            if b_coef.abs() < 1e-12 {
+                v.length() / 2.0
+            } else {
+                -c_coef / b_coef
+            }
+        } else {
+            (-b_coef + (b_coef * b_coef - 4.0 * a_coef * c_coef).sqrt()) / (2.0 * a_coef)
+        };
+        let joint = 0.5 * (p + d * t0 + q - d * t1);
+        let tj = (q - d * t1 - (p + d * t0)).normalize_or_zero();
+        if let Some(e) = arc_with_tangent(p, t0, joint) {
+            out.push(e);
+        }
+        if tj != DVec2::ZERO {
+            if let Some(e) = arc_with_tangent(joint, tj, q) {
+                out.push(e);
+            }
+        }
+    }
+    out
+}
+
+/// `curve(points, closed, tangent, bulge)`: circular arcs through the points in order. With
+/// `tangent: true` (default) the arcs join without corners (biarcs); otherwise each pair of
+/// neighbours is joined by one arc bulging by `bulge` × its chord (outwards for a
+/// counter-clockwise polygon when positive).
+fn curve(_: &mut Interp, a: &Args) -> R {
+    let pts = a.points(0)?;
+    let closed = if a.has(1) { a.bool(1)? } else { true };
+    let tangent = if a.has(2) { a.bool(2)? } else { true };
+    let bulge = if a.has(3) { a.scalar(3)? } else { 0.25 };
+    let need = if closed { 3 } else { 2 };
+    if pts.len() < need {
+        return Err(a.error(0, DEGENERATE, format!("a curve needs at least {need} points, found {}", pts.len())));
+    }
+    let n = pts.len();
+    let els = if tangent && n >= 3 {
+        smooth_chain(&pts, closed)
+    } else {
+        if !(bulge.is_finite() && bulge.abs() <= 0.5 && bulge != 0.0) {
+            return Err(a.error(3, RANGE, format!("`bulge` is a fraction of the chord from -0.5 to 0.5, not 0; found {bulge}")));
+        }
+        let pieces = if closed { n } else { n - 1 };
+        (0..pieces)
+            .filter_map(|i| {
+                let (p, q) = (pts[i], pts[(i + 1) % n]);
+                let v = q - p;
+                // Outwards of a counter-clockwise polygon is to the right of each edge.
+                let mid = 0.5 * (p + q) + DVec2::new(v.y, -v.x) * bulge;
+                arc_element(p, mid, q)
+            })
+            .collect()
+    };
+    Ok(Value::shape(Shape::from_elements(els)))
+}
+
+/// The centre symmetry is measured about: given, or the centroid of the shape — elements
+/// weighted by length at their midpoints (circles and arcs at their centres), which every
+/// symmetry of the shape keeps in place.
+fn center_of(a: &Args, s: &Shape, i: usize) -> Result<DVec2, Diagnostic> {
+    if a.has(i) {
+        return a.point(i);
+    }
+    let (mut sum, mut total) = (DVec2::ZERO, 0.0);
+    let (mut psum, mut pcount) = (DVec2::ZERO, 0.0);
+    for e in s.elements() {
+        let (p, w) = match e.geometry {
+            Geometry::Point(p) => {
+                psum += p;
+                pcount += 1.0;
+                continue;
+            }
+            Geometry::Segment { a, b } => (0.5 * (a + b), (b - a).length()),
+            Geometry::Circle { center, radius } => (center, TAU * radius),
+            Geometry::Arc { center, radius, start, end } => (center, (end - start) * radius),
+        };
+        sum += p * w;
+        total += w;
+    }
+    if total > 0.0 {
+        Ok(sum / total)
+    } else if pcount > 0.0 {
+        Ok(psum / pcount)
+    } else {
+        Err(a.error(0, DEGENERATE, "an empty shape has no symmetry to measure"))
+    }
+}
+
+/// The order of rotational symmetry about `c`: the largest n with a turn of 360°/n mapping the
+/// shape onto itself (1 when only the full turn does).
+pub fn rotation_order(s: &Shape, c: DVec2) -> usize {
+    let limit = (s.element_count() * 2).clamp(1, 360);
+    (1..=limit)
+        .rev()
+        .find(|&n| n == 1 || s.transform(&Similarity::rotate(TAU / n as f64, c)).same_as(s))
+        .unwrap_or(1)
+}
+
+/// The mirror lines through `c`, as angles in [0°, 180°).
+pub fn mirror_angles(s: &Shape, c: DVec2) -> Vec<f64> {
+    // Candidate axes: towards each element's end or midpoint and half-way between those.
+    let mut dirs: Vec<f64> = Vec::new();
+    for e in s.elements() {
+        let pts: Vec<DVec2> = match e.geometry {
+            Geometry::Point(p) => vec![p],
+            Geometry::Segment { a, b } => vec![a, b, 0.5 * (a + b)],
+            Geometry::Circle { center, .. } => vec![center],
+            Geometry::Arc { center, radius, start, end } => {
+                let m = 0.5 * (start + end);
+                vec![center, center + radius * DVec2::new(m.cos(), m.sin())]
+            }
+        };
+        for p in pts {
+            if (p - c).length() > s.tol().eps {
+                dirs.push((p - c).y.atan2((p - c).x).rem_euclid(PI));
+            }
+        }
+    }
+    dirs.sort_by(f64::total_cmp);
+    dirs.dedup_by(|x, y| (*x - *y).abs() < 1e-9);
+    let mut candidates = dirs.clone();
+    for w in dirs.windows(2) {
+        candidates.push(0.5 * (w[0] + w[1]));
+    }
+    if let (Some(f), Some(l)) = (dirs.first(), dirs.last()) {
+        candidates.push((0.5 * (f + l + PI)).rem_euclid(PI));
+    }
+    candidates.push(0.0);
+    candidates.push(PI / 2.0);
+    candidates.sort_by(f64::total_cmp);
+    candidates.dedup_by(|x, y| (*x - *y).abs() < 1e-9);
+    let mut found: Vec<f64> = Vec::new();
+    for t in candidates {
+        if found.iter().any(|f| (f - t).abs() < 1e-6 || (PI - (f - t).abs()) < 1e-6) {
+            continue;
+        }
+        let m = Similarity::reflect(c, DVec2::new(t.cos(), t.sin()));
+        if s.transform(&m).same_as(s) {
+            found.push(t);
+        }
+    }
+    found
+}
+
+/// `symmetry(shape, center?)`: `[order, mirrors]` — the order of rotational symmetry and the
+/// number of mirror lines about the centre (default: the middle of the shape's bounds).
+fn symmetry(_: &mut Interp, a: &Args) -> R {
+    let s = a.shape(0)?;
+    let c = center_of(a, &s, 1)?;
+    let order = rotation_order(&s, c);
+    let mirrors = mirror_angles(&s, c).len();
+    Ok(Value::list(vec![
+        Value::Num(Number::scalar(order as f64)),
+        Value::Num(Number::scalar(mirrors as f64)),
+    ]))
+}
+
+fn mirrors(_: &mut Interp, a: &Args) -> R {
+    let s = a.shape(0)?;
+    let c = center_of(a, &s, 1)?;
+    Ok(Value::list(
+        mirror_angles(&s, c)
+            .into_iter()
+            .map(|t| Value::Num(Number::angle(t)))
+            .collect(),
+    ))
+}
+
+pub static BUILTINS: &[Builtin] = &[
+    Builtin { name: "offset", params: &[req("shape", Ty::Shape), req("distance", Ty::Length), opt("side", Ty::Str)], variadic: false, ret: Ty::Shape, doc: "every segment moved parallel to itself by the distance: \"both\" sides (default), \"left\" or \"right\"", run: offset },
+    Builtin { name: "shrink", params: &[req("shape", Ty::Shape), req("distance", Ty::Length)], variadic: false, ret: Ty::Shape, doc: "every circle and arc moved towards its centre by the distance (negative: away)", run: shrink },
+    Builtin { name: "extend", params: &[req("shape", Ty::Shape), opt("by", Ty::Length), opt("until", Ty::Shape), opt("ends", Ty::Str)], variadic: false, ret: Ty::Shape, doc: "segments lengthened at \"both\" ends (or \"start\", \"end\") by a length, or until they meet `until`", run: extend },
+    Builtin { name: "clip", params: &[req("shape", Ty::Shape), req("boundary", Ty::Shape), opt("keep", Ty::Str)], variadic: false, ret: Ty::Shape, doc: "the parts of a shape \"inside\" (default) or \"outside\" a closed boundary", run: clip },
+    Builtin { name: "arc_through", params: &[req("a", Ty::Point), req("b", Ty::Point), req("c", Ty::Point)], variadic: false, ret: Ty::Shape, doc: "the arc from a through b to c", run: arc_through },
+    Builtin { name: "curve", params: &[req("points", Ty::List), opt("closed", Ty::Bool), opt("tangent", Ty::Bool), opt("bulge", Ty::Number)], variadic: false, ret: Ty::Shape, doc: "circular arcs through the points: tangent-continuous biarcs (default) or one arc per pair bulging by `bulge` × chord", run: curve },
+    Builtin { name: "symmetry", params: &[req("shape", Ty::Shape), opt("center", Ty::Point)], variadic: false, ret: Ty::List, doc: "[order of rotation, number of mirror lines] about a centre (default the shape's centroid)", run: symmetry },
+    Builtin { name: "mirrors", params: &[req("shape", Ty::Shape), opt("center", Ty::Point)], variadic: false, ret: Ty::List, doc: "the angles of the mirror lines through a centre, in [0°, 180°)", run: mirrors },
+];
