@@ -79,3 +79,47 @@ fn the_binary_exits_1_on_a_broken_program() {
         assert!(!stderr.contains("panicked"), "{stderr}");
     }
 }
+
+#[test]
+fn every_stdlib_module_checks_cleanly() {
+    for (name, text) in mgr::eval::modules::STDLIB {
+        let file = SourceFile::new(format!("stdlib/{name}.mgr"), *text);
+        let diags = mgr::eval::check_source(&file, &Loader::default());
+        let shown: String = diags.iter().map(|d| d.render_plain()).collect();
+        assert!(diags.is_empty(), "{shown}");
+        let out = run_source(&file, Loader::default());
+        assert!(!out.has_errors(), "stdlib/{name}.mgr does not run");
+    }
+}
+
+#[test]
+fn a_schema_blames_its_caller_for_a_bad_parameter() {
+    for (src, needle) in [
+        (
+            "use tessellation\nlet t = radial(circle((5, 0), 1), 0)",
+            "`n` (the fold)",
+        ),
+        (
+            "use addition\nlet t = polygons_in(grid((0, 0), 10, 6), 2)",
+            "`sides`",
+        ),
+        (
+            "use translation\nlet t = both_sides(segment((0, 0), (1, 0)), -1)",
+            "`distance`",
+        ),
+    ] {
+        let out = run_source(&SourceFile::new("user.mgr", src), Loader::default());
+        let d = out
+            .diagnostics
+            .iter()
+            .find(|d| d.is_error())
+            .expect("an error");
+        assert_eq!(d.code, "mgr::eval::parameter");
+        assert!(d.message.contains(needle), "{}", d.message);
+        assert_eq!(
+            d.source.as_ref().unwrap().name,
+            "user.mgr",
+            "points at the caller"
+        );
+    }
+}

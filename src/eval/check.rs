@@ -58,7 +58,7 @@ pub fn check_with(
 }
 
 /// Edit distance, for "did you mean" suggestions.
-fn distance(a: &str, b: &str) -> usize {
+pub fn distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
     let mut prev: Vec<usize> = (0..=b.len()).collect();
     for (i, ca) in a.chars().enumerate() {
@@ -412,6 +412,7 @@ impl Checker<'_> {
                     (BinOp::Add | BinOp::Sub, Vector, Vector) => return Vector,
                     (BinOp::Mul, Vector, Number) | (BinOp::Mul, Number, Vector) => return Vector,
                     (BinOp::Add, List, List) => return List,
+                    (BinOp::Add, Str, Str) => return Str,
                     _ => false,
                 }
             }

@@ -8,10 +8,22 @@ use crate::diag::{Diagnostic, SourceFile};
 use crate::syntax::ast::UseTarget;
 
 /// The standard library, embedded at build time: `use NAME` finds `stdlib/NAME.mgr`.
-pub const STDLIB: &[(&str, &str)] = &[(
-    "constructions",
-    include_str!("../../stdlib/constructions.mgr"),
-)];
+pub const STDLIB: &[(&str, &str)] = &[
+    ("addition", include_str!("../../stdlib/addition.mgr")),
+    (
+        "constructions",
+        include_str!("../../stdlib/constructions.mgr"),
+    ),
+    ("curving", include_str!("../../stdlib/curving.mgr")),
+    ("extrusion", include_str!("../../stdlib/extrusion.mgr")),
+    ("rotation", include_str!("../../stdlib/rotation.mgr")),
+    ("subtraction", include_str!("../../stdlib/subtraction.mgr")),
+    (
+        "tessellation",
+        include_str!("../../stdlib/tessellation.mgr"),
+    ),
+    ("translation", include_str!("../../stdlib/translation.mgr")),
+];
 
 pub struct ModuleSource {
     /// Identity of the module (so that each is evaluated once): `stdlib:NAME` or its path.
@@ -53,6 +65,16 @@ impl Loader {
                     return read(&path);
                 }
                 let known: Vec<&str> = STDLIB.iter().map(|(n, _)| *n).collect();
+                if let Some(close) = known
+                    .iter()
+                    .find(|k| super::check::distance(&name.name, k) <= 2)
+                {
+                    return Err(Diagnostic::error(
+                        "mgr::module::not-found",
+                        format!("there is no module `{}`", name.name),
+                    )
+                    .with_help(format!("did you mean `{close}`?")));
+                }
                 Err(Diagnostic::error(
                     "mgr::module::not-found",
                     format!("there is no module `{}`", name.name),

@@ -258,6 +258,7 @@ pub fn binary(op: BinOp, a: Value, b: Value, span: Span) -> R<Value> {
             }
             Ok(V::Vector(*v / k.v))
         }
+        (V::Str(x), V::Str(y)) if op == BinOp::Add => Ok(V::Str(format!("{x}{y}").into())),
         (V::List(x), V::List(y)) if op == BinOp::Add => {
             let mut v: Vec<Value> = x.as_ref().clone();
             v.extend(y.iter().cloned());

@@ -251,8 +251,19 @@ fn require(i: &mut Interp, a: &Args) -> R {
         Some((name, span, file)) => Err(Diagnostic::error("mgr::eval::parameter", msg)
             .with_label(*span, format!("in this call of `{name}`"))
             .in_file(file)),
-        None => Err(Diagnostic::error("mgr::eval::parameter", msg).with_label(a.span(0), "this is false")),
+        None => {
+            Err(Diagnostic::error("mgr::eval::parameter", msg)
+                .with_label(a.span(0), "this is false"))
+        }
     }
+}
+
+fn contains(_: &mut Interp, a: &Args) -> R {
+    let items = a.list(0)?;
+    let v = a.value(1).cloned().unwrap_or(Value::None);
+    Ok(Value::Bool(items.iter().any(|x| {
+        crate::eval::ops::values_equal(x, &v).unwrap_or(false)
+    })))
 }
 
 fn to_str(_: &mut Interp, a: &Args) -> R {
@@ -416,6 +427,14 @@ pub static BUILTINS: &[Builtin] = &[
         ret: Ty::None,
         doc: "in a function: stop with an error at the function's call when the condition is false (parameter checks)",
         run: require,
+    },
+    Builtin {
+        name: "contains",
+        params: &[req("list", Ty::List), req("value", Ty::Any)],
+        variadic: false,
+        ret: Ty::Bool,
+        doc: "whether the list holds the value (`==`)",
+        run: contains,
     },
     Builtin {
         name: "str",

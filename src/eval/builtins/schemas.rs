@@ -40,7 +40,14 @@ fn offset(_: &mut Interp, a: &Args) -> R {
     let s = a.shape(0)?;
     let d = a.length(1)?;
     if !(d.is_finite() && d > 0.0) {
-        return Err(a.error(1, RANGE, format!("`distance` must be greater than 0, found {}", Number::length(d))));
+        return Err(a.error(
+            1,
+            RANGE,
+            format!(
+                "`distance` must be greater than 0, found {}",
+                Number::length(d)
+            ),
+        ));
     }
     let side = side_of(a, 2)?;
     let mut out = Vec::new();
@@ -115,16 +122,32 @@ fn extend(_: &mut Interp, a: &Args) -> R {
     let s = a.shape(0)?;
     let by = if a.has(1) { Some(a.length(1)?) } else { None };
     let until = if a.has(2) { Some(a.shape(2)?) } else { None };
-    let ends = if a.has(3) { a.string(3)?.to_string() } else { "both".into() };
+    let ends = if a.has(3) {
+        a.string(3)?.to_string()
+    } else {
+        "both".into()
+    };
     if !matches!(ends.as_str(), "both" | "start" | "end") {
-        return Err(a.error(3, RANGE, format!("`ends` is \"both\", \"start\" or \"end\", found \"{ends}\"")));
+        return Err(a.error(
+            3,
+            RANGE,
+            format!("`ends` is \"both\", \"start\" or \"end\", found \"{ends}\""),
+        ));
     }
     if by.is_none() == until.is_none() {
-        return Err(a.error(1, TYPE, "give `by` (a length) or `until` (a shape), one of them"));
+        return Err(a.error(
+            1,
+            TYPE,
+            "give `by` (a length) or `until` (a shape), one of them",
+        ));
     }
     if let Some(b) = by {
         if !(b.is_finite() && b > 0.0) {
-            return Err(a.error(1, RANGE, format!("`by` must be greater than 0, found {}", Number::length(b))));
+            return Err(a.error(
+                1,
+                RANGE,
+                format!("`by` must be greater than 0, found {}", Number::length(b)),
+            ));
         }
     }
     let tol = match &until {
@@ -177,8 +200,16 @@ fn extend(_: &mut Interp, a: &Args) -> R {
             }
             best
         };
-        let start = if ends != "end" { reach(p, -u).unwrap_or(0.0) } else { 0.0 };
-        let end = if ends != "start" { reach(q, u).unwrap_or(0.0) } else { 0.0 };
+        let start = if ends != "end" {
+            reach(p, -u).unwrap_or(0.0)
+        } else {
+            0.0
+        };
+        let end = if ends != "start" {
+            reach(q, u).unwrap_or(0.0)
+        } else {
+            0.0
+        };
         out.push(Element {
             geometry: Geometry::Segment {
                 a: p - start * u,
@@ -234,7 +265,9 @@ fn inside(p: DVec2, edges: &[Element]) -> bool {
                 }
             }
             Geometry::Arc { center, radius, .. } => {
-                let tol = Tol { eps: 1e-12 * radius };
+                let tol = Tol {
+                    eps: 1e-12 * radius,
+                };
                 for pt in intersect::line_circle(p, dir, center, radius, &tol) {
                     if (pt - p).dot(dir) > 0.0 && on_arc(&e.geometry, pt, &tol) {
                         crossings += 1;
@@ -264,7 +297,10 @@ fn cuts(g: &Geometry, boundary: &[Element], tol: &Tol) -> Vec<f64> {
                     ts.push(t);
                 }
             }
-            (Geometry::Segment { a, b: q }, Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. }) => {
+            (
+                Geometry::Segment { a, b: q },
+                Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. },
+            ) => {
                 let d = *q - *a;
                 for pt in intersect::line_circle(*a, d, *center, *radius, tol) {
                     if on_arc(&b.geometry, pt, tol) {
@@ -274,19 +310,27 @@ fn cuts(g: &Geometry, boundary: &[Element], tol: &Tol) -> Vec<f64> {
             }
             (Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. }, other) => {
                 let pts = match other {
-                    Geometry::Segment { a: c, b: d } => intersect::line_circle(*c, *d - *c, *center, *radius, tol)
-                        .into_iter()
-                        .filter(|pt| {
-                            let t = (*pt - *c).dot(*d - *c) / (*d - *c).length_squared();
-                            (-1e-12..=1.0 + 1e-12).contains(&t)
-                        })
-                        .collect::<Vec<_>>(),
-                    Geometry::Circle { center: k, radius: s } | Geometry::Arc { center: k, radius: s, .. } => {
-                        intersect::circle_circle(*center, *radius, *k, *s, tol)
+                    Geometry::Segment { a: c, b: d } => {
+                        intersect::line_circle(*c, *d - *c, *center, *radius, tol)
                             .into_iter()
-                            .filter(|pt| on_arc(other, *pt, tol))
-                            .collect()
+                            .filter(|pt| {
+                                let t = (*pt - *c).dot(*d - *c) / (*d - *c).length_squared();
+                                (-1e-12..=1.0 + 1e-12).contains(&t)
+                            })
+                            .collect::<Vec<_>>()
                     }
+                    Geometry::Circle {
+                        center: k,
+                        radius: s,
+                    }
+                    | Geometry::Arc {
+                        center: k,
+                        radius: s,
+                        ..
+                    } => intersect::circle_circle(*center, *radius, *k, *s, tol)
+                        .into_iter()
+                        .filter(|pt| on_arc(other, *pt, tol))
+                        .collect(),
                     Geometry::Point(_) => Vec::new(),
                 };
                 for pt in pts {
@@ -310,7 +354,11 @@ fn clip(_: &mut Interp, a: &Args) -> R {
             "inside" => true,
             "outside" => false,
             other => {
-                return Err(a.error(2, RANGE, format!("`keep` is \"inside\" or \"outside\", found \"{other}\"")))
+                return Err(a.error(
+                    2,
+                    RANGE,
+                    format!("`keep` is \"inside\" or \"outside\", found \"{other}\""),
+                ))
             }
         }
     } else {
@@ -322,7 +370,11 @@ fn clip(_: &mut Interp, a: &Args) -> R {
         .filter(|e| !matches!(e.geometry, Geometry::Point(_)))
         .collect();
     if edges.is_empty() {
-        return Err(a.error(1, DEGENERATE, "the boundary has no lines or arcs to enclose anything"));
+        return Err(a.error(
+            1,
+            DEGENERATE,
+            "the boundary has no lines or arcs to enclose anything",
+        ));
     }
     let tol = s.bounds().union(boundary.bounds()).tol();
     let mut out = Vec::new();
@@ -427,7 +479,11 @@ fn arc_through(_: &mut Interp, a: &Args) -> R {
     let (p, q, r) = (a.point(0)?, a.point(1)?, a.point(2)?);
     match arc_element(p, q, r) {
         Some(e) => Ok(Value::shape(Shape::from_elements([e]))),
-        None => Err(a.error(1, DEGENERATE, "the three points are on one line: no arc passes through them")),
+        None => Err(a.error(
+            1,
+            DEGENERATE,
+            "the three points are on one line: no arc passes through them",
+        )),
     }
 }
 
@@ -514,14 +570,24 @@ fn curve(_: &mut Interp, a: &Args) -> R {
     let bulge = if a.has(3) { a.scalar(3)? } else { 0.25 };
     let need = if closed { 3 } else { 2 };
     if pts.len() < need {
-        return Err(a.error(0, DEGENERATE, format!("a curve needs at least {need} points, found {}", pts.len())));
+        return Err(a.error(
+            0,
+            DEGENERATE,
+            format!("a curve needs at least {need} points, found {}", pts.len()),
+        ));
     }
     let n = pts.len();
     let els = if tangent && n >= 3 {
         smooth_chain(&pts, closed)
     } else {
         if !(bulge.is_finite() && bulge.abs() <= 0.5 && bulge != 0.0) {
-            return Err(a.error(3, RANGE, format!("`bulge` is a fraction of the chord from -0.5 to 0.5, not 0; found {bulge}")));
+            return Err(a.error(
+                3,
+                RANGE,
+                format!(
+                    "`bulge` is a fraction of the chord from -0.5 to 0.5, not 0; found {bulge}"
+                ),
+            ));
         }
         let pieces = if closed { n } else { n - 1 };
         (0..pieces)
@@ -555,7 +621,12 @@ fn center_of(a: &Args, s: &Shape, i: usize) -> Result<DVec2, Diagnostic> {
             }
             Geometry::Segment { a, b } => (0.5 * (a + b), (b - a).length()),
             Geometry::Circle { center, radius } => (center, TAU * radius),
-            Geometry::Arc { center, radius, start, end } => (center, (end - start) * radius),
+            Geometry::Arc {
+                center,
+                radius,
+                start,
+                end,
+            } => (center, (end - start) * radius),
         };
         sum += p * w;
         total += w;
@@ -575,7 +646,11 @@ pub fn rotation_order(s: &Shape, c: DVec2) -> usize {
     let limit = (s.element_count() * 2).clamp(1, 360);
     (1..=limit)
         .rev()
-        .find(|&n| n == 1 || s.transform(&Similarity::rotate(TAU / n as f64, c)).same_as(s))
+        .find(|&n| {
+            n == 1
+                || s.transform(&Similarity::rotate(TAU / n as f64, c))
+                    .same_as(s)
+        })
         .unwrap_or(1)
 }
 
@@ -588,7 +663,12 @@ pub fn mirror_angles(s: &Shape, c: DVec2) -> Vec<f64> {
             Geometry::Point(p) => vec![p],
             Geometry::Segment { a, b } => vec![a, b, 0.5 * (a + b)],
             Geometry::Circle { center, .. } => vec![center],
-            Geometry::Arc { center, radius, start, end } => {
+            Geometry::Arc {
+                center,
+                radius,
+                start,
+                end,
+            } => {
                 let m = 0.5 * (start + end);
                 vec![center, center + radius * DVec2::new(m.cos(), m.sin())]
             }
@@ -614,7 +694,10 @@ pub fn mirror_angles(s: &Shape, c: DVec2) -> Vec<f64> {
     candidates.dedup_by(|x, y| (*x - *y).abs() < 1e-9);
     let mut found: Vec<f64> = Vec::new();
     for t in candidates {
-        if found.iter().any(|f| (f - t).abs() < 1e-6 || (PI - (f - t).abs()) < 1e-6) {
+        if found
+            .iter()
+            .any(|f| (f - t).abs() < 1e-6 || (PI - (f - t).abs()) < 1e-6)
+        {
             continue;
         }
         let m = Similarity::reflect(c, DVec2::new(t.cos(), t.sin()));
