@@ -75,6 +75,20 @@ pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
                 listing,
             ))
         }
+        Value::Making(m) => match m.as_ref() {
+            crate::making::Making::Job(tp) => {
+                Ok((Drawing::Picture(toolpath_picture(tp)), job_listing(tp)))
+            }
+            other => Err(Diagnostic::error(
+                "mgr::eval::type-mismatch",
+                format!(
+                    "`emit` draws shapes and carving jobs, found {}",
+                    other.type_name()
+                ),
+            )
+            .with_label(e.span, "emitted here")
+            .in_file(&e.file)),
+        },
         Value::Derivation(d) => {
             let shapes = d.shapes();
             let seps: Vec<String> = d
@@ -168,6 +182,11 @@ pub fn write_emits(emits: &[Emit], dir: &Path) -> Result<Vec<PathBuf>, Diagnosti
         let txt = dir.join(format!("{}.txt", e.name));
         write(&txt, listing.as_bytes())?;
         written.extend([svg, png, txt]);
+        if let Value::Making(m) = &e.value {
+            if let crate::making::Making::Job(tp) = m.as_ref() {
+                written.extend(write_gcode(tp, &e.name, dir)?);
+            }
+        }
         if let Value::Derivation(d) = &e.value {
             // A derivation is also saved to be replayed: as a program and as a record.
             let mgr = dir.join(format!("{}.replay.mgr", e.name));
@@ -252,4 +271,90 @@ pub fn render_file(
         png_of(&drawing, size).map_err(|d| vec![d])?
     };
     write(to, &bytes).map_err(|d| vec![d])
+}
+
+/// The cutting moves of a job seen from above, one palette colour per phase, over the stone's
+/// outline in grey.
+pub fn toolpath_picture(tp: &crate::toolpath::ir::Toolpath) -> Picture {
+    use crate::shape::{Element, Geometry};
+    let mut p = Picture::new();
+    let crate::toolpath::ir::Stock::Block { width, depth, .. } = &tp.stock;
+    let corners = [
+        glam::DVec2::new(0.0, 0.0),
+        glam::DVec2::new(*width, 0.0),
+        glam::DVec2::new(*width, *depth),
+        glam::DVec2::new(0.0, *depth),
+    ];
+    p.push(
+        Style::Reference,
+        (0..4)
+            .map(|i| {
+                Element::new(Geometry::Segment {
+                    a: corners[i],
+                    b: corners[(i + 1) % 4],
+                })
+            })
+            .collect(),
+    );
+    let cuts = eval::builtins::making::cut_geometry(tp);
+    let mut phases: Vec<u32> = cuts.iter().map(|(ph, _)| *ph).collect();
+    phases.sort_unstable();
+    phases.dedup();
+    for (k, ph) in phases.iter().enumerate() {
+        let els: Vec<Element> = cuts
+            .iter()
+            .filter(|(q, _)| q == ph)
+            .map(|(_, g)| Element::new(g.clone()))
+            .collect();
+        p.push(Style::Highlight(k as u8), els);
+    }
+    p
+}
+
+/// A summary of a job: stock, tools, phases with their rules and move counts.
+pub fn job_listing(tp: &crate::toolpath::ir::Toolpath) -> String {
+    let mut out = format!(
+        "stock: {}\nsafe height: {} mm\n",
+        tp.stock.describe(),
+        tp.safe_z
+    );
+    for (i, t) in tp.tools.iter().enumerate() {
+        out.push_str(&format!("tool {}: {}\n", i + 1, t.describe()));
+    }
+    for b in &tp.blocks {
+        out.push_str(&format!(
+            "phase {} ({}), tool {}: {} — {} moves\n",
+            b.phase,
+            b.phase_name,
+            b.tool + 1,
+            b.rule,
+            b.moves.len()
+        ));
+    }
+    out
+}
+
+/// `NAME.ngc` (LinuxCNC), `NAME.grbl.nc` (or one per tool), and `NAME.tbl` (a LinuxCNC tool
+/// table, diameters in inches).
+pub fn write_gcode(
+    tp: &crate::toolpath::ir::Toolpath,
+    name: &str,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, Diagnostic> {
+    use crate::toolpath::gcode::{self, Dialect};
+    let mut out = Vec::new();
+    for (suffix, text) in gcode::write(tp, Dialect::LinuxCnc) {
+        let p = dir.join(format!("{name}{suffix}.ngc"));
+        write(&p, text.as_bytes())?;
+        out.push(p);
+    }
+    for (suffix, text) in gcode::write(tp, Dialect::Grbl) {
+        let p = dir.join(format!("{name}{suffix}.grbl.nc"));
+        write(&p, text.as_bytes())?;
+        out.push(p);
+    }
+    let tbl = dir.join(format!("{name}.tbl"));
+    write(&tbl, gcode::tool_table(tp).as_bytes())?;
+    out.push(tbl);
+    Ok(out)
 }

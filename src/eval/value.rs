@@ -104,6 +104,7 @@ pub enum Value {
     Builtin(&'static super::builtins::Builtin),
     Rule(Rc<super::rule_value::Rule>),
     Derivation(Rc<super::rule_value::Derivation>),
+    Making(Rc<crate::making::Making>),
 }
 
 impl Value {
@@ -129,6 +130,7 @@ impl Value {
             Value::Func(_) | Value::Builtin(_) => "a function".into(),
             Value::Rule(_) => "a rule".into(),
             Value::Derivation(_) => "a derivation".into(),
+            Value::Making(m) => m.type_name().into(),
         }
     }
 }
@@ -157,6 +159,20 @@ impl fmt::Display for Value {
             Value::Builtin(b) => write!(f, "fn {}", b.name),
             Value::Rule(r) => write!(f, "rule {} ({})", r.name, r.group.describe()),
             Value::Derivation(d) => write!(f, "derivation of {} steps", d.steps.len()),
+            Value::Making(m) => match m.as_ref() {
+                crate::making::Making::Tool(t) => write!(f, "tool: {}", t.describe()),
+                crate::making::Making::Stock(s) => write!(f, "stone: {}", s.describe()),
+                crate::making::Making::Operation(o) => write!(f, "operation: {}", o.cut.rule),
+                crate::making::Making::Phase { number, name, .. } => {
+                    write!(f, "phase {number}: {name}")
+                }
+                crate::making::Making::Job(j) => write!(
+                    f,
+                    "carving job: {} blocks, {} moves",
+                    j.blocks.len(),
+                    j.move_count()
+                ),
+            },
         }
     }
 }

@@ -3,6 +3,7 @@
 
 mod constructions;
 mod core;
+pub mod making;
 pub mod rules;
 pub mod schemas;
 mod shapes;
@@ -140,6 +141,7 @@ fn all() -> Vec<&'static Builtin> {
     v.extend(shapes::BUILTINS.iter());
     v.extend(rules::BUILTINS.iter());
     v.extend(schemas::BUILTINS.iter());
+    v.extend(making::BUILTINS.iter());
     v
 }
 

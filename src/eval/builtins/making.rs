@@ -1,0 +1,564 @@
+//! Making rules in the language: stones, tools, carving operations on defined parts, phases in
+//! cut order, and the job that becomes G-code.
+
+use std::rc::Rc;
+
+use glam::DVec2;
+
+use super::{opt, req, Args, Builtin, Ty, DEGENERATE, RANGE, TYPE};
+use crate::diag::Diagnostic;
+use crate::eval::interp::Interp;
+use crate::eval::value::{Number, Value};
+use crate::making::carve::{self, Cut, Side};
+use crate::making::{paths, Making, Operation};
+use crate::shape::Geometry;
+use crate::toolpath::ir::{Stock, Tool, ToolKind, Toolpath};
+
+type R = Result<Value, Diagnostic>;
+
+fn making(m: Making) -> R {
+    Ok(Value::Making(Rc::new(m)))
+}
+
+fn positive(a: &Args, i: usize, what: &str) -> Result<f64, Diagnostic> {
+    let x = a.length(i)?;
+    if !(x.is_finite() && x > 0.0) {
+        return Err(a.error(
+            i,
+            RANGE,
+            format!(
+                "`{what}` must be greater than 0, found {}",
+                Number::length(x)
+            ),
+        ));
+    }
+    Ok(x)
+}
+
+fn opt_positive(a: &Args, i: usize, what: &str, default: f64) -> Result<f64, Diagnostic> {
+    if a.has(i) {
+        positive(a, i, what)
+    } else {
+        Ok(default)
+    }
+}
+
+/// `block(width, depth, thickness, material)`: a stone block, top face at z = 0.
+fn block(_: &mut Interp, a: &Args) -> R {
+    let (w, d, t) = (
+        positive(a, 0, "width")?,
+        positive(a, 1, "depth")?,
+        positive(a, 2, "thickness")?,
+    );
+    let material = if a.has(3) {
+        a.string(3)?.to_string()
+    } else {
+        "stone".into()
+    };
+    making(Making::Stock(Stock::Block {
+        width: w,
+        depth: d,
+        thickness: t,
+        material,
+    }))
+}
+
+/// Shared tool parameters: flute, feed, plunge, spindle at indices `base..base + 4`.
+fn tool(a: &Args, kind: ToolKind, diameter: f64, base: usize) -> R {
+    let flute = opt_positive(a, base, "flute", (diameter * 3.0).max(10.0))?;
+    let feed = if a.has(base + 1) {
+        a.scalar(base + 1)?
+    } else {
+        600.0
+    };
+    let plunge = if a.has(base + 2) {
+        a.scalar(base + 2)?
+    } else {
+        200.0
+    };
+    let spindle = if a.has(base + 3) {
+        a.scalar(base + 3)?
+    } else {
+        18000.0
+    };
+    for (v, i, name) in [
+        (feed, 1, "feed"),
+        (plunge, 2, "plunge"),
+        (spindle, 3, "spindle"),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(a.error(
+                base + i,
+                RANGE,
+                format!("`{name}` must be greater than 0, found {v}"),
+            ));
+        }
+    }
+    making(Making::Tool(Tool {
+        kind,
+        diameter,
+        flute_length: flute,
+        feed,
+        plunge,
+        spindle,
+    }))
+}
+
+fn flat(_: &mut Interp, a: &Args) -> R {
+    let d = positive(a, 0, "diameter")?;
+    tool(a, ToolKind::Flat, d, 1)
+}
+
+fn ball(_: &mut Interp, a: &Args) -> R {
+    let d = positive(a, 0, "diameter")?;
+    tool(a, ToolKind::Ball, d, 1)
+}
+
+fn drill_tool(_: &mut Interp, a: &Args) -> R {
+    let d = positive(a, 0, "diameter")?;
+    tool(
+        a,
+        ToolKind::Drill {
+            point: 118f64.to_radians(),
+        },
+        d,
+        1,
+    )
+}
+
+fn vbit(_: &mut Interp, a: &Args) -> R {
+    let angle = a.angle(0)?;
+    if !(angle > 0.0 && angle < std::f64::consts::PI) {
+        return Err(a.error(
+            0,
+            RANGE,
+            "`angle` (the included angle) must be between 0° and 180°",
+        ));
+    }
+    let d = positive(a, 1, "diameter")?;
+    let tip = if a.has(6) { a.length(6)? } else { 0.0 };
+    if !(0.0..d).contains(&tip) {
+        return Err(a.error(6, RANGE, "`tip` must be from 0 to less than the diameter"));
+    }
+    tool(a, ToolKind::V { angle, tip }, d, 2)
+}
+
+fn bull(_: &mut Interp, a: &Args) -> R {
+    let d = positive(a, 0, "diameter")?;
+    let corner = positive(a, 1, "corner")?;
+    if corner > d / 2.0 {
+        return Err(a.error(1, RANGE, "`corner` must be at most half the diameter"));
+    }
+    tool(a, ToolKind::Bull { corner }, d, 2)
+}
+
+fn tool_arg(a: &Args, i: usize) -> Result<Tool, Diagnostic> {
+    match a.value(i) {
+        Some(Value::Making(m)) => match m.as_ref() {
+            Making::Tool(t) => Ok(t.clone()),
+            other => Err(a.error(i, TYPE, format!("`tool` must be a tool, found {}", other.type_name()))),
+        },
+        Some(v) => Err(a.error(i, TYPE, format!("`tool` must be a tool, found {}", v.type_name()))
+            .with_help("make one with `flat(2mm)`, `ball(3mm)`, `vbit(60deg, 6mm)`, `bull(6mm, 1mm)` or `drill(3mm)`")),
+        None => Err(a.error(i, TYPE, "a tool is needed")),
+    }
+}
+
+/// Depth of cut (positive, below the surface); a negative one would add material.
+fn depth_arg(a: &Args, i: usize, tool: &Tool) -> Result<f64, Diagnostic> {
+    let d = a.length(i)?;
+    if d < 0.0 {
+        return Err(a
+            .error(
+                i,
+                "mgr::making::adds-material",
+                "a negative depth would put material back: carving only takes it away",
+            )
+            .with_help("depths are measured down from the surface and are positive"));
+    }
+    if d == 0.0 || !d.is_finite() {
+        return Err(a.error(i, RANGE, "`depth` must be greater than 0"));
+    }
+    if d > tool.flute_length {
+        return Err(a.error(
+            i,
+            "mgr::making::too-deep",
+            format!(
+                "the depth {} is beyond the tool's flute length {}",
+                Number::length(d),
+                Number::length(tool.flute_length)
+            ),
+        ));
+    }
+    Ok(d)
+}
+
+fn stepdown(a: &Args, i: usize) -> Result<Option<f64>, Diagnostic> {
+    if a.has(i) {
+        Ok(Some(positive(a, i, "stepdown")?))
+    } else {
+        Ok(None)
+    }
+}
+
+fn op(cut: Cut, tool: Tool, depth: f64) -> R {
+    making(Making::Operation(Operation { cut, tool, depth }))
+}
+
+/// `drill_at(points, tool, depth, stepdown)`: a hole at each point (a list or a shape's points).
+fn drill_at(_: &mut Interp, a: &Args) -> R {
+    let tool = tool_arg(a, 1)?;
+    let depth = depth_arg(a, 2, &tool)?;
+    let points: Vec<DVec2> = match a.value(0) {
+        Some(Value::List(_)) => a.points(0)?,
+        _ => a.shape(0)?.points().iter().map(|p| p.pos).collect(),
+    };
+    if points.is_empty() {
+        return Err(a.error(0, DEGENERATE, "there are no points to drill"));
+    }
+    let cut = Cut {
+        paths: Vec::new(),
+        points,
+        depths: carve::passes(0.0, depth, stepdown(a, 3)?),
+        rule: format!("drill, depth {}", Number::length(depth)),
+    };
+    op(cut, tool, depth)
+}
+
+fn side_arg(a: &Args, i: usize) -> Result<Side, Diagnostic> {
+    if !a.has(i) {
+        return Ok(Side::Both);
+    }
+    let s = a.string(i)?;
+    Side::parse(&s).ok_or_else(|| {
+        a.error(
+            i,
+            RANGE,
+            format!(
+                "`side` is \"both\", \"left\", \"right\", \"inside\" or \"outside\", found \"{s}\""
+            ),
+        )
+    })
+}
+
+/// `engrave(shape, tool, depth, distance, side, stepdown)`: the tool on the lines (distance 0)
+/// or along them at a distance m, to one side, both, or inside/outside closed shapes.
+fn engrave(_: &mut Interp, a: &Args) -> R {
+    let s = a.shape(0)?;
+    let tool = tool_arg(a, 1)?;
+    let depth = depth_arg(a, 2, &tool)?;
+    let m = if a.has(3) { a.length(3)? } else { 0.0 };
+    if m < 0.0 {
+        return Err(a.error(3, RANGE, "`distance` must not be negative"));
+    }
+    let side = side_arg(a, 4)?;
+    let chains = paths::chains(&s);
+    if chains.is_empty() {
+        return Err(a.error(0, DEGENERATE, "there are no lines or arcs to engrave"));
+    }
+    let rule = if m == 0.0 {
+        format!("engrave on the lines, depth {}", Number::length(depth))
+    } else {
+        format!(
+            "engrave along the lines at {}, {}, depth {}",
+            Number::length(m),
+            side.name(),
+            Number::length(depth)
+        )
+    };
+    let cut = Cut {
+        paths: carve::engrave_paths(&chains, m, side),
+        points: Vec::new(),
+        depths: carve::passes(0.0, depth, stepdown(a, 5)?),
+        rule,
+    };
+    op(cut, tool, depth)
+}
+
+/// `pocket(shape, tool, depth, stepover, stepover_ratio, stepdown)`: clear the inside of each
+/// closed loop of the shape with offset rings `stepover` apart (default 40 % of the diameter).
+/// A loop the tool cannot enter is skipped with a warning naming it.
+fn pocket(i: &mut Interp, a: &Args) -> R {
+    let s = a.shape(0)?;
+    let tool = tool_arg(a, 1)?;
+    let depth = depth_arg(a, 2, &tool)?;
+    let step = match (a.has(3), a.has(4)) {
+        (true, true) => {
+            return Err(a.error(4, TYPE, "give `stepover` or `stepover_ratio`, not both"))
+        }
+        (true, false) => {
+            let s = positive(a, 3, "stepover")?;
+            if s > tool.diameter {
+                return Err(a.error(3, RANGE, format!(
+                    "a stepover of {} is more than the tool's diameter {}: ridges would be left between the passes",
+                    Number::length(s),
+                    Number::length(tool.diameter)
+                )).with_help("to leave ridges on purpose, engrave the lines instead"));
+            }
+            s
+        }
+        (false, true) => {
+            let r = a.scalar(4)?;
+            if !(r > 0.0 && r <= 1.0) {
+                return Err(a.error(4, RANGE, format!("`stepover_ratio` is a fraction of the diameter above 0 and at most 1 (100 %), found {r}")));
+            }
+            r * tool.diameter
+        }
+        (false, false) => 0.4 * tool.diameter,
+    };
+    let loops: Vec<paths::Path> = paths::chains(&s)
+        .into_iter()
+        .filter(|p| {
+            use cavalier_contours::polyline::PlineSource;
+            p.is_closed()
+        })
+        .collect();
+    if loops.is_empty() {
+        return Err(a.error(0, DEGENERATE, "a pocket needs closed shapes: there is no closed loop in this one")
+            .with_help("a planar part is bounded by a closed chain of lines and arcs, e.g. `polygon(...)` or `circle(...)`"));
+    }
+    let mut rings = Vec::new();
+    for (k, l) in loops.iter().enumerate() {
+        match carve::pocket_paths(l, tool.diameter / 2.0, step) {
+            Some(r) => rings.extend(r),
+            None => i.warnings.push(
+                Diagnostic::warning(
+                    "mgr::making::tool-too-wide",
+                    format!(
+                        "part {} of the pocket is narrower than the tool ({}): it is skipped",
+                        k + 1,
+                        Number::length(tool.diameter)
+                    ),
+                )
+                .with_label(a.span(0), "this part")
+                .with_help("use a smaller tool for it"),
+            ),
+        }
+    }
+    let cut = Cut {
+        paths: rings,
+        points: Vec::new(),
+        depths: carve::passes(0.0, depth, stepdown(a, 5)?),
+        rule: format!(
+            "pocket, stepover {}, depth {}",
+            Number::length(step),
+            Number::length(depth)
+        ),
+    };
+    op(cut, tool, depth)
+}
+
+/// `phase(number, name, operations)`: operations with one tool, numbered as the thesis numbers
+/// the phases of a carving.
+fn phase(_: &mut Interp, a: &Args) -> R {
+    let number = a.int_in(0, 1, 1000)? as u32;
+    let name = a.string(1)?.to_string();
+    let items = a.list(2)?;
+    let mut ops = Vec::new();
+    for v in items.iter() {
+        match v {
+            Value::Making(m) => match m.as_ref() {
+                Making::Operation(o) => ops.push(o.clone()),
+                other => {
+                    return Err(a.error(
+                        2,
+                        TYPE,
+                        format!(
+                            "a phase holds carving operations, found {}",
+                            other.type_name()
+                        ),
+                    ))
+                }
+            },
+            other => {
+                return Err(a.error(
+                    2,
+                    TYPE,
+                    format!(
+                        "a phase holds carving operations, found {}",
+                        other.type_name()
+                    ),
+                ))
+            }
+        }
+    }
+    let Some(first) = ops.first() else {
+        return Err(a.error(2, DEGENERATE, "a phase needs at least one operation"));
+    };
+    let tool = first.tool.clone();
+    if let Some(o) = ops.iter().find(|o| o.tool != tool) {
+        return Err(a
+            .error(
+                2,
+                "mgr::making::phase-tools",
+                format!(
+                    "phase {number} uses two tools ({} and {}): each phase names one tool",
+                    tool.describe(),
+                    o.tool.describe()
+                ),
+            )
+            .with_help("split it into two phases"));
+    }
+    making(Making::Phase {
+        number,
+        name,
+        tool,
+        ops,
+    })
+}
+
+/// `carve(stone, phases, safe)`: the phases in program order on the stone, as one job.
+fn carve_job(_: &mut Interp, a: &Args) -> R {
+    let stock = match a.value(0) {
+        Some(Value::Making(m)) => match m.as_ref() {
+            Making::Stock(s) => s.clone(),
+            other => {
+                return Err(a.error(
+                    0,
+                    TYPE,
+                    format!("`stone` must be a stone, found {}", other.type_name()),
+                ))
+            }
+        },
+        Some(v) => {
+            return Err(a
+                .error(
+                    0,
+                    TYPE,
+                    format!("`stone` must be a stone, found {}", v.type_name()),
+                )
+                .with_help("make one with `block(width, depth, thickness)`"))
+        }
+        None => return Err(a.error(0, TYPE, "a stone is needed")),
+    };
+    let safe = if a.has(2) {
+        positive(a, 2, "safe")?
+    } else {
+        5.0
+    };
+    let items = a.list(1)?;
+    let mut tools: Vec<Tool> = Vec::new();
+    let mut blocks = Vec::new();
+    let mut last_number = 0u32;
+    let mut at = DVec2::ZERO;
+    for v in items.iter() {
+        let Value::Making(m) = v else {
+            return Err(a.error(
+                1,
+                TYPE,
+                format!("`phases` holds phases, found {}", v.type_name()),
+            ));
+        };
+        let Making::Phase {
+            number,
+            name,
+            tool,
+            ops,
+        } = m.as_ref()
+        else {
+            return Err(a
+                .error(
+                    1,
+                    TYPE,
+                    format!("`phases` holds phases, found {}", m.type_name()),
+                )
+                .with_help("wrap operations in `phase(1, \"name\", [...])`"));
+        };
+        if *number <= last_number {
+            return Err(a.error(1, "mgr::making::phase-order", format!("phase {number} comes after phase {last_number}: phases run in program order, numbered upwards")));
+        }
+        last_number = *number;
+        let ti = match tools.iter().position(|t| t == tool) {
+            Some(i) => i,
+            None => {
+                tools.push(tool.clone());
+                tools.len() - 1
+            }
+        };
+        for o in ops {
+            if o.depth > stock.thickness() {
+                return Err(a.error(
+                    1,
+                    "mgr::making::too-deep",
+                    format!(
+                        "phase {number} cuts {} deep into a stone {} thick",
+                        Number::length(o.depth),
+                        Number::length(stock.thickness())
+                    ),
+                ));
+            }
+            let b = carve::block(&o.cut, ti, *number, name, safe, at);
+            if let Some(end) = b.moves.last() {
+                at = end.end().truncate();
+            }
+            blocks.push(b);
+        }
+    }
+    if blocks.is_empty() {
+        return Err(a.error(1, DEGENERATE, "a carving needs at least one phase"));
+    }
+    making(Making::Job(Toolpath {
+        stock,
+        tools,
+        safe_z: safe,
+        blocks,
+    }))
+}
+
+/// The segments and arcs a job cuts, for pictures: `(phase, geometry)`.
+pub fn cut_geometry(tp: &Toolpath) -> Vec<(u32, Geometry)> {
+    use crate::toolpath::ir::Move;
+    let mut out = Vec::new();
+    for b in &tp.blocks {
+        let mut from = glam::DVec3::new(0.0, 0.0, tp.safe_z);
+        for m in &b.moves {
+            match *m {
+                Move::Linear(p) if (p.truncate() - from.truncate()).length() > 1e-9 => {
+                    out.push((
+                        b.phase,
+                        Geometry::Segment {
+                            a: from.truncate(),
+                            b: p.truncate(),
+                        },
+                    ));
+                }
+                Move::Arc { to, center, ccw } => {
+                    let r = (from.truncate() - center).length();
+                    let ang = |p: DVec2| (p - center).y.atan2((p - center).x);
+                    let (s, e) = if ccw {
+                        (ang(from.truncate()), ang(to.truncate()))
+                    } else {
+                        (ang(to.truncate()), ang(from.truncate()))
+                    };
+                    let sweep = (e - s).rem_euclid(std::f64::consts::TAU);
+                    let sweep = if sweep < 1e-12 {
+                        std::f64::consts::TAU
+                    } else {
+                        sweep
+                    };
+                    out.push((
+                        b.phase,
+                        crate::shape::Element::arc(center, r, s, s + sweep).geometry,
+                    ));
+                }
+                _ => {}
+            }
+            from = m.end();
+        }
+    }
+    out
+}
+
+pub static BUILTINS: &[Builtin] = &[
+    Builtin { name: "block", params: &[req("width", Ty::Length), req("depth", Ty::Length), req("thickness", Ty::Length), opt("material", Ty::Str)], variadic: false, ret: Ty::Any, doc: "a stone block, corner at x = y = 0, top face at z = 0", run: block },
+    Builtin { name: "flat", params: &[req("diameter", Ty::Length), opt("flute", Ty::Length), opt("feed", Ty::Number), opt("plunge", Ty::Number), opt("spindle", Ty::Number)], variadic: false, ret: Ty::Any, doc: "a flat end mill (feed and plunge in mm/min, spindle in rpm)", run: flat },
+    Builtin { name: "ball", params: &[req("diameter", Ty::Length), opt("flute", Ty::Length), opt("feed", Ty::Number), opt("plunge", Ty::Number), opt("spindle", Ty::Number)], variadic: false, ret: Ty::Any, doc: "a ball end mill", run: ball },
+    Builtin { name: "vbit", params: &[req("angle", Ty::Angle), req("diameter", Ty::Length), opt("flute", Ty::Length), opt("feed", Ty::Number), opt("plunge", Ty::Number), opt("spindle", Ty::Number), opt("tip", Ty::Length)], variadic: false, ret: Ty::Any, doc: "a V-bit of an included angle, with an optional flat tip", run: vbit },
+    Builtin { name: "bull", params: &[req("diameter", Ty::Length), req("corner", Ty::Length), opt("flute", Ty::Length), opt("feed", Ty::Number), opt("plunge", Ty::Number), opt("spindle", Ty::Number)], variadic: false, ret: Ty::Any, doc: "a bull-nose mill with a corner radius", run: bull },
+    Builtin { name: "drill", params: &[req("diameter", Ty::Length), opt("flute", Ty::Length), opt("feed", Ty::Number), opt("plunge", Ty::Number), opt("spindle", Ty::Number)], variadic: false, ret: Ty::Any, doc: "a drill", run: drill_tool },
+    Builtin { name: "drill_at", params: &[req("points", Ty::Any), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: a hole at each point (a list, or a shape's points)", run: drill_at },
+    Builtin { name: "engrave", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("distance", Ty::Length), opt("side", Ty::Str), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: the tool on the lines (distance 0) or along them at a distance m: \"both\", \"left\", \"right\", \"inside\", \"outside\"", run: engrave },
+    Builtin { name: "pocket", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepover", Ty::Length), opt("stepover_ratio", Ty::Number), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: clear the inside of each closed loop with offset rings (stepover default 40 % of the diameter)", run: pocket },
+    Builtin { name: "phase", params: &[req("number", Ty::Number), req("name", Ty::Str), req("operations", Ty::List)], variadic: false, ret: Ty::Any, doc: "a phase of the cut order: operations with one tool", run: phase },
+    Builtin { name: "carve", params: &[req("stone", Ty::Any), req("phases", Ty::List), opt("safe", Ty::Length)], variadic: false, ret: Ty::Any, doc: "the phases in order on a stone: a job that `emit` writes as G-code (LinuxCNC and GRBL) and a toolpath picture", run: carve_job },
+];

@@ -1,0 +1,229 @@
+//! Carving rules (thesis §4.3): drilling at points, engraving on or along lines at a distance
+//! m, pocketing planar parts with a stepover — each made into toolpath blocks with step-down
+//! passes, plunges and retracts, ordered to keep the rapid moves short.
+
+use glam::{DVec2, DVec3};
+
+use super::paths::{self, Path};
+use crate::toolpath::ir::{Block, Move};
+
+/// Which side of a line the tool runs at a distance m.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    Both,
+    Left,
+    Right,
+    /// Of a closed shape.
+    Inside,
+    Outside,
+}
+
+impl Side {
+    pub fn parse(s: &str) -> Option<Side> {
+        Some(match s {
+            "both" => Side::Both,
+            "left" => Side::Left,
+            "right" => Side::Right,
+            "inside" => Side::Inside,
+            "outside" => Side::Outside,
+            _ => return None,
+        })
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Both => "both sides",
+            Side::Left => "left",
+            Side::Right => "right",
+            Side::Inside => "inside",
+            Side::Outside => "outside",
+        }
+    }
+}
+
+/// A planned cut: 2-D paths to follow at each depth of `depths` (negative z, shallow first).
+#[derive(Debug, Clone)]
+pub struct Cut {
+    pub paths: Vec<Path>,
+    /// Drilling points (no path to follow).
+    pub points: Vec<DVec2>,
+    pub depths: Vec<f64>,
+    pub rule: String,
+}
+
+/// Depths of the passes down to `depth` (positive, below the surface `top`) taking at most
+/// `step` each: `[top − step, top − 2·step, ..., top − depth]`.
+pub fn passes(top: f64, depth: f64, step: Option<f64>) -> Vec<f64> {
+    match step {
+        Some(s) if s > 0.0 && s < depth => {
+            let n = (depth / s).ceil() as usize;
+            (1..=n)
+                .map(|k| top - (depth * k as f64 / n as f64))
+                .collect()
+        }
+        _ => vec![top - depth],
+    }
+}
+
+/// Engraving on a line (m = 0) or along it at distance m.
+pub fn engrave_paths(chains: &[Path], m: f64, side: Side) -> Vec<Path> {
+    let mut out = Vec::new();
+    for c in chains {
+        if m == 0.0 {
+            out.push(c.clone());
+            continue;
+        }
+        let c = paths::counter_clockwise(c);
+        // Loops run counter-clockwise, so their left is their inside.
+        let sides: &[f64] = match side {
+            Side::Both => &[1.0, -1.0],
+            Side::Left | Side::Inside => &[1.0],
+            Side::Right | Side::Outside => &[-1.0],
+        };
+        for s in sides {
+            out.extend(paths::offset(&c, s * m));
+        }
+    }
+    out
+}
+
+/// The rings of an offset pocket inside closed loops: the first at the tool's radius from the
+/// boundary, then every `stepover`, until nothing is left. `None` when the tool does not fit.
+pub fn pocket_paths(boundary: &Path, radius: f64, stepover: f64) -> Option<Vec<Path>> {
+    let b = paths::counter_clockwise(boundary);
+    let mut rings: Vec<Path> = paths::offset(&b, radius);
+    if rings.is_empty() {
+        return None;
+    }
+    let mut out = Vec::new();
+    let mut d = radius;
+    while !rings.is_empty() && out.len() < 100_000 {
+        out.extend(rings.iter().cloned());
+        d += stepover;
+        rings = paths::offset(&b, d);
+    }
+    // Innermost rings first: cutting from the middle out leaves the boundary for last, as a
+    // finishing pass.
+    out.reverse();
+    Some(out)
+}
+
+/// The moves of a cut: passes in depth order, paths in nearest-first order (open paths may be
+/// run backwards when their end is nearer), rapids only at `safe_z`.
+pub fn moves(cut: &Cut, safe_z: f64, from: DVec2) -> Vec<Move> {
+    let mut out = Vec::new();
+    let mut at = from;
+    for &z in &cut.depths {
+        // Drilling.
+        let mut left: Vec<DVec2> = cut.points.clone();
+        while !left.is_empty() {
+            let i = nearest(&left, at);
+            let p = left.swap_remove(i);
+            let over = Move::Rapid(DVec3::new(p.x, p.y, safe_z));
+            if out.last() != Some(&over) {
+                out.push(over);
+            }
+            out.push(Move::Linear(DVec3::new(p.x, p.y, z)));
+            out.push(Move::Rapid(DVec3::new(p.x, p.y, safe_z)));
+            at = p;
+        }
+        // Paths.
+        let mut todo: Vec<Vec<(DVec2, f64)>> = cut.paths.iter().map(paths::steps).collect();
+        while !todo.is_empty() {
+            let (i, reverse) = nearest_path(&todo, at);
+            let mut steps = todo.swap_remove(i);
+            if reverse {
+                steps = reversed(&steps);
+            }
+            let Some(&(start, _)) = steps.first() else {
+                continue;
+            };
+            // Straight up and over at the safe height: a rapid to where we already are is dropped.
+            let over = Move::Rapid(DVec3::new(start.x, start.y, safe_z));
+            if out.last() != Some(&over) {
+                out.push(over);
+            }
+            out.push(Move::Linear(DVec3::new(start.x, start.y, z)));
+            for w in steps.windows(2) {
+                let ((a, bulge), (b, _)) = (w[0], w[1]);
+                let to = DVec3::new(b.x, b.y, z);
+                if bulge == 0.0 || (b - a).length() < 1e-9 {
+                    out.push(Move::Linear(to));
+                } else {
+                    out.push(Move::Arc {
+                        to,
+                        center: paths::arc_center(a, b, bulge),
+                        ccw: bulge > 0.0,
+                    });
+                }
+            }
+            let end = steps.last().map_or(start, |s| s.0);
+            out.push(Move::Rapid(DVec3::new(end.x, end.y, safe_z)));
+            at = end;
+        }
+    }
+    out
+}
+
+fn nearest(points: &[DVec2], at: DVec2) -> usize {
+    (0..points.len())
+        .min_by(|&i, &j| {
+            (points[i] - at)
+                .length_squared()
+                .total_cmp(&(points[j] - at).length_squared())
+                .then(i.cmp(&j))
+        })
+        .unwrap_or(0)
+}
+
+fn nearest_path(todo: &[Vec<(DVec2, f64)>], at: DVec2) -> (usize, bool) {
+    let mut best = (0usize, false, f64::INFINITY);
+    for (i, s) in todo.iter().enumerate() {
+        let (Some(first), Some(last)) = (s.first(), s.last()) else {
+            continue;
+        };
+        let closed = first.0 == last.0;
+        let d0 = (first.0 - at).length_squared();
+        if d0 < best.2 {
+            best = (i, false, d0);
+        }
+        if !closed {
+            let d1 = (last.0 - at).length_squared();
+            if d1 < best.2 {
+                best = (i, true, d1);
+            }
+        }
+    }
+    (best.0, best.1)
+}
+
+/// A chain of steps run the other way: each bulge belongs to the piece that now starts at the
+/// other end, with its sign turned.
+fn reversed(steps: &[(DVec2, f64)]) -> Vec<(DVec2, f64)> {
+    let n = steps.len();
+    (0..n)
+        .map(|k| {
+            let i = n - 1 - k;
+            let bulge = if i > 0 { -steps[i - 1].1 } else { 0.0 };
+            (steps[i].0, bulge)
+        })
+        .collect()
+}
+
+/// A block of moves for one cut.
+pub fn block(
+    cut: &Cut,
+    tool: usize,
+    phase: u32,
+    phase_name: &str,
+    safe_z: f64,
+    from: DVec2,
+) -> Block {
+    Block {
+        phase,
+        phase_name: phase_name.to_string(),
+        rule: cut.rule.clone(),
+        tool,
+        moves: moves(cut, safe_z, from),
+    }
+}

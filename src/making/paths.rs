@@ -1,0 +1,222 @@
+//! Tool paths in the plane: chains of segments and arcs as cavalier_contours polylines (arcs as
+//! bulges, so offsets keep true arcs and G2/G3 can be written), built from a shape's maximal
+//! elements and offset to a distance.
+
+use std::f64::consts::{PI, TAU};
+
+use cavalier_contours::polyline::{PlineSource, PlineSourceMut, Polyline};
+use glam::DVec2;
+
+use crate::geom::Tol;
+use crate::shape::{Geometry, Shape};
+
+pub type Path = Polyline<f64>;
+
+/// One piece of a chain: from `a` to `b`, straight (bulge 0) or an arc of `bulge`.
+#[derive(Debug, Clone, Copy)]
+struct Piece {
+    a: DVec2,
+    b: DVec2,
+    bulge: f64,
+}
+
+impl Piece {
+    fn reversed(self) -> Piece {
+        Piece {
+            a: self.b,
+            b: self.a,
+            bulge: -self.bulge,
+        }
+    }
+}
+
+/// The pieces of a shape's lines and arcs; arcs over half a turn are split (a bulge is at most
+/// 1, a half circle).
+fn pieces(s: &Shape) -> Vec<Piece> {
+    let mut out = Vec::new();
+    for e in s.elements() {
+        match e.geometry {
+            Geometry::Segment { a, b } => out.push(Piece { a, b, bulge: 0.0 }),
+            Geometry::Circle { center, radius } => {
+                let at = |t: f64| center + radius * DVec2::new(t.cos(), t.sin());
+                out.push(Piece {
+                    a: at(0.0),
+                    b: at(PI),
+                    bulge: 1.0,
+                });
+                out.push(Piece {
+                    a: at(PI),
+                    b: at(TAU),
+                    bulge: 1.0,
+                });
+            }
+            Geometry::Arc {
+                center,
+                radius,
+                start,
+                end,
+            } => {
+                let sweep = end - start;
+                let n = (sweep / PI).ceil().max(1.0) as usize;
+                let step = sweep / n as f64;
+                let at = |t: f64| center + radius * DVec2::new(t.cos(), t.sin());
+                for k in 0..n {
+                    let t0 = start + step * k as f64;
+                    out.push(Piece {
+                        a: at(t0),
+                        b: at(t0 + step),
+                        bulge: (step / 4.0).tan(),
+                    });
+                }
+            }
+            Geometry::Point(_) => {}
+        }
+    }
+    out
+}
+
+/// Chains of pieces joined end to end where exactly two ends meet (a crossing of lines is not
+/// a join: the tool crosses it). Open chains first, then closed loops; the result is the same
+/// whatever order the shape listed its elements in, since shapes list them canonically.
+pub fn chains(s: &Shape) -> Vec<Path> {
+    let ps = pieces(s);
+    let tol: Tol = s.tol();
+    // Number the ends: nodes within the tolerance are one node.
+    let mut nodes: Vec<DVec2> = Vec::new();
+    let mut node_of = |p: DVec2| -> usize {
+        if let Some(i) = nodes.iter().position(|q| tol.same_point(p, *q)) {
+            i
+        } else {
+            nodes.push(p);
+            nodes.len() - 1
+        }
+    };
+    let ends: Vec<(usize, usize)> = ps.iter().map(|p| (node_of(p.a), node_of(p.b))).collect();
+    let mut degree = vec![0usize; nodes.len()];
+    for &(a, b) in &ends {
+        degree[a] += 1;
+        degree[b] += 1;
+    }
+    let mut at_node: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
+    for (i, &(a, b)) in ends.iter().enumerate() {
+        at_node[a].push(i);
+        at_node[b].push(i);
+    }
+    let mut used = vec![false; ps.len()];
+    let mut out = Vec::new();
+    let walk =
+        |start_piece: usize, start_node: usize, used: &mut Vec<bool>| -> (Vec<Piece>, bool) {
+            let mut chain = Vec::new();
+            let (mut piece, mut node) = (start_piece, start_node);
+            loop {
+                used[piece] = true;
+                let forward = ends[piece].0 == node;
+                let p = if forward {
+                    ps[piece]
+                } else {
+                    ps[piece].reversed()
+                };
+                node = if forward {
+                    ends[piece].1
+                } else {
+                    ends[piece].0
+                };
+                chain.push(p);
+                if node == start_node {
+                    return (chain, true);
+                }
+                if degree[node] != 2 {
+                    return (chain, false);
+                }
+                match at_node[node].iter().find(|&&q| !used[q]) {
+                    Some(&q) => piece = q,
+                    None => return (chain, false),
+                }
+            }
+        };
+    // Open chains start at ends that are not joins.
+    for n in 0..nodes.len() {
+        if degree[n] == 2 {
+            continue;
+        }
+        for &p in &at_node[n].clone() {
+            if !used[p] {
+                let (chain, closed) = walk(p, n, &mut used);
+                out.push(to_path(&chain, closed));
+            }
+        }
+    }
+    for p in 0..ps.len() {
+        if !used[p] {
+            let (chain, closed) = walk(p, ends[p].0, &mut used);
+            out.push(to_path(&chain, closed));
+        }
+    }
+    out
+}
+
+fn to_path(chain: &[Piece], closed: bool) -> Path {
+    let mut pl = if closed {
+        Polyline::new_closed()
+    } else {
+        Polyline::new()
+    };
+    for p in chain {
+        pl.add(p.a.x, p.a.y, p.bulge);
+    }
+    if !closed {
+        if let Some(last) = chain.last() {
+            pl.add(last.b.x, last.b.y, 0.0);
+        }
+    }
+    pl
+}
+
+/// Offsets of a path: `d > 0` to its left (inside of a counter-clockwise loop).
+pub fn offset(p: &Path, d: f64) -> Vec<Path> {
+    if d == 0.0 {
+        return vec![p.clone()];
+    }
+    p.parallel_offset(d)
+        .into_iter()
+        // An inward offset that reaches half the width leaves zero-area loops: drop them.
+        .filter(|q| !q.is_closed() || q.area().abs() > 1e-9 * (1.0 + d * d))
+        .collect()
+}
+
+/// The loop turned counter-clockwise (positive area), so that positive offsets go inside.
+pub fn counter_clockwise(p: &Path) -> Path {
+    if p.is_closed() && p.area() < 0.0 {
+        let mut q = p.clone();
+        q.invert_direction_mut();
+        q
+    } else {
+        p.clone()
+    }
+}
+
+/// The centre of the arc from `a` to `b` with `bulge`.
+pub fn arc_center(a: DVec2, b: DVec2, bulge: f64) -> DVec2 {
+    let chord = b - a;
+    let mid = 0.5 * (a + b);
+    // Distance from the chord's middle to the centre, towards the left for positive bulge.
+    let h = chord.length() * (1.0 - bulge * bulge) / (4.0 * bulge);
+    let left = DVec2::new(-chord.y, chord.x).normalize_or_zero();
+    mid + left * h
+}
+
+/// The vertices of a path as `(point, bulge to the next)`, closing loops back to the start.
+pub fn steps(p: &Path) -> Vec<(DVec2, f64)> {
+    let n = p.vertex_count();
+    let mut out: Vec<(DVec2, f64)> = (0..n)
+        .map(|i| {
+            let v = p.at(i);
+            (DVec2::new(v.x, v.y), v.bulge)
+        })
+        .collect();
+    if p.is_closed() && n > 0 {
+        let first = out[0].0;
+        out.push((first, 0.0));
+    }
+    out
+}

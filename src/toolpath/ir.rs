@@ -1,0 +1,160 @@
+//! The toolpath IR: what a program asks the machine to do, independent of any G-code dialect.
+//!
+//! The G-code writers print it and the stone simulation (later) executes it, so both agree by
+//! construction. Every block remembers the phase and the carving rule it came from. Coordinates
+//! are millimetres; the stock's top face is z = 0 and cutting goes to negative z.
+
+use glam::{DVec2, DVec3};
+
+/// The shape of a cutting tool.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ToolKind {
+    /// Flat end mill.
+    Flat,
+    /// Ball end mill (radius = diameter / 2).
+    Ball,
+    /// V-bit with the included angle (radians) and a flat tip of the given diameter.
+    V { angle: f64, tip: f64 },
+    /// Bull nose: flat with rounded corners of the given radius.
+    Bull { corner: f64 },
+    /// Drill with a point angle (radians).
+    Drill { point: f64 },
+}
+
+impl ToolKind {
+    pub fn name(&self) -> &'static str {
+        match self {
+            ToolKind::Flat => "flat end mill",
+            ToolKind::Ball => "ball end mill",
+            ToolKind::V { .. } => "V-bit",
+            ToolKind::Bull { .. } => "bull nose",
+            ToolKind::Drill { .. } => "drill",
+        }
+    }
+}
+
+/// A cutting tool with its feeds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tool {
+    pub kind: ToolKind,
+    /// Cutting diameter (for a V-bit: the diameter at the top of its flutes).
+    pub diameter: f64,
+    /// Length of the cutting part: no cut may go deeper.
+    pub flute_length: f64,
+    /// Feed rate in mm/min.
+    pub feed: f64,
+    /// Plunge rate in mm/min.
+    pub plunge: f64,
+    /// Spindle speed in rpm.
+    pub spindle: f64,
+}
+
+impl Tool {
+    /// The width a tool cuts at a depth below its tip (the V-bit's grows with depth).
+    pub fn width_at(&self, depth: f64) -> f64 {
+        match self.kind {
+            ToolKind::V { angle, tip } => {
+                (tip + 2.0 * depth * (angle / 2.0).tan()).min(self.diameter)
+            }
+            ToolKind::Ball => {
+                let r = self.diameter / 2.0;
+                let d = depth.min(r);
+                2.0 * (r * r - (r - d) * (r - d)).max(0.0).sqrt()
+            }
+            _ => self.diameter,
+        }
+    }
+
+    pub fn describe(&self) -> String {
+        let extra = match self.kind {
+            ToolKind::V { angle, tip } => {
+                format!(", {:.0}° with tip {:.3} mm", angle.to_degrees(), tip)
+            }
+            ToolKind::Bull { corner } => format!(", corner radius {corner:.3} mm"),
+            ToolKind::Drill { point } => format!(", point {:.0}°", point.to_degrees()),
+            _ => String::new(),
+        };
+        format!("{} {:.3} mm{extra}", self.kind.name(), self.diameter)
+    }
+}
+
+/// The block of material being carved.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Stock {
+    /// A block `width × depth × thickness` with its corner at x = y = 0 and its top at z = 0.
+    Block {
+        width: f64,
+        depth: f64,
+        thickness: f64,
+        material: String,
+    },
+}
+
+impl Stock {
+    pub fn thickness(&self) -> f64 {
+        match self {
+            Stock::Block { thickness, .. } => *thickness,
+        }
+    }
+
+    pub fn describe(&self) -> String {
+        match self {
+            Stock::Block {
+                width,
+                depth,
+                thickness,
+                material,
+            } => format!("block {width} x {depth} x {thickness} mm of {material}"),
+        }
+    }
+}
+
+/// One motion of the tool.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Move {
+    /// At rapid speed, only at the safe height or straight up/down to it.
+    Rapid(DVec3),
+    /// A straight cutting move at the block's feed (or its plunge rate when only z goes down).
+    Linear(DVec3),
+    /// An arc in the XY plane (G17) to `to`, about `center`, counter-clockwise when `ccw`.
+    Arc { to: DVec3, center: DVec2, ccw: bool },
+}
+
+impl Move {
+    pub fn end(&self) -> DVec3 {
+        match *self {
+            Move::Rapid(p) | Move::Linear(p) => p,
+            Move::Arc { to, .. } => to,
+        }
+    }
+}
+
+/// Moves made with one tool for one carving rule of one phase.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Block {
+    /// The phase number, as the thesis numbers them (1, 2, 3, ...).
+    pub phase: u32,
+    pub phase_name: String,
+    /// What made the moves, e.g. "engrave along at 0.5 mm, both sides, depth 1 mm".
+    pub rule: String,
+    /// Index into `Toolpath::tools`.
+    pub tool: usize,
+    pub moves: Vec<Move>,
+}
+
+/// A whole job: the stock, the tools, and the blocks in cut order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Toolpath {
+    pub stock: Stock,
+    pub tools: Vec<Tool>,
+    /// Height of every rapid move across the work.
+    pub safe_z: f64,
+    pub blocks: Vec<Block>,
+}
+
+impl Toolpath {
+    /// Number of moves in all blocks.
+    pub fn move_count(&self) -> usize {
+        self.blocks.iter().map(|b| b.moves.len()).sum()
+    }
+}
