@@ -127,11 +127,11 @@ pub fn moves(cut: &Cut, safe_z: f64, from: DVec2) -> Vec<Move> {
             out.push(Move::Rapid(DVec3::new(p.x, p.y, safe_z)));
             at = p;
         }
-        // Paths.
-        let mut todo: Vec<Vec<(DVec2, f64)>> = cut.paths.iter().map(paths::steps).collect();
-        while !todo.is_empty() {
-            let (i, reverse) = nearest_path(&todo, at);
-            let mut steps = todo.swap_remove(i);
+        // Paths, nearest end first.
+        let all: Vec<Vec<(DVec2, f64)>> = cut.paths.iter().map(paths::steps).collect();
+        let mut index = EndIndex::new(&all);
+        while let Some((i, reverse)) = index.take_nearest(at) {
+            let mut steps = all[i].clone();
             if reverse {
                 steps = reversed(&steps);
             }
@@ -176,27 +176,6 @@ fn nearest(points: &[DVec2], at: DVec2) -> usize {
         .unwrap_or(0)
 }
 
-fn nearest_path(todo: &[Vec<(DVec2, f64)>], at: DVec2) -> (usize, bool) {
-    let mut best = (0usize, false, f64::INFINITY);
-    for (i, s) in todo.iter().enumerate() {
-        let (Some(first), Some(last)) = (s.first(), s.last()) else {
-            continue;
-        };
-        let closed = first.0 == last.0;
-        let d0 = (first.0 - at).length_squared();
-        if d0 < best.2 {
-            best = (i, false, d0);
-        }
-        if !closed {
-            let d1 = (last.0 - at).length_squared();
-            if d1 < best.2 {
-                best = (i, true, d1);
-            }
-        }
-    }
-    (best.0, best.1)
-}
-
 /// A chain of steps run the other way: each bulge belongs to the piece that now starts at the
 /// other end, with its sign turned.
 fn reversed(steps: &[(DVec2, f64)]) -> Vec<(DVec2, f64)> {
@@ -225,5 +204,103 @@ pub fn block(
         rule: cut.rule.clone(),
         tool,
         moves: moves(cut, safe_z, from),
+    }
+}
+
+/// The start and end points of paths in grid cells, for finding the nearest one quickly (the
+/// greedy order of a million short engraving strokes would otherwise be quadratic).
+struct EndIndex {
+    cell: f64,
+    cells: std::collections::HashMap<(i64, i64), Vec<(usize, bool)>, std::hash::BuildHasherDefault<crate::rules::registration::CellHasher>>,
+    ends: Vec<(DVec2, DVec2, bool)>,
+    done: Vec<bool>,
+    left: usize,
+    lo: DVec2,
+    hi: DVec2,
+}
+
+impl EndIndex {
+    fn new(all: &[Vec<(DVec2, f64)>]) -> EndIndex {
+        let mut ends = Vec::with_capacity(all.len());
+        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for s in all {
+            let (a, b) = match (s.first(), s.last()) {
+                (Some(a), Some(b)) => (a.0, b.0),
+                _ => (DVec2::ZERO, DVec2::ZERO),
+            };
+            lo = lo.min(a).min(b);
+            hi = hi.max(a).max(b);
+            ends.push((a, b, a == b));
+        }
+        let area = ((hi - lo).x * (hi - lo).y).max(1e-12);
+        let cell = (area / all.len().max(1) as f64).sqrt().max(1e-9);
+        let mut cells: std::collections::HashMap<(i64, i64), Vec<(usize, bool)>, _> = Default::default();
+        let key = |p: DVec2| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+        for (i, &(a, b, closed)) in ends.iter().enumerate() {
+            cells.entry(key(a)).or_insert_with(Vec::new).push((i, false));
+            if !closed {
+                cells.entry(key(b)).or_insert_with(Vec::new).push((i, true));
+            }
+        }
+        EndIndex { cell, cells, done: vec![false; ends.len()], left: ends.len(), ends, lo, hi }
+    }
+
+    /// The nearest path end not yet taken: the path and whether to run it backwards.
+    fn take_nearest(&mut self, at: DVec2) -> Option<(usize, bool)> {
+        if self.left == 0 {
+            return None;
+        }
+        let (cx, cy) = ((at.x / self.cell).floor() as i64, (at.y / self.cell).floor() as i64);
+        // The farthest ring that can hold an end: the bounds' corners, in cells.
+        let cell_of = |v: f64| (v / self.cell).floor() as i64;
+        let span = [
+            (cell_of(self.lo.x) - cx).abs(),
+            (cell_of(self.hi.x) - cx).abs(),
+            (cell_of(self.lo.y) - cy).abs(),
+            (cell_of(self.hi.y) - cy).abs(),
+        ]
+        .into_iter()
+        .max()
+        .unwrap_or(0)
+            + 1;
+        let mut best: Option<(f64, usize, bool)> = None;
+        let mut ring = 0i64;
+        while ring <= span {
+            for dx in -ring..=ring {
+                for dy in -ring..=ring {
+                    if dx.abs() != ring && dy.abs() != ring {
+                        continue;
+                    }
+                    if let Some(v) = self.cells.get(&(cx + dx, cy + dy)) {
+                        for &(i, rev) in v {
+                            if self.done[i] {
+                                continue;
+                            }
+                            let p = if rev { self.ends[i].1 } else { self.ends[i].0 };
+                            let d = (p - at).length_squared();
+                            let better = match best {
+                                None => true,
+                                Some((bd, bi, br)) => d < bd || (d == bd && (i, rev) < (bi, br)),
+                            };
+                            if better {
+                                best = Some((d, i, rev));
+                            }
+                        }
+                    }
+                }
+            }
+            // Anything in a further ring is at least `ring` cells away.
+            if let Some((bd, _, _)) = best {
+                let reach = ring as f64 * self.cell;
+                if bd <= reach * reach {
+                    break;
+                }
+            }
+            ring += 1;
+        }
+        let (_, i, rev) = best?;
+        self.done[i] = true;
+        self.left -= 1;
+        Some((i, rev))
     }
 }

@@ -5,9 +5,13 @@
 use std::f64::consts::{PI, TAU};
 
 use cavalier_contours::polyline::{PlineSource, PlineSourceMut, Polyline};
+use std::collections::HashMap;
+use std::hash::BuildHasherDefault;
+
 use glam::DVec2;
 
 use crate::geom::Tol;
+use crate::rules::registration::CellHasher;
 use crate::shape::{Geometry, Shape};
 
 pub type Path = Polyline<f64>;
@@ -81,15 +85,24 @@ fn pieces(s: &Shape) -> Vec<Piece> {
 pub fn chains(s: &Shape) -> Vec<Path> {
     let ps = pieces(s);
     let tol: Tol = s.tol();
-    // Number the ends: nodes within the tolerance are one node.
+    // Number the ends: nodes within the tolerance are one node (found through grid cells).
     let mut nodes: Vec<DVec2> = Vec::new();
+    let cell = (tol.eps * 8.0).max(f64::MIN_POSITIVE);
+    let mut grid: HashMap<(i64, i64), Vec<usize>, BuildHasherDefault<CellHasher>> = HashMap::default();
     let mut node_of = |p: DVec2| -> usize {
-        if let Some(i) = nodes.iter().position(|q| tol.same_point(p, *q)) {
-            i
-        } else {
-            nodes.push(p);
-            nodes.len() - 1
+        let (cx, cy) = ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                if let Some(ids) = grid.get(&(cx + dx, cy + dy)) {
+                    if let Some(&i) = ids.iter().find(|&&i| tol.same_point(p, nodes[i])) {
+                        return i;
+                    }
+                }
+            }
         }
+        nodes.push(p);
+        grid.entry((cx, cy)).or_default().push(nodes.len() - 1);
+        nodes.len() - 1
     };
     let ends: Vec<(usize, usize)> = ps.iter().map(|p| (node_of(p.a), node_of(p.b))).collect();
     let mut degree = vec![0usize; nodes.len()];

@@ -1,0 +1,311 @@
+//! Toolpaths and G-code: offsets and stepovers against their definitions, GRBL's word set, and
+//! LinuxCNC's own interpreter (`rs274`) reading every file back, its canonical moves compared
+//! with the IR. Without `rs274` on the machine that check is skipped and says so, unless
+//! `MGR_REQUIRE_RS274` is set (CI sets it), when a missing `rs274` fails.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use glam::DVec3;
+use mgr::diag::SourceFile;
+use mgr::eval::{run_source, Loader, Value};
+use mgr::making::Making;
+use mgr::toolpath::gcode::{self, Dialect};
+use mgr::toolpath::ir::{Move, Toolpath};
+
+fn job(src: &str) -> Toolpath {
+    let out = run_source(&SourceFile::new("job.mgr", src), Loader::default());
+    let shown: String = out.diagnostics.iter().map(|d| d.render_plain()).collect();
+    assert!(!out.has_errors(), "{shown}");
+    match out.value {
+        Some(Value::Making(m)) => match m.as_ref() {
+            Making::Job(tp) => tp.clone(),
+            _ => panic!("not a job"),
+        },
+        _ => panic!("the program's last expression is not a job"),
+    }
+}
+
+fn cut_points(tp: &Toolpath) -> Vec<DVec3> {
+    tp.blocks
+        .iter()
+        .flat_map(|b| b.moves.iter())
+        .filter(|m| !matches!(m, Move::Rapid(_)))
+        .map(|m| m.end())
+        .collect()
+}
+
+const LINE: &str = r#"
+let stone = block(100mm, 60mm, 20mm)
+let t = flat(2mm)
+carve(stone, [phase(1, "along", [engrave(segment((10, 30), (90, 30)), t, 1mm, distance: 3mm)])])
+"#;
+
+#[test]
+fn engraving_at_a_distance_is_a_parallel_line_at_that_distance() {
+    let tp = job(LINE);
+    let pts = cut_points(&tp);
+    assert!(!pts.is_empty());
+    let mut ys: Vec<f64> = pts.iter().map(|p| (p.y * 1e6).round() / 1e6).collect();
+    ys.sort_by(f64::total_cmp);
+    ys.dedup();
+    assert_eq!(ys, vec![27.0, 33.0], "both sides, 3 mm from y = 30");
+    assert!(pts.iter().all(|p| (p.z + 1.0).abs() < 1e-9));
+    assert!(pts.iter().all(|p| p.x >= 10.0 - 1e-9 && p.x <= 90.0 + 1e-9));
+}
+
+const SQUARE_POCKET: &str = r#"
+let stone = block(60mm, 60mm, 20mm)
+let t = flat(4mm)
+let sq = polygon([(10, 10), (50, 10), (50, 50), (10, 50)])
+carve(stone, [phase(1, "pocket", [pocket(sq, t, 3mm, stepover: 1.5mm, stepdown: 1mm)])])
+"#;
+
+#[test]
+fn pocket_passes_stay_inside_the_region_and_respect_the_stepover() {
+    let tp = job(SQUARE_POCKET);
+    let pts = cut_points(&tp);
+    // The tool's centre never comes nearer the boundary than its radius (2 mm).
+    for p in &pts {
+        let inside = p.x.min(60.0 - p.x).min(p.y).min(60.0 - p.y) - 10.0;
+        assert!(inside >= 2.0 - 1e-6, "{p} is {inside} from the boundary");
+    }
+    // Three passes of 1 mm.
+    let mut zs: Vec<i64> = pts.iter().map(|p| (p.z * 1e6).round() as i64).collect();
+    zs.sort();
+    zs.dedup();
+    assert_eq!(zs, vec![-3_000_000, -2_000_000, -1_000_000]);
+    // Rings of a square pocket are squares 1.5 mm apart: their x extents step by 1.5 mm.
+    let mut xs: Vec<i64> = pts
+        .iter()
+        .filter(|p| p.z == -3.0 && p.x < 30.0)
+        .map(|p| (p.x * 1e4).round() as i64)
+        .collect();
+    xs.sort();
+    xs.dedup();
+    assert_eq!(xs[0], 120_000, "first ring at the tool's radius from the side");
+    for w in xs.windows(2) {
+        assert!(w[1] - w[0] <= 15_000, "gap {} > stepover", w[1] - w[0]);
+    }
+}
+
+#[test]
+fn grbl_output_uses_only_words_grbl_accepts() {
+    for src in [LINE, SQUARE_POCKET, TWO_TOOLS] {
+        let tp = job(src);
+        for (_, text) in gcode::write(&tp, Dialect::Grbl) {
+            for line in text.lines() {
+                let code = line.split('(').next().unwrap_or("");
+                for word in code.split_whitespace() {
+                    let letter = word.chars().next().unwrap();
+                    assert!("GMXYZIJFS".contains(letter), "GRBL has no `{word}` ({line})");
+                    if letter == 'G' {
+                        assert!(["G0", "G1", "G2", "G3", "G17", "G21", "G90", "G94"].contains(&word), "{word}");
+                    }
+                    if letter == 'M' {
+                        assert!(["M2", "M3", "M5"].contains(&word), "{word}");
+                    }
+                }
+            }
+        }
+    }
+}
+
+const TWO_TOOLS: &str = r#"
+let stone = block(80mm, 80mm, 20mm)
+let g = translate(grid((0, 0), 12mm, 6), vec(40, 40))
+carve(stone, [
+    phase(1, "lines", [engrave(g, vbit(60deg, 6mm), 1mm)]),
+    phase(2, "holes", [drill_at(centers(g), drill(3mm), 4mm, stepdown: 2mm)]),
+])
+"#;
+
+#[test]
+fn grbl_gets_one_file_per_tool_and_linuxcnc_one_with_tool_changes() {
+    let tp = job(TWO_TOOLS);
+    let grbl = gcode::write(&tp, Dialect::Grbl);
+    assert_eq!(grbl.len(), 2);
+    let cnc = gcode::write(&tp, Dialect::LinuxCnc);
+    assert_eq!(cnc.len(), 1);
+    assert!(cnc[0].1.contains("T1 M6") && cnc[0].1.contains("T2 M6"));
+    for (_, text) in cnc.iter().chain(&grbl) {
+        let spindle = text.find(" M3").expect("spindle on");
+        let first_cut = text.find("G1 ").expect("a cut");
+        assert!(spindle < first_cut, "spindle on before cutting");
+        assert!(text.trim_end().ends_with("M2"));
+        assert!(text.starts_with("(mgr toolpath"));
+    }
+}
+
+/// Parse `rs274`'s canonical output into end points of motions.
+fn canon_moves(canon: &str) -> Vec<DVec3> {
+    let mut out = Vec::new();
+    for line in canon.lines() {
+        for (name, xi, yi, zi) in [
+            ("STRAIGHT_TRAVERSE(", 0, 1, 2),
+            ("STRAIGHT_FEED(", 0, 1, 2),
+            ("ARC_FEED(", 0, 1, 5),
+        ] {
+            if let Some(start) = line.find(name) {
+                let args: Vec<f64> = line[start + name.len()..]
+                    .trim_end_matches(')')
+                    .split(',')
+                    .filter_map(|a| a.trim().parse().ok())
+                    .collect();
+                out.push(DVec3::new(args[xi], args[yi], args[zi]));
+            }
+        }
+    }
+    out
+}
+
+/// The end points the G-code should move through: the IR's moves plus the writer's opening and
+/// closing rises to the safe height.
+fn expected_moves(tp: &Toolpath, tools: Option<usize>) -> Vec<DVec3> {
+    let mut out = vec![DVec3::new(0.0, 0.0, tp.safe_z)];
+    for b in &tp.blocks {
+        if tools.is_some_and(|t| t != b.tool) {
+            continue;
+        }
+        out.extend(b.moves.iter().map(|m| m.end()));
+    }
+    let last = *out.last().unwrap();
+    out.push(DVec3::new(last.x, last.y, tp.safe_z));
+    out
+}
+
+fn rs274() -> Option<PathBuf> {
+    let found = Command::new("rs274").arg("--help").output().is_ok()
+        || Path::new("/usr/bin/rs274").exists();
+    if found {
+        return Some(PathBuf::from("rs274"));
+    }
+    if std::env::var_os("MGR_REQUIRE_RS274").is_some() {
+        panic!("MGR_REQUIRE_RS274 is set but rs274 (Debian package linuxcnc-uspace) is not installed");
+    }
+    eprintln!("SKIPPED: rs274 is not installed (apt-get install linuxcnc-uspace): LinuxCNC's check of the G-code did not run");
+    None
+}
+
+fn check_with_rs274(tp: &Toolpath, name: &str) {
+    let Some(rs) = rs274() else { return };
+    let dir = std::env::temp_dir().join(format!("mgr-rs274-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let tbl = dir.join("tools.tbl");
+    std::fs::write(&tbl, gcode::tool_table(tp)).unwrap();
+    // GRBL's stricter arc check: radii at both ends must agree within 0.005 mm.
+    let ini = dir.join("grbl.ini");
+    std::fs::write(&ini, "[RS274NGC]\nCENTER_ARC_RADIUS_TOLERANCE_MM = 0.005\n").unwrap();
+    let mut files: Vec<(PathBuf, Option<usize>, bool)> = Vec::new();
+    for (suffix, text) in gcode::write(tp, Dialect::LinuxCnc) {
+        let p = dir.join(format!("{name}{suffix}.ngc"));
+        std::fs::write(&p, text).unwrap();
+        files.push((p, None, false));
+    }
+    let grbl = gcode::write(tp, Dialect::Grbl);
+    let several = grbl.len() > 1;
+    for (k, (suffix, text)) in grbl.into_iter().enumerate() {
+        let p = dir.join(format!("{name}{suffix}.grbl.nc"));
+        std::fs::write(&p, text).unwrap();
+        // One file per tool: the k-th tool in order of first use.
+        let mut used: Vec<usize> = Vec::new();
+        for b in &tp.blocks {
+            if !used.contains(&b.tool) {
+                used.push(b.tool);
+            }
+        }
+        files.push((p, several.then(|| used[k]), true));
+    }
+    for (file, tool, strict) in files {
+        let canon = dir.join("out.canon");
+        let mut cmd = Command::new(&rs);
+        cmd.arg("-g");
+        if strict {
+            cmd.arg("-i").arg(&ini);
+        }
+        let out = cmd
+            .arg("-t")
+            .arg(&tbl)
+            .arg(&file)
+            .arg(&canon)
+            .stdin(std::process::Stdio::null())
+            .output()
+            .expect("rs274 runs");
+        assert!(
+            out.status.success(),
+            "rs274 rejected {}: {}{}",
+            file.display(),
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let got = canon_moves(&std::fs::read_to_string(&canon).unwrap());
+        let want = expected_moves(tp, tool);
+        assert_eq!(got.len(), want.len(), "{}: move count", file.display());
+        for (g, w) in got.iter().zip(&want) {
+            assert!((*g - *w).length() <= 1e-3, "{}: {g} vs {w}", file.display());
+        }
+    }
+}
+
+#[test]
+fn linuxcnc_reads_the_g_code_back_as_the_ir() {
+    for (name, src) in [("line", LINE), ("pocket", SQUARE_POCKET), ("two-tools", TWO_TOOLS)] {
+        check_with_rs274(&job(src), name);
+    }
+}
+
+#[test]
+fn every_example_job_passes_linuxcnc() {
+    for entry in std::fs::read_dir("examples").unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().is_none_or(|e| e != "mgr") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&p).unwrap();
+        let out = run_source(&SourceFile::new(p.display().to_string(), text), Loader::default());
+        for e in &out.emits {
+            if let Value::Making(m) = &e.value {
+                if let Making::Job(tp) = m.as_ref() {
+                    check_with_rs274(tp, &e.name);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_carving_parameters_are_diagnostics() {
+    let code = |src: &str| {
+        let out = run_source(&SourceFile::new("bad.mgr", src), Loader::default());
+        out.diagnostics.iter().find(|d| d.is_error()).map(|d| d.code).unwrap_or("no error")
+    };
+    let base = "let stone = block(50mm, 50mm, 10mm)\nlet t = flat(2mm, flute: 8mm)\nlet sq = polygon([(5, 5), (45, 5), (45, 45), (5, 45)])\n";
+    assert_eq!(code(&format!("{base}engrave(sq, t, 9mm)")), "mgr::making::too-deep");
+    assert_eq!(code(&format!("{base}carve(stone, [phase(1, \"x\", [engrave(sq, flat(2mm, flute: 30mm), 12mm)])])")), "mgr::making::too-deep");
+    assert_eq!(code(&format!("{base}engrave(sq, t, -1mm)")), "mgr::making::adds-material");
+    assert_eq!(code(&format!("{base}pocket(sq, t, 1mm, stepover_ratio: 0)")), "mgr::eval::out-of-range");
+    assert_eq!(code(&format!("{base}pocket(sq, t, 1mm, stepover_ratio: 1.5)")), "mgr::eval::out-of-range");
+    assert_eq!(code(&format!("{base}pocket(sq, t, 1mm, stepover: 3mm)")), "mgr::eval::out-of-range");
+    assert_eq!(code(&format!("{base}carve(stone, [phase(2, \"a\", [engrave(sq, t, 1mm)]), phase(1, \"b\", [engrave(sq, t, 1mm)])])")), "mgr::making::phase-order");
+    assert_eq!(code(&format!("{base}phase(1, \"a\", [engrave(sq, t, 1mm), engrave(sq, flat(3mm), 1mm)])")), "mgr::making::phase-tools");
+    // A tool wider than a part: the part is skipped with a warning that names it.
+    let out = run_source(
+        &SourceFile::new("wide.mgr", format!("{base}let small = polygon([(1, 1), (2, 1), (2, 2), (1, 2)])\npocket(small + sq, flat(3mm), 1mm)")),
+        Loader::default(),
+    );
+    assert!(!out.has_errors());
+    let w = out.diagnostics.iter().find(|d| d.code == "mgr::making::tool-too-wide").expect("a warning");
+    assert!(w.message.contains("part 1"), "{}", w.message);
+}
+
+#[test]
+fn large_jobs_write_every_move() {
+    // Speed is measured by `cargo bench --bench gcode`; this checks a large job writes in full.
+    let mut tp = job(LINE);
+    let b = tp.blocks[0].clone();
+    for _ in 0..200 {
+        tp.blocks.push(b.clone());
+    }
+    let text = &gcode::write(&tp, Dialect::LinuxCnc)[0].1;
+    assert_eq!(text.matches("\nG1 ").count(), 201 * b.moves.iter().filter(|m| matches!(m, Move::Linear(_))).count());
+}
