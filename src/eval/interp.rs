@@ -132,6 +132,16 @@ impl Interp {
         }
     }
 
+    /// Start the next input of a session (the REPL) with a fresh budget: the step count and
+    /// call depth are per input, not per session, and nothing is left of an earlier run that
+    /// stopped half-way.
+    pub fn reset_budget(&mut self) {
+        self.steps = 0;
+        self.depth = 0;
+        self.files.clear();
+        self.loading.clear();
+    }
+
     fn file(&self) -> Arc<SourceFile> {
         self.files
             .last()

@@ -70,7 +70,8 @@ fn subshapes(_: &mut Interp, a: &Args) -> R {
     ))
 }
 
-fn first_of_each(m: &Matches) -> Vec<crate::geom::Similarity> {
+/// One transformation per distinct subshape: the first of each, in canonical order.
+pub fn first_of_each(m: &Matches) -> Vec<crate::geom::Similarity> {
     let mut out = Vec::with_capacity(m.subshapes);
     for (i, t) in m.transforms.iter().enumerate() {
         if i == 0 || m.subshape_of[i] != m.subshape_of[i - 1] {
