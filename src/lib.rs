@@ -11,6 +11,7 @@ pub mod geom;
 pub mod io;
 pub mod output;
 pub mod render;
+pub mod repl;
 pub mod rules;
 pub mod shape;
 pub mod syntax;
