@@ -79,3 +79,8 @@ pub fn render(path: &Path, to: &Path, name: Option<&str>, size: u32, color: bool
         Err(diags) => exit(report(&diags, color)),
     }
 }
+
+/// `mgr repl`: a session on the terminal, or over a script piped to standard input.
+pub fn repl(file: Option<&Path>, out: &Path) -> ExitCode {
+    crate::repl::run(file, out)
+}

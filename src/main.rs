@@ -48,6 +48,14 @@ enum Command {
         #[arg(long, default_value_t = 800)]
         size: u32,
     },
+    /// Explore derivations: define shapes and rules, list and picture matches, apply, undo, save.
+    Repl {
+        /// A `.mgr` program to load first; the last shape it emits starts the derivation.
+        file: Option<PathBuf>,
+        /// The folder for pictures and saved derivations (created if missing).
+        #[arg(long, short, default_value = "repl-out")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -65,6 +73,7 @@ fn main() -> ExitCode {
                 name,
                 size,
             } => cli::render(&file, &output, name.as_deref(), size, color),
+            Command::Repl { file, out } => cli::repl(file.as_deref(), &out),
         });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,
