@@ -137,7 +137,7 @@ fn edit_lines(mut engine: Engine) {
         .history_ignore_space(true)
         .completion_type(CompletionType::List)
         .build();
-    let mut editor: Editor<Helper, rustyline::history::DefaultHistory> =
+    let mut editor: Editor<Assist, rustyline::history::DefaultHistory> =
         match Editor::with_config(config) {
             Ok(e) => e,
             Err(e) => {
@@ -147,7 +147,7 @@ fn edit_lines(mut engine: Engine) {
                 return;
             }
         };
-    editor.set_helper(Some(Helper::of(&engine)));
+    editor.set_helper(Some(Assist::of(&engine)));
     let history = history_file();
     if let Some(h) = &history {
         let _ = editor.load_history(h);
@@ -161,7 +161,7 @@ fn edit_lines(mut engine: Engine) {
                 if reply.quit {
                     break;
                 }
-                editor.set_helper(Some(Helper::of(&engine)));
+                editor.set_helper(Some(Assist::of(&engine)));
             }
             // Ctrl-C drops the line being edited.
             Err(ReadlineError::Interrupted) => continue,
@@ -178,14 +178,14 @@ fn edit_lines(mut engine: Engine) {
 }
 
 /// What the line editor knows of the session: names to complete, and when an input is done.
-struct Helper {
+struct Assist {
     /// Names of the session, builtins, constants and keywords, sorted and distinct.
     names: Vec<String>,
     rules: Vec<String>,
 }
 
-impl Helper {
-    fn of(engine: &Engine) -> Helper {
+impl Assist {
+    fn of(engine: &Engine) -> Assist {
         let mut names = engine.names();
         names.extend(
             crate::eval::builtins::list()
@@ -200,7 +200,7 @@ impl Helper {
         names.extend(crate::syntax::lexer::KEYWORDS.iter().map(|k| k.to_string()));
         names.sort();
         names.dedup();
-        Helper {
+        Assist {
             names,
             rules: engine.rule_names(),
         }
@@ -246,7 +246,7 @@ impl Helper {
     }
 }
 
-impl Completer for Helper {
+impl Completer for Assist {
     type Candidate = Pair;
 
     fn complete(
@@ -269,7 +269,7 @@ impl Completer for Helper {
     }
 }
 
-impl Validator for Helper {
+impl Validator for Assist {
     fn validate(&self, ctx: &mut ValidationContext) -> rustyline::Result<ValidationResult> {
         Ok(if needs_more(ctx.input()) {
             ValidationResult::Incomplete
@@ -279,24 +279,24 @@ impl Validator for Helper {
     }
 }
 
-impl Hinter for Helper {
+impl Hinter for Assist {
     type Hint = String;
 }
 
-impl Highlighter for Helper {
+impl Highlighter for Assist {
     fn highlight<'l>(&self, line: &'l str, _pos: usize) -> Cow<'l, str> {
         Cow::Borrowed(line)
     }
 }
 
-impl rustyline::Helper for Helper {}
+impl rustyline::Helper for Assist {}
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn helper() -> Helper {
-        Helper {
+    fn assist() -> Assist {
+        Assist {
             names: vec!["circle".into(), "circular_grid".into(), "square".into()],
             rules: vec!["grow".into(), "mark".into()],
         }
@@ -304,7 +304,7 @@ mod tests {
 
     #[test]
     fn completes_commands_names_and_rules() {
-        let h = helper();
+        let h = assist();
         assert_eq!(h.candidates(":ma", 3), (0, vec![":matches".to_string()]));
         assert_eq!(
             h.candidates("let a = circ", 12),
