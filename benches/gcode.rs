@@ -32,9 +32,17 @@ carve(stone, [phase(1, "engrave", [engrave(layout, flat(0.5mm), 0.5mm)])])
     let file = SourceFile::new("bench.mgr", src);
     let (t, out) = best(3, || run_source(&file, Loader::default()));
     let Some(Value::Making(m)) = out.value else {
-        panic!("no job: {:?}", out.diagnostics.iter().map(|d| d.render_plain()).collect::<String>());
+        panic!(
+            "no job: {:?}",
+            out.diagnostics
+                .iter()
+                .map(|d| d.render_plain())
+                .collect::<String>()
+        );
     };
-    let Making::Job(tp) = m.as_ref() else { panic!("no job") };
+    let Making::Job(tp) = m.as_ref() else {
+        panic!("no job")
+    };
     let (tw, text) = best(3, || gcode::write(tp, Dialect::LinuxCnc));
     println!(
         "100,000-segment layout → toolpath ({} moves) and G-code: program {:.1} ms + writing {:.1} ms = {:.1} ms",

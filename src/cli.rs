@@ -218,3 +218,8 @@ pub fn builtins_listing(markdown: bool) -> String {
     }
     out
 }
+
+/// `mgr repl`: a session on the terminal, or over a script piped to standard input.
+pub fn repl(file: Option<&Path>, out: &Path) -> ExitCode {
+    crate::repl::run(file, out)
+}

@@ -12,6 +12,7 @@ pub mod io;
 pub mod making;
 pub mod output;
 pub mod render;
+pub mod repl;
 pub mod rules;
 pub mod shape;
 pub mod syntax;

@@ -73,6 +73,14 @@ enum Command {
         #[arg(long)]
         list: bool,
     },
+    /// Explore derivations: define shapes and rules, list and picture matches, apply, undo, save.
+    Repl {
+        /// A `.mgr` program to load first; the last shape it emits starts the derivation.
+        file: Option<PathBuf>,
+        /// The folder for pictures and saved derivations (created if missing).
+        #[arg(long, short, default_value = "repl-out")]
+        out: PathBuf,
+    },
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -119,6 +127,7 @@ fn main() -> ExitCode {
                 };
                 cli::match_files(&lhs, &design, group, json, list, color)
             }
+            Command::Repl { file, out } => cli::repl(file.as_deref(), &out),
         });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,

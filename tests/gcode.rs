@@ -83,7 +83,10 @@ fn pocket_passes_stay_inside_the_region_and_respect_the_stepover() {
         .collect();
     xs.sort();
     xs.dedup();
-    assert_eq!(xs[0], 120_000, "first ring at the tool's radius from the side");
+    assert_eq!(
+        xs[0], 120_000,
+        "first ring at the tool's radius from the side"
+    );
     for w in xs.windows(2) {
         assert!(w[1] - w[0] <= 15_000, "gap {} > stepover", w[1] - w[0]);
     }
@@ -98,9 +101,15 @@ fn grbl_output_uses_only_words_grbl_accepts() {
                 let code = line.split('(').next().unwrap_or("");
                 for word in code.split_whitespace() {
                     let letter = word.chars().next().unwrap();
-                    assert!("GMXYZIJFS".contains(letter), "GRBL has no `{word}` ({line})");
+                    assert!(
+                        "GMXYZIJFS".contains(letter),
+                        "GRBL has no `{word}` ({line})"
+                    );
                     if letter == 'G' {
-                        assert!(["G0", "G1", "G2", "G3", "G17", "G21", "G90", "G94"].contains(&word), "{word}");
+                        assert!(
+                            ["G0", "G1", "G2", "G3", "G17", "G21", "G90", "G94"].contains(&word),
+                            "{word}"
+                        );
                     }
                     if letter == 'M' {
                         assert!(["M2", "M3", "M5"].contains(&word), "{word}");
@@ -181,7 +190,9 @@ fn rs274() -> Option<PathBuf> {
         return Some(PathBuf::from("rs274"));
     }
     if std::env::var_os("MGR_REQUIRE_RS274").is_some() {
-        panic!("MGR_REQUIRE_RS274 is set but rs274 (Debian package linuxcnc-uspace) is not installed");
+        panic!(
+            "MGR_REQUIRE_RS274 is set but rs274 (Debian package linuxcnc-uspace) is not installed"
+        );
     }
     eprintln!("SKIPPED: rs274 is not installed (apt-get install linuxcnc-uspace): LinuxCNC's check of the G-code did not run");
     None
@@ -249,7 +260,11 @@ fn check_with_rs274(tp: &Toolpath, name: &str) {
 
 #[test]
 fn linuxcnc_reads_the_g_code_back_as_the_ir() {
-    for (name, src) in [("line", LINE), ("pocket", SQUARE_POCKET), ("two-tools", TWO_TOOLS)] {
+    for (name, src) in [
+        ("line", LINE),
+        ("pocket", SQUARE_POCKET),
+        ("two-tools", TWO_TOOLS),
+    ] {
         check_with_rs274(&job(src), name);
     }
 }
@@ -262,7 +277,10 @@ fn every_example_job_passes_linuxcnc() {
             continue;
         }
         let text = std::fs::read_to_string(&p).unwrap();
-        let out = run_source(&SourceFile::new(p.display().to_string(), text), Loader::default());
+        let out = run_source(
+            &SourceFile::new(p.display().to_string(), text),
+            Loader::default(),
+        );
         for e in &out.emits {
             if let Value::Making(m) = &e.value {
                 if let Making::Job(tp) = m.as_ref() {
@@ -277,24 +295,57 @@ fn every_example_job_passes_linuxcnc() {
 fn bad_carving_parameters_are_diagnostics() {
     let code = |src: &str| {
         let out = run_source(&SourceFile::new("bad.mgr", src), Loader::default());
-        out.diagnostics.iter().find(|d| d.is_error()).map(|d| d.code).unwrap_or("no error")
+        out.diagnostics
+            .iter()
+            .find(|d| d.is_error())
+            .map(|d| d.code)
+            .unwrap_or("no error")
     };
     let base = "let stone = block(50mm, 50mm, 10mm)\nlet t = flat(2mm, flute: 8mm)\nlet sq = polygon([(5, 5), (45, 5), (45, 45), (5, 45)])\n";
-    assert_eq!(code(&format!("{base}engrave(sq, t, 9mm)")), "mgr::making::too-deep");
-    assert_eq!(code(&format!("{base}carve(stone, [phase(1, \"x\", [engrave(sq, flat(2mm, flute: 30mm), 12mm)])])")), "mgr::making::too-deep");
-    assert_eq!(code(&format!("{base}engrave(sq, t, -1mm)")), "mgr::making::adds-material");
-    assert_eq!(code(&format!("{base}pocket(sq, t, 1mm, stepover_ratio: 0)")), "mgr::eval::out-of-range");
-    assert_eq!(code(&format!("{base}pocket(sq, t, 1mm, stepover_ratio: 1.5)")), "mgr::eval::out-of-range");
-    assert_eq!(code(&format!("{base}pocket(sq, t, 1mm, stepover: 3mm)")), "mgr::eval::out-of-range");
+    assert_eq!(
+        code(&format!("{base}engrave(sq, t, 9mm)")),
+        "mgr::making::too-deep"
+    );
+    assert_eq!(
+        code(&format!(
+            "{base}carve(stone, [phase(1, \"x\", [engrave(sq, flat(2mm, flute: 30mm), 12mm)])])"
+        )),
+        "mgr::making::too-deep"
+    );
+    assert_eq!(
+        code(&format!("{base}engrave(sq, t, -1mm)")),
+        "mgr::making::adds-material"
+    );
+    assert_eq!(
+        code(&format!("{base}pocket(sq, t, 1mm, stepover_ratio: 0)")),
+        "mgr::eval::out-of-range"
+    );
+    assert_eq!(
+        code(&format!("{base}pocket(sq, t, 1mm, stepover_ratio: 1.5)")),
+        "mgr::eval::out-of-range"
+    );
+    assert_eq!(
+        code(&format!("{base}pocket(sq, t, 1mm, stepover: 3mm)")),
+        "mgr::eval::out-of-range"
+    );
     assert_eq!(code(&format!("{base}carve(stone, [phase(2, \"a\", [engrave(sq, t, 1mm)]), phase(1, \"b\", [engrave(sq, t, 1mm)])])")), "mgr::making::phase-order");
-    assert_eq!(code(&format!("{base}phase(1, \"a\", [engrave(sq, t, 1mm), engrave(sq, flat(3mm), 1mm)])")), "mgr::making::phase-tools");
+    assert_eq!(
+        code(&format!(
+            "{base}phase(1, \"a\", [engrave(sq, t, 1mm), engrave(sq, flat(3mm), 1mm)])"
+        )),
+        "mgr::making::phase-tools"
+    );
     // A tool wider than a part: the part is skipped with a warning that names it.
     let out = run_source(
         &SourceFile::new("wide.mgr", format!("{base}let small = polygon([(1, 1), (2, 1), (2, 2), (1, 2)])\npocket(small + sq, flat(3mm), 1mm)")),
         Loader::default(),
     );
     assert!(!out.has_errors());
-    let w = out.diagnostics.iter().find(|d| d.code == "mgr::making::tool-too-wide").expect("a warning");
+    let w = out
+        .diagnostics
+        .iter()
+        .find(|d| d.code == "mgr::making::tool-too-wide")
+        .expect("a warning");
     assert!(w.message.contains("part 1"), "{}", w.message);
 }
 
@@ -307,5 +358,12 @@ fn large_jobs_write_every_move() {
         tp.blocks.push(b.clone());
     }
     let text = &gcode::write(&tp, Dialect::LinuxCnc)[0].1;
-    assert_eq!(text.matches("\nG1 ").count(), 201 * b.moves.iter().filter(|m| matches!(m, Move::Linear(_))).count());
+    assert_eq!(
+        text.matches("\nG1 ").count(),
+        201 * b
+            .moves
+            .iter()
+            .filter(|m| matches!(m, Move::Linear(_)))
+            .count()
+    );
 }

@@ -211,7 +211,7 @@ pub fn block(
 /// greedy order of a million short engraving strokes would otherwise be quadratic).
 struct EndIndex {
     cell: f64,
-    cells: std::collections::HashMap<(i64, i64), Vec<(usize, bool)>, std::hash::BuildHasherDefault<crate::rules::registration::CellHasher>>,
+    cells: crate::rules::registration::CellMap<Vec<(usize, bool)>>,
     ends: Vec<(DVec2, DVec2, bool)>,
     done: Vec<bool>,
     left: usize,
@@ -234,15 +234,27 @@ impl EndIndex {
         }
         let area = ((hi - lo).x * (hi - lo).y).max(1e-12);
         let cell = (area / all.len().max(1) as f64).sqrt().max(1e-9);
-        let mut cells: std::collections::HashMap<(i64, i64), Vec<(usize, bool)>, _> = Default::default();
+        let mut cells: std::collections::HashMap<(i64, i64), Vec<(usize, bool)>, _> =
+            Default::default();
         let key = |p: DVec2| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
         for (i, &(a, b, closed)) in ends.iter().enumerate() {
-            cells.entry(key(a)).or_insert_with(Vec::new).push((i, false));
+            cells
+                .entry(key(a))
+                .or_insert_with(Vec::new)
+                .push((i, false));
             if !closed {
                 cells.entry(key(b)).or_insert_with(Vec::new).push((i, true));
             }
         }
-        EndIndex { cell, cells, done: vec![false; ends.len()], left: ends.len(), ends, lo, hi }
+        EndIndex {
+            cell,
+            cells,
+            done: vec![false; ends.len()],
+            left: ends.len(),
+            ends,
+            lo,
+            hi,
+        }
     }
 
     /// The nearest path end not yet taken: the path and whether to run it backwards.
@@ -250,7 +262,10 @@ impl EndIndex {
         if self.left == 0 {
             return None;
         }
-        let (cx, cy) = ((at.x / self.cell).floor() as i64, (at.y / self.cell).floor() as i64);
+        let (cx, cy) = (
+            (at.x / self.cell).floor() as i64,
+            (at.y / self.cell).floor() as i64,
+        );
         // The farthest ring that can hold an end: the bounds' corners, in cells.
         let cell_of = |v: f64| (v / self.cell).floor() as i64;
         let span = [

@@ -88,7 +88,8 @@ pub fn chains(s: &Shape) -> Vec<Path> {
     // Number the ends: nodes within the tolerance are one node (found through grid cells).
     let mut nodes: Vec<DVec2> = Vec::new();
     let cell = (tol.eps * 8.0).max(f64::MIN_POSITIVE);
-    let mut grid: HashMap<(i64, i64), Vec<usize>, BuildHasherDefault<CellHasher>> = HashMap::default();
+    let mut grid: HashMap<(i64, i64), Vec<usize>, BuildHasherDefault<CellHasher>> =
+        HashMap::default();
     let mut node_of = |p: DVec2| -> usize {
         let (cx, cy) = ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
         for dx in -1..=1 {

@@ -216,12 +216,13 @@ impl std::hash::Hasher for CellHasher {
     }
 }
 
-type CellMap = HashMap<(i64, i64), Vec<u32>, BuildHasherDefault<CellHasher>>;
+/// A map keyed by integer grid cells, hashed with [`CellHasher`].
+pub type CellMap<V> = HashMap<(i64, i64), V, BuildHasherDefault<CellHasher>>;
 
 /// Finds the registration point at a position (within the tolerance) through a grid of cells
 /// a few tolerances wide; the cells are integers, so no float is ever hashed.
 pub struct PointLookup {
-    cells: CellMap,
+    cells: CellMap<Vec<u32>>,
     points: Vec<DVec2>,
     cell: f64,
     radius: f64,
@@ -231,7 +232,7 @@ impl PointLookup {
     pub fn new(reg: &Registration, tol: &Tol) -> PointLookup {
         let radius = tol.eps * 4.0;
         let cell = radius * 4.0;
-        let mut cells: CellMap = HashMap::default();
+        let mut cells: CellMap<Vec<u32>> = HashMap::default();
         for (i, p) in reg.points.iter().enumerate() {
             let key = (
                 (p.pos.x / cell).floor() as i64,

@@ -166,7 +166,7 @@ fn program(tp: &Toolpath, dialect: Dialect, tools: &[usize]) -> String {
             if dialect == Dialect::LinuxCnc {
                 let _ = writeln!(w.out, "T{} M6", b.tool + 1);
             }
-            w.out.push_str("S");
+            w.out.push('S');
             push_num(&mut w.out, t.spindle);
             w.out.push_str(" M3\n");
             w.feed = None;
