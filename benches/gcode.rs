@@ -21,10 +21,10 @@ fn best<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
 }
 
 fn main() {
-    // 100,000 segments of layout: a 250 × 200 lattice of unit squares' diagonals and sides
+    // 100,000 segments of layout
     // (short separate segments, as a drawing made of many strokes).
     let src = r#"
-let cells = for i in 0..250 { for j in 0..100 { segment((i * 1.2, j * 2.4), (i * 1.2 + 1, j * 2.4 + 1)) + segment((i * 1.2, j * 2.4 + 1.2), (i * 1.2 + 1, j * 2.4 + 1.2)) } }
+let cells = for i in 0..250 { for j in 0..200 { segment((i * 1.2, j * 1.2), (i * 1.2 + 1, j * 1.2 + 1)) + segment((i * 1.2 + 1.1, j * 1.2), (i * 1.2 + 1.1, j * 1.2 + 1)) } }
 let layout = sum(cells)
 let stone = block(320mm, 260mm, 20mm)
 carve(stone, [phase(1, "engrave", [engrave(layout, flat(0.5mm), 0.5mm)])])

@@ -232,8 +232,10 @@ impl EndIndex {
             hi = hi.max(a).max(b);
             ends.push((a, b, a == b));
         }
-        let area = ((hi - lo).x * (hi - lo).y).max(1e-12);
-        let cell = (area / all.len().max(1) as f64).sqrt().max(1e-9);
+        // About one end per cell, and never so small that the rings to search are many: a
+        // drawing of one long line has no area but still a length.
+        let extent = (hi - lo).max_element().max(1e-9);
+        let cell = (extent / (all.len().max(1) as f64).sqrt()).max(extent * 1e-4);
         let mut cells: std::collections::HashMap<(i64, i64), Vec<(usize, bool)>, _> =
             Default::default();
         let key = |p: DVec2| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
@@ -281,25 +283,50 @@ impl EndIndex {
         let mut best: Option<(f64, usize, bool)> = None;
         let mut ring = 0i64;
         while ring <= span {
-            for dx in -ring..=ring {
-                for dy in -ring..=ring {
-                    if dx.abs() != ring && dy.abs() != ring {
-                        continue;
-                    }
-                    if let Some(v) = self.cells.get(&(cx + dx, cy + dy)) {
-                        for &(i, rev) in v {
-                            if self.done[i] {
-                                continue;
-                            }
-                            let p = if rev { self.ends[i].1 } else { self.ends[i].0 };
-                            let d = (p - at).length_squared();
-                            let better = match best {
-                                None => true,
-                                Some((bd, bi, br)) => d < bd || (d == bd && (i, rev) < (bi, br)),
-                            };
-                            if better {
-                                best = Some((d, i, rev));
-                            }
+            if ring > 64 && best.is_none() {
+                // Far from everything that is left: a plain scan is cheaper than more rings.
+                best = (0..self.ends.len())
+                    .filter(|&i| !self.done[i])
+                    .flat_map(|i| {
+                        let (a, b, closed) = self.ends[i];
+                        let mut v = vec![((a - at).length_squared(), i, false)];
+                        if !closed {
+                            v.push(((b - at).length_squared(), i, true));
+                        }
+                        v
+                    })
+                    .min_by(|x, y| x.0.total_cmp(&y.0).then((x.1, x.2).cmp(&(y.1, y.2))));
+                break;
+            }
+            // The cells on the border of the square ring `ring` around (cx, cy).
+            let border: Vec<(i64, i64)> = if ring == 0 {
+                vec![(0, 0)]
+            } else {
+                let mut v = Vec::with_capacity(8 * ring as usize);
+                for d in -ring..=ring {
+                    v.push((d, -ring));
+                    v.push((d, ring));
+                }
+                for d in -ring + 1..ring {
+                    v.push((-ring, d));
+                    v.push((ring, d));
+                }
+                v
+            };
+            for (dx, dy) in border {
+                if let Some(v) = self.cells.get(&(cx + dx, cy + dy)) {
+                    for &(i, rev) in v {
+                        if self.done[i] {
+                            continue;
+                        }
+                        let p = if rev { self.ends[i].1 } else { self.ends[i].0 };
+                        let d = (p - at).length_squared();
+                        let better = match best {
+                            None => true,
+                            Some((bd, bi, br)) => d < bd || (d == bd && (i, rev) < (bi, br)),
+                        };
+                        if better {
+                            best = Some((d, i, rev));
                         }
                     }
                 }
