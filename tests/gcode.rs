@@ -184,10 +184,15 @@ fn expected_moves(tp: &Toolpath, tools: Option<usize>) -> Vec<DVec3> {
 }
 
 fn rs274() -> Option<PathBuf> {
-    let found = Command::new("rs274").arg("--help").output().is_ok()
-        || Path::new("/usr/bin/rs274").exists();
-    if found {
-        return Some(PathBuf::from("rs274"));
+    // Looked up on PATH without running it: every run of rs274 shares a tool file in $HOME,
+    // so runs must not overlap (see `RS274`).
+    let found = std::env::var_os("PATH").and_then(|paths| {
+        std::env::split_paths(&paths)
+            .map(|d| d.join("rs274"))
+            .find(|p| p.is_file())
+    });
+    if let Some(p) = found {
+        return Some(p);
     }
     if std::env::var_os("MGR_REQUIRE_RS274").is_some() {
         panic!(
@@ -198,8 +203,13 @@ fn rs274() -> Option<PathBuf> {
     None
 }
 
+/// rs274 runs one at a time: it keeps its tool table in a file under $HOME, and parallel runs
+/// were seen to lose their tools.
+static RS274: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn check_with_rs274(tp: &Toolpath, name: &str) {
     let Some(rs) = rs274() else { return };
+    let _one_at_a_time = RS274.lock().unwrap_or_else(|e| e.into_inner());
     let dir = std::env::temp_dir().join(format!("mgr-rs274-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let tbl = dir.join("tools.tbl");
@@ -230,6 +240,8 @@ fn check_with_rs274(tp: &Toolpath, name: &str) {
     for (file, tool, strict) in files {
         let canon = dir.join("out.canon");
         let mut cmd = Command::new(&rs);
+        // rs274 keeps a parameter file in its working folder: one folder per run.
+        cmd.current_dir(&dir);
         cmd.arg("-g");
         if strict {
             cmd.arg("-i").arg(&ini);
@@ -366,4 +378,32 @@ fn large_jobs_write_every_move() {
             .filter(|m| matches!(m, Move::Linear(_)))
             .count()
     );
+}
+
+#[test]
+fn the_g_code_of_every_example_is_snapshotted() {
+    let mut paths: Vec<_> = std::fs::read_dir("examples")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "mgr"))
+        .collect();
+    paths.sort();
+    for p in paths {
+        let text = std::fs::read_to_string(&p).unwrap();
+        let out = run_source(
+            &SourceFile::new(p.display().to_string(), text),
+            Loader::default(),
+        );
+        for e in &out.emits {
+            let Value::Making(m) = &e.value else { continue };
+            let Making::Job(tp) = m.as_ref() else {
+                continue;
+            };
+            for dialect in [Dialect::LinuxCnc, Dialect::Grbl] {
+                for (suffix, text) in gcode::write(tp, dialect) {
+                    insta::assert_snapshot!(format!("{}{suffix}.{}", e.name, dialect.name()), text);
+                }
+            }
+        }
+    }
 }
