@@ -3,7 +3,7 @@
 //! with the IR. Without `rs274` on the machine that check is skipped and says so, unless
 //! `MGR_REQUIRE_RS274` is set (CI sets it), when a missing `rs274` fails.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
 use glam::DVec3;
