@@ -6,6 +6,7 @@
 //! Sum, difference, product and the part relation are interval operations per carrier; carriers
 //! are matched up with the tolerance policy of [`crate::geom::tol`].
 
+pub mod arrangement;
 pub mod element;
 pub mod intervals;
 mod listing;

@@ -3,6 +3,7 @@
 
 mod constructions;
 mod core;
+mod definition;
 pub mod making;
 pub mod rules;
 pub mod schemas;
@@ -142,6 +143,7 @@ fn all() -> Vec<&'static Builtin> {
     v.extend(rules::BUILTINS.iter());
     v.extend(schemas::BUILTINS.iter());
     v.extend(making::BUILTINS.iter());
+    v.extend(definition::BUILTINS.iter());
     v
 }
 

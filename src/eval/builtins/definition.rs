@@ -1,0 +1,99 @@
+//! Definition rules (thesis §4.2): the planar parts of a layout to carve — the faces of its
+//! arrangement, chosen by number of sides, by area, or by a point inside.
+
+use cavalier_contours::polyline::PlineSource;
+use glam::DVec2;
+
+use super::{opt, req, Args, Builtin, Ty, DEGENERATE, RANGE};
+use crate::diag::Diagnostic;
+use crate::eval::interp::Interp;
+use crate::eval::value::{Number, Value};
+use crate::making::paths;
+use crate::shape::arrangement::{faces, Face};
+
+type R = Result<Value, Diagnostic>;
+
+fn face_list(a: &Args) -> Result<Vec<Face>, Diagnostic> {
+    let s = a.shape(0)?;
+    if s.lines().is_empty() && s.circles().is_empty() {
+        return Err(a.error(0, DEGENERATE, "a shape without lines or arcs has no faces"));
+    }
+    Ok(faces(&s))
+}
+
+/// `faces(shape, sides, min_area, max_area)`: the bounded regions the shape's lines and arcs
+/// divide the plane into, as closed boundaries, largest first; optionally only those with a
+/// number of sides (corners) or an area in a range.
+fn faces_fn(_: &mut Interp, a: &Args) -> R {
+    let all = face_list(a)?;
+    let sides = if a.has(1) {
+        Some(a.int_in(1, 1, 100_000)? as usize)
+    } else {
+        None
+    };
+    let min = if a.has(2) {
+        a.number_as(2, crate::eval::Dim { len: 2, ang: 0 })
+            .or_else(|_| a.scalar(2))?
+    } else {
+        0.0
+    };
+    let max = if a.has(3) {
+        a.number_as(3, crate::eval::Dim { len: 2, ang: 0 })
+            .or_else(|_| a.scalar(3))?
+    } else {
+        f64::INFINITY
+    };
+    if min > max {
+        return Err(a.error(2, RANGE, "`min_area` is larger than `max_area`"));
+    }
+    Ok(Value::list(
+        all.into_iter()
+            .filter(|f| sides.is_none_or(|n| f.sides == n) && f.area >= min && f.area <= max)
+            .map(|f| Value::shape(f.boundary))
+            .collect(),
+    ))
+}
+
+fn inside(p: DVec2, f: &Face) -> bool {
+    paths::chains(&f.boundary).iter().any(|c| {
+        c.is_closed()
+            && c.winding_number(cavalier_contours::core::math::Vector2::new(p.x, p.y)) != 0
+    })
+}
+
+/// `face_at(shape, point)`: the smallest face of the arrangement that holds the point.
+fn face_at(_: &mut Interp, a: &Args) -> R {
+    let all = face_list(a)?;
+    let p = a.point(1)?;
+    all.into_iter()
+        .filter(|f| inside(p, f))
+        .min_by(|x, y| x.area.total_cmp(&y.area))
+        .map(|f| Value::shape(f.boundary))
+        .ok_or_else(|| {
+            a.error(
+                1,
+                DEGENERATE,
+                format!("no face of the shape holds the point ({}, {})", p.x, p.y),
+            )
+        })
+}
+
+/// `area(shape)`: the area enclosed by the closed chains of a shape.
+fn area(_: &mut Interp, a: &Args) -> R {
+    let s = a.shape(0)?;
+    let total: f64 = paths::chains(&s)
+        .iter()
+        .filter(|c| c.is_closed())
+        .map(|c| c.area().abs())
+        .sum();
+    Ok(Value::Num(Number {
+        v: total,
+        dim: crate::eval::Dim { len: 2, ang: 0 },
+    }))
+}
+
+pub static BUILTINS: &[Builtin] = &[
+    Builtin { name: "faces", params: &[req("shape", Ty::Shape), opt("sides", Ty::Number), opt("min_area", Ty::Number), opt("max_area", Ty::Number)], variadic: false, ret: Ty::List, doc: "definition rule: the bounded regions of the shape's arrangement as closed boundaries, largest first; filter by sides or area (mm²)", run: faces_fn },
+    Builtin { name: "face_at", params: &[req("shape", Ty::Shape), req("point", Ty::Point)], variadic: false, ret: Ty::Shape, doc: "definition rule: the smallest face of the arrangement holding the point", run: face_at },
+    Builtin { name: "area", params: &[req("shape", Ty::Shape)], variadic: false, ret: Ty::Number, doc: "the area enclosed by a shape's closed chains (mm²)", run: area },
+];
