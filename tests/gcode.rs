@@ -407,3 +407,50 @@ fn the_g_code_of_every_example_is_snapshotted() {
         }
     }
 }
+
+#[test]
+fn zigzag_and_linear_pockets_stay_inside_with_their_stepover() {
+    for pattern in ["zigzag", "linear"] {
+        let src = format!(
+            r#"
+let stone = block(60mm, 60mm, 20mm)
+let hex = translate(inscribed(circle((0, 0), 20), 6), vec(30, 30))
+carve(stone, [phase(1, "pocket", [pocket(hex, flat(4mm), 2mm, stepover: 1.6mm, pattern: "{pattern}", angle: 30deg)])])
+"#
+        );
+        let tp = job(&src);
+        let pts = cut_points(&tp);
+        let (c, inradius) = (glam::DVec2::new(30.0, 30.0), 20.0 * 3f64.sqrt() / 2.0);
+        for p in &pts {
+            // Distance to the hexagon's sides (apothem directions at 30° + k·60°) ≥ tool radius.
+            let q = p.truncate() - c;
+            let worst = (0..6)
+                .map(|k| {
+                    let t = (30.0 + 60.0 * k as f64).to_radians();
+                    inradius - q.dot(glam::DVec2::new(t.cos(), t.sin()))
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(worst >= 2.0 - 1e-6, "{pattern}: {p} is {worst} from a side");
+        }
+        // Passes run along 30°: across that direction no gap between them (or the finishing
+        // ring's corners) is wider than the 1.6 mm stepover.
+        let n = glam::DVec2::new(-(30f64.to_radians().sin()), 30f64.to_radians().cos());
+        let mut offs: Vec<i64> = pts
+            .iter()
+            .map(|p| (n.dot(p.truncate()) * 1e3).round() as i64)
+            .collect();
+        offs.sort();
+        offs.dedup();
+        let lines: Vec<i64> = offs
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .filter(|g| *g > 1000)
+            .collect();
+        assert!(lines.iter().all(|g| *g <= 1602), "{pattern}: {lines:?}");
+        assert!(
+            lines.iter().filter(|g| (**g - 1600).abs() <= 2).count() >= 15,
+            "{pattern}: {lines:?}"
+        );
+        check_with_rs274(&tp, &format!("pocket-{pattern}"));
+    }
+}

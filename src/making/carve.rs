@@ -49,6 +49,9 @@ pub struct Cut {
     pub points: Vec<DVec2>,
     pub depths: Vec<f64>,
     pub rule: String,
+    /// Run every open path in its own direction (linear passes); otherwise a path may be run
+    /// backwards when its far end is nearer (zigzag).
+    pub one_way: bool,
 }
 
 /// Depths of the passes down to `depth` (positive, below the surface `top`) taking at most
@@ -108,6 +111,71 @@ pub fn pocket_paths(boundary: &Path, radius: f64, stepover: f64) -> Option<Vec<P
     Some(out)
 }
 
+/// Pocket pattern of parallel passes at `angle`, `stepover` apart, clipped to the region the
+/// tool's centre may reach (the boundary offset inward by its radius), then that inner
+/// boundary once round as a finishing pass. `None` when the tool does not fit.
+pub fn pocket_lines(boundary: &Path, radius: f64, stepover: f64, angle: f64) -> Option<Vec<Path>> {
+    use cavalier_contours::polyline::{PlineSourceMut, Polyline};
+    let b = paths::counter_clockwise(boundary);
+    let rings = paths::offset(&b, radius);
+    if rings.is_empty() {
+        return None;
+    }
+    let mut edges = Vec::new();
+    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    for r in &rings {
+        for e in paths::elements(r) {
+            let (a, b) = e.bounds();
+            lo = lo.min(a);
+            hi = hi.max(b);
+            edges.push(e);
+        }
+    }
+    let d = DVec2::new(angle.cos(), angle.sin());
+    let n = DVec2::new(-d.y, d.x);
+    let corners = [lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)];
+    let (nmin, nmax) = corners
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
+            (a.min(n.dot(*c)), b.max(n.dot(*c)))
+        });
+    let (dmin, dmax) = corners
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
+            (a.min(d.dot(*c)), b.max(d.dot(*c)))
+        });
+    let count = ((nmax - nmin) / stepover).floor() as usize + 1;
+    let offset0 = nmin + 0.5 * ((nmax - nmin) - stepover * (count - 1) as f64);
+    let mut out = Vec::new();
+    for k in 0..count.min(100_000) {
+        let c = offset0 + stepover * k as f64;
+        let line = crate::shape::Shape::from_elements([crate::shape::Element::segment(
+            n * c + d * (dmin - 1.0),
+            n * c + d * (dmax + 1.0),
+        )]);
+        let inside = crate::eval::builtins::schemas::clip_shape(&line, &edges, true);
+        let mut pieces: Vec<(DVec2, DVec2)> = inside
+            .elements()
+            .into_iter()
+            .filter_map(|e| match e.geometry {
+                crate::shape::Geometry::Segment { a, b } => {
+                    Some(if d.dot(b - a) >= 0.0 { (a, b) } else { (b, a) })
+                }
+                _ => None,
+            })
+            .collect();
+        pieces.sort_by(|x, y| d.dot(x.0).total_cmp(&d.dot(y.0)));
+        for (a, b) in pieces {
+            let mut pl: Polyline<f64> = Polyline::new();
+            pl.add(a.x, a.y, 0.0);
+            pl.add(b.x, b.y, 0.0);
+            out.push(pl);
+        }
+    }
+    out.extend(rings);
+    Some(out)
+}
+
 /// The moves of a cut: passes in depth order, paths in nearest-first order (open paths may be
 /// run backwards when their end is nearer), rapids only at `safe_z`.
 pub fn moves(cut: &Cut, safe_z: f64, from: DVec2) -> Vec<Move> {
@@ -132,7 +200,7 @@ pub fn moves(cut: &Cut, safe_z: f64, from: DVec2) -> Vec<Move> {
         let mut index = EndIndex::new(&all);
         while let Some((i, reverse)) = index.take_nearest(at) {
             let mut steps = all[i].clone();
-            if reverse {
+            if reverse && !cut.one_way {
                 steps = reversed(&steps);
             }
             let Some(&(start, _)) = steps.first() else {

@@ -234,3 +234,30 @@ pub fn steps(p: &Path) -> Vec<(DVec2, f64)> {
     }
     out
 }
+
+/// The segments and arcs of a path, as shape elements.
+pub fn elements(p: &Path) -> Vec<crate::shape::Element> {
+    let st = steps(p);
+    let mut out = Vec::new();
+    for w in st.windows(2) {
+        let ((a, bulge), (b, _)) = (w[0], w[1]);
+        if (b - a).length() < 1e-12 {
+            continue;
+        }
+        if bulge == 0.0 {
+            out.push(crate::shape::Element::segment(a, b));
+        } else {
+            let c = arc_center(a, b, bulge);
+            let r = (a - c).length();
+            let ang = |x: DVec2| (x - c).y.atan2((x - c).x);
+            let sweep = 4.0 * bulge.abs().atan();
+            let (s, _) = if bulge > 0.0 {
+                (ang(a), ang(b))
+            } else {
+                (ang(b), ang(a))
+            };
+            out.push(crate::shape::Element::arc(c, r, s, s + sweep));
+        }
+    }
+    out
+}

@@ -221,6 +221,7 @@ fn drill_at(_: &mut Interp, a: &Args) -> R {
         points,
         depths: carve::passes(0.0, depth, stepdown(a, 3)?),
         rule: format!("drill, depth {}", Number::length(depth)),
+        one_way: false,
     };
     op(cut, tool, depth)
 }
@@ -271,6 +272,7 @@ fn engrave(_: &mut Interp, a: &Args) -> R {
         points: Vec::new(),
         depths: carve::passes(0.0, depth, stepdown(a, 5)?),
         rule,
+        one_way: false,
     };
     op(cut, tool, depth)
 }
@@ -317,9 +319,33 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
         return Err(a.error(0, DEGENERATE, "a pocket needs closed shapes: there is no closed loop in this one")
             .with_help("a planar part is bounded by a closed chain of lines and arcs, e.g. `polygon(...)` or `circle(...)`"));
     }
+    let pattern = if a.has(6) {
+        a.string(6)?.to_string()
+    } else {
+        "offset".into()
+    };
+    let angle = if a.has(7) { a.angle(7)? } else { 0.0 };
+    if !matches!(pattern.as_str(), "offset" | "zigzag" | "linear") {
+        let d = a.error(
+            6,
+            RANGE,
+            format!("`pattern` is \"offset\", \"zigzag\" or \"linear\", found \"{pattern}\""),
+        );
+        return Err(if pattern == "spiral" {
+            d.with_help("a spiral pattern is not available yet: \"offset\" rings come closest")
+        } else {
+            d
+        });
+    }
     let mut rings = Vec::new();
     for (k, l) in loops.iter().enumerate() {
-        match carve::pocket_paths(l, tool.diameter / 2.0, step) {
+        let r = tool.diameter / 2.0;
+        let planned = if pattern == "offset" {
+            carve::pocket_paths(l, r, step)
+        } else {
+            carve::pocket_lines(l, r, step, angle)
+        };
+        match planned {
             Some(r) => rings.extend(r),
             None => i.warnings.push(
                 Diagnostic::warning(
@@ -340,10 +366,11 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
         points: Vec::new(),
         depths: carve::passes(0.0, depth, stepdown(a, 5)?),
         rule: format!(
-            "pocket, stepover {}, depth {}",
+            "pocket ({pattern}), stepover {}, depth {}",
             Number::length(step),
             Number::length(depth)
         ),
+        one_way: pattern == "linear",
     };
     op(cut, tool, depth)
 }
@@ -558,7 +585,7 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "drill", params: &[req("diameter", Ty::Length), opt("flute", Ty::Length), opt("feed", Ty::Number), opt("plunge", Ty::Number), opt("spindle", Ty::Number)], variadic: false, ret: Ty::Any, doc: "a drill", run: drill_tool },
     Builtin { name: "drill_at", params: &[req("points", Ty::Any), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: a hole at each point (a list, or a shape's points)", run: drill_at },
     Builtin { name: "engrave", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("distance", Ty::Length), opt("side", Ty::Str), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: the tool on the lines (distance 0) or along them at a distance m: \"both\", \"left\", \"right\", \"inside\", \"outside\"", run: engrave },
-    Builtin { name: "pocket", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepover", Ty::Length), opt("stepover_ratio", Ty::Number), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: clear the inside of each closed loop with offset rings (stepover default 40 % of the diameter)", run: pocket },
+    Builtin { name: "pocket", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepover", Ty::Length), opt("stepover_ratio", Ty::Number), opt("stepdown", Ty::Length), opt("pattern", Ty::Str), opt("angle", Ty::Angle)], variadic: false, ret: Ty::Any, doc: "carving rule: clear the inside of each closed loop: \"offset\" rings (default), \"zigzag\" or \"linear\" passes at `angle`, then a finishing pass; stepover default 40 % of the diameter", run: pocket },
     Builtin { name: "phase", params: &[req("number", Ty::Number), req("name", Ty::Str), req("operations", Ty::List)], variadic: false, ret: Ty::Any, doc: "a phase of the cut order: operations with one tool", run: phase },
     Builtin { name: "carve", params: &[req("stone", Ty::Any), req("phases", Ty::List), opt("safe", Ty::Length)], variadic: false, ret: Ty::Any, doc: "the phases in order on a stone: a job that `emit` writes as G-code (LinuxCNC and GRBL) and a toolpath picture", run: carve_job },
 ];

@@ -376,7 +376,18 @@ fn clip(_: &mut Interp, a: &Args) -> R {
             "the boundary has no lines or arcs to enclose anything",
         ));
     }
-    let tol = s.bounds().union(boundary.bounds()).tol();
+    Ok(Value::shape(clip_shape(&s, &edges, keep_inside)))
+}
+
+/// The parts of `s` inside (or outside) the closed boundary made of `edges`.
+pub fn clip_shape(s: &Shape, edges: &[Element], keep_inside: bool) -> Shape {
+    let mut b = crate::geom::tol::Bounds::default();
+    for e in edges {
+        let (lo, hi) = e.bounds();
+        b.add(lo, hi);
+    }
+    let tol = s.bounds().union(b).tol();
+    let edges = edges.to_vec();
     let mut out = Vec::new();
     for e in s.elements() {
         let keep = |p: DVec2| inside(p, &edges) == keep_inside;
@@ -444,7 +455,7 @@ fn clip(_: &mut Interp, a: &Args) -> R {
             }
         }
     }
-    Ok(Value::shape(Shape::from_elements(out)))
+    Shape::from_elements(out)
 }
 
 /// The circle through three points, or `None` when they are on a line.
