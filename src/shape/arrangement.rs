@@ -129,11 +129,10 @@ fn pieces_of(s: &Shape, tol: &Tol) -> Vec<Edge> {
                 let mut ts: Vec<f64> = pts
                     .iter()
                     .map(|p| {
-                        let mut t = (p.y - center.y).atan2(p.x - center.x);
-                        while t < s0 - 1e-12 {
-                            t += TAU;
-                        }
-                        t
+                        super::element::angle_from(
+                            s0 - 1e-12,
+                            (p.y - center.y).atan2(p.x - center.x),
+                        )
                     })
                     .filter(|t| *t <= s1 + 1e-12)
                     .collect();
@@ -168,31 +167,6 @@ fn pieces_of(s: &Shape, tol: &Tol) -> Vec<Edge> {
     out
 }
 
-fn on_arc(g: &Geometry, p: DVec2, tol: &Tol) -> bool {
-    match g {
-        Geometry::Arc {
-            center,
-            radius,
-            start,
-            end,
-        } => {
-            let slack = tol.eps / radius;
-            let mut t = (p - *center).y.atan2((p - *center).x);
-            while t < *start - slack {
-                t += TAU;
-            }
-            t <= *end + slack
-        }
-        Geometry::Segment { a, b } => {
-            let d = *b - *a;
-            let t = (p - *a).dot(d) / d.length_squared();
-            let slack = tol.eps / d.length();
-            (-slack..=1.0 + slack).contains(&t)
-        }
-        _ => true,
-    }
-}
-
 fn crossings(x: &Geometry, y: &Geometry, tol: &Tol) -> Vec<DVec2> {
     let carrier = |g: &Geometry| match *g {
         Geometry::Segment { a, b } => Some((Some((a, b - a)), None)),
@@ -215,7 +189,7 @@ fn crossings(x: &Geometry, y: &Geometry, tol: &Tol) -> Vec<DVec2> {
         _ => Vec::new(),
     };
     pts.into_iter()
-        .filter(|p| on_arc(x, *p, tol) && on_arc(y, *p, tol))
+        .filter(|p| x.spans(*p, tol.eps) && y.spans(*p, tol.eps))
         .collect()
 }
 

@@ -115,3 +115,36 @@ impl Element {
         }
     }
 }
+
+impl Geometry {
+    /// Whether a point on the element's carrier lies within the element — its span along a
+    /// line, its sweep along a circle — allowing `eps` at the ends.
+    pub fn spans(&self, p: DVec2, eps: f64) -> bool {
+        match self {
+            Geometry::Point(q) => (p - *q).length() <= eps,
+            Geometry::Segment { a, b } => {
+                let d = *b - *a;
+                let t = (p - *a).dot(d) / d.length_squared();
+                let slack = eps / d.length();
+                (-slack..=1.0 + slack).contains(&t)
+            }
+            Geometry::Circle { .. } => true,
+            Geometry::Arc {
+                center,
+                radius,
+                start,
+                end,
+            } => {
+                let slack = eps / radius;
+                let t = angle_from(*start - slack, (p - *center).y.atan2((p - *center).x));
+                t <= *end + slack
+            }
+        }
+    }
+}
+
+/// The angle `t` turned by whole turns to the first value at or after `from`.
+pub fn angle_from(from: f64, t: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    from + (t - from).rem_euclid(tau)
+}

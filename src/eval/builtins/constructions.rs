@@ -260,32 +260,6 @@ fn intersect_fn(_: &mut Interp, a: &Args) -> R {
     Ok(Value::list(pts.into_iter().map(Value::Point).collect()))
 }
 
-fn on_element(g: &Geometry, p: DVec2, tol: &Tol) -> bool {
-    match g {
-        Geometry::Point(q) => tol.same_point(p, *q),
-        Geometry::Segment { a, b } => {
-            let d = *b - *a;
-            let t = (p - *a).dot(d) / d.length_squared();
-            (-tol.eps..=1.0 + tol.eps).contains(&t) && (*a + t * d - p).length() <= tol.eps * 10.0
-        }
-        Geometry::Circle { .. } => true,
-        Geometry::Arc {
-            center,
-            start,
-            end,
-            radius,
-        } => {
-            let ang = (p - *center).y.atan2((p - *center).x);
-            let slack = tol.eps / radius;
-            let mut t = ang;
-            while t < *start - slack {
-                t += TAU;
-            }
-            t <= *end + slack
-        }
-    }
-}
-
 /// `crossings(a, b)`: where the drawn elements of `a` and `b` actually meet.
 fn crossings(_: &mut Interp, a: &Args) -> R {
     let (x, y) = (a.shape(0)?, a.shape(1)?);
@@ -298,9 +272,11 @@ fn crossings(_: &mut Interp, a: &Args) -> R {
                 continue;
             };
             if let Ok(v) = meet(p, q, &tol) {
-                pts.extend(v.into_iter().filter(|pt| {
-                    on_element(&e.geometry, *pt, &tol) && on_element(&f.geometry, *pt, &tol)
-                }));
+                pts.extend(
+                    v.into_iter().filter(|pt| {
+                        e.geometry.spans(*pt, tol.eps) && f.geometry.spans(*pt, tol.eps)
+                    }),
+                );
             }
         }
     }

@@ -190,7 +190,7 @@ fn extend(_: &mut Interp, a: &Args) -> R {
                     }
                     Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. } => {
                         for pt in intersect::line_circle(from, dir, center, radius, &tol) {
-                            if on_arc(&el.geometry, pt, &tol) {
+                            if el.geometry.spans(pt, tol.eps) {
                                 consider(pt);
                             }
                         }
@@ -219,25 +219,6 @@ fn extend(_: &mut Interp, a: &Args) -> R {
         });
     }
     Ok(Value::shape(Shape::from_elements(out)))
-}
-
-fn on_arc(g: &Geometry, p: DVec2, tol: &Tol) -> bool {
-    match g {
-        Geometry::Arc {
-            center,
-            radius,
-            start,
-            end,
-        } => {
-            let slack = tol.eps / radius;
-            let mut t = (p - *center).y.atan2((p - *center).x);
-            while t < *start - slack {
-                t += TAU;
-            }
-            t <= *end + slack
-        }
-        _ => true,
-    }
 }
 
 /// Whether `p` is inside the closed boundary made of `edges` (even–odd rule on a ray).
@@ -269,7 +250,7 @@ fn inside(p: DVec2, edges: &[Element]) -> bool {
                     eps: 1e-12 * radius,
                 };
                 for pt in intersect::line_circle(p, dir, center, radius, &tol) {
-                    if (pt - p).dot(dir) > 0.0 && on_arc(&e.geometry, pt, &tol) {
+                    if (pt - p).dot(dir) > 0.0 && e.geometry.spans(pt, tol.eps) {
                         crossings += 1;
                     }
                 }
@@ -303,7 +284,7 @@ fn cuts(g: &Geometry, boundary: &[Element], tol: &Tol) -> Vec<f64> {
             ) => {
                 let d = *q - *a;
                 for pt in intersect::line_circle(*a, d, *center, *radius, tol) {
-                    if on_arc(&b.geometry, pt, tol) {
+                    if b.geometry.spans(pt, tol.eps) {
                         ts.push((pt - *a).dot(d) / d.length_squared());
                     }
                 }
@@ -329,7 +310,7 @@ fn cuts(g: &Geometry, boundary: &[Element], tol: &Tol) -> Vec<f64> {
                         ..
                     } => intersect::circle_circle(*center, *radius, *k, *s, tol)
                         .into_iter()
-                        .filter(|pt| on_arc(other, *pt, tol))
+                        .filter(|pt| other.spans(*pt, tol.eps))
                         .collect(),
                     Geometry::Point(_) => Vec::new(),
                 };
@@ -424,13 +405,7 @@ pub fn clip_shape(s: &Shape, edges: &[Element], keep_inside: bool) -> Shape {
                 };
                 let mut ts: Vec<f64> = cuts(&e.geometry, &edges, &tol)
                     .into_iter()
-                    .map(|t| {
-                        let mut t = t;
-                        while t < s0 {
-                            t += TAU;
-                        }
-                        t
-                    })
+                    .map(|t| crate::shape::element::angle_from(s0, t))
                     .filter(|t| *t < s1)
                     .collect();
                 ts.extend([s0, s1]);
