@@ -454,3 +454,36 @@ carve(stone, [phase(1, "pocket", [pocket(hex, flat(4mm), 2mm, stepover: 1.6mm, p
         check_with_rs274(&tp, &format!("pocket-{pattern}"));
     }
 }
+
+#[test]
+fn v_carving_goes_deepest_on_the_medial_axis() {
+    // A 20 mm square: inscribed radius 10 mm; a 90° V-bit 30 mm wide reaches 10 mm deep there.
+    let tp = job(r#"
+let stone = block(40mm, 40mm, 20mm)
+let sq = polygon([(10, 10), (30, 10), (30, 30), (10, 30)])
+carve(stone, [phase(1, "v", [vcarve(sq, vbit(90deg, 30mm), stepover: 0.5mm)])])
+"#);
+    let pts = cut_points(&tp);
+    let deepest = pts.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+    assert!((deepest + 10.0).abs() <= 0.5, "deepest {deepest}");
+    // Depth equals the inset from the boundary (tan 45° = 1) everywhere.
+    for p in &pts {
+        let inset = (p.x - 10.0).min(30.0 - p.x).min(p.y - 10.0).min(30.0 - p.y);
+        assert!((inset + p.z).abs() <= 1e-6, "{p}: inset {inset}");
+    }
+    check_with_rs274(&tp, "vcarve");
+}
+
+#[test]
+fn surfacing_follows_the_depth_profile() {
+    let tp = job(r#"
+let stone = block(40mm, 40mm, 20mm)
+let disc = circle((20, 20), 15)
+carve(stone, [phase(1, "dome", [surface(disc, ball(4mm), fn(s) { s / 4 }, 1mm)])])
+"#);
+    for p in cut_points(&tp) {
+        let s = 15.0 - (p.truncate() - glam::DVec2::new(20.0, 20.0)).length();
+        assert!((p.z + s / 4.0).abs() <= 1e-6, "{p}: inset {s}");
+    }
+    check_with_rs274(&tp, "surface");
+}

@@ -52,6 +52,9 @@ pub struct Cut {
     /// Run every open path in its own direction (linear passes); otherwise a path may be run
     /// backwards when its far end is nearer (zigzag).
     pub one_way: bool,
+    /// The lowest z of each path, when paths go to different depths (V-carving and surfacing
+    /// by rings): a pass at z cuts a path at `max(z, floor)`. Empty: every path to each pass.
+    pub floors: Vec<f64>,
 }
 
 /// Depths of the passes down to `depth` (positive, below the surface `top`) taking at most
@@ -109,6 +112,24 @@ pub fn pocket_paths(boundary: &Path, radius: f64, stepover: f64) -> Option<Vec<P
     // finishing pass.
     out.reverse();
     Some(out)
+}
+
+/// Rings inset from a closed boundary every `step`, with the inset of each, innermost first —
+/// what V-carving and surfacing by depth profile follow.
+pub fn inset_rings(boundary: &Path, first: f64, step: f64) -> Vec<(Path, f64)> {
+    let b = paths::counter_clockwise(boundary);
+    let mut out = Vec::new();
+    let mut d = first;
+    loop {
+        let rings = paths::offset(&b, d);
+        if rings.is_empty() || out.len() > 100_000 {
+            break;
+        }
+        out.extend(rings.into_iter().map(|r| (r, d)));
+        d += step;
+    }
+    out.reverse();
+    out
 }
 
 /// Pocket pattern of parallel passes at `angle`, `stepover` apart, clipped to the region the
@@ -181,6 +202,7 @@ pub fn pocket_lines(boundary: &Path, radius: f64, stepover: f64, angle: f64) -> 
 pub fn moves(cut: &Cut, safe_z: f64, from: DVec2) -> Vec<Move> {
     let mut out = Vec::new();
     let mut at = from;
+    let mut above = 0.0f64;
     for &z in &cut.depths {
         // Drilling.
         let mut left: Vec<DVec2> = cut.points.clone();
@@ -195,10 +217,18 @@ pub fn moves(cut: &Cut, safe_z: f64, from: DVec2) -> Vec<Move> {
             out.push(Move::Rapid(DVec3::new(p.x, p.y, safe_z)));
             at = p;
         }
-        // Paths, nearest end first.
-        let all: Vec<Vec<(DVec2, f64)>> = cut.paths.iter().map(paths::steps).collect();
+        // Paths still above their floor, nearest end first.
+        let active: Vec<usize> = (0..cut.paths.len())
+            .filter(|&i| cut.floors.get(i).is_none_or(|f| *f < above - 1e-9))
+            .collect();
+        let all: Vec<Vec<(DVec2, f64)>> = active
+            .iter()
+            .map(|&i| paths::steps(&cut.paths[i]))
+            .collect();
         let mut index = EndIndex::new(&all);
+        let pass_z = z;
         while let Some((i, reverse)) = index.take_nearest(at) {
+            let z = cut.floors.get(active[i]).map_or(pass_z, |f| pass_z.max(*f));
             let mut steps = all[i].clone();
             if reverse && !cut.one_way {
                 steps = reversed(&steps);
@@ -229,6 +259,7 @@ pub fn moves(cut: &Cut, safe_z: f64, from: DVec2) -> Vec<Move> {
             out.push(Move::Rapid(DVec3::new(end.x, end.y, safe_z)));
             at = end;
         }
+        above = pass_z;
     }
     out
 }

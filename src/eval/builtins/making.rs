@@ -222,6 +222,7 @@ fn drill_at(_: &mut Interp, a: &Args) -> R {
         depths: carve::passes(0.0, depth, stepdown(a, 3)?),
         rule: format!("drill, depth {}", Number::length(depth)),
         one_way: false,
+        floors: Vec::new(),
     };
     op(cut, tool, depth)
 }
@@ -273,6 +274,7 @@ fn engrave(_: &mut Interp, a: &Args) -> R {
         depths: carve::passes(0.0, depth, stepdown(a, 5)?),
         rule,
         one_way: false,
+        floors: Vec::new(),
     };
     op(cut, tool, depth)
 }
@@ -371,8 +373,169 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
             Number::length(depth)
         ),
         one_way: pattern == "linear",
+        floors: Vec::new(),
     };
     op(cut, tool, depth)
+}
+
+fn closed_loops(a: &Args, i: usize, what: &str) -> Result<Vec<paths::Path>, Diagnostic> {
+    use cavalier_contours::polyline::PlineSource;
+    let s = a.shape(i)?;
+    let loops: Vec<paths::Path> = paths::chains(&s)
+        .into_iter()
+        .filter(|p| p.is_closed())
+        .collect();
+    if loops.is_empty() {
+        return Err(a.error(
+            i,
+            DEGENERATE,
+            format!("{what} needs closed shapes: there is no closed loop in this one"),
+        ));
+    }
+    Ok(loops)
+}
+
+fn ring_cut(
+    rings: Vec<(paths::Path, f64)>,
+    floors: Vec<f64>,
+    depth: f64,
+    step: Option<f64>,
+    rule: String,
+) -> Cut {
+    Cut {
+        paths: rings.into_iter().map(|(p, _)| p).collect(),
+        points: Vec::new(),
+        depths: carve::passes(0.0, depth, step),
+        rule,
+        one_way: false,
+        floors,
+    }
+}
+
+/// `vcarve(shape, tool, stepover, stepdown)`: V-carve the regions inside the closed loops: the
+/// tip follows rings inset by s from the boundary at depth (s − tip/2) / tan(angle/2), so the
+/// groove's edge meets the boundary and the deepest cut lies on the medial axis, at the
+/// inscribed radius over tan(angle/2) — clamped to where the V reaches its full diameter.
+fn vcarve(_: &mut Interp, a: &Args) -> R {
+    let tool = tool_arg(a, 1)?;
+    let ToolKind::V { angle, tip } = tool.kind else {
+        return Err(a.error(
+            1,
+            TYPE,
+            format!("`vcarve` needs a V-bit, found a {}", tool.kind.name()),
+        ));
+    };
+    let loops = closed_loops(a, 0, "V-carving")?;
+    let step = if a.has(2) {
+        positive(a, 2, "stepover")?
+    } else {
+        (tool.diameter / 20.0).max(0.05)
+    };
+    let slope = (angle / 2.0).tan();
+    let max_depth = (((tool.diameter - tip) / 2.0) / slope).min(tool.flute_length);
+    let mut rings = Vec::new();
+    for l in &loops {
+        rings.extend(carve::inset_rings(l, (tip / 2.0).max(step / 2.0), step));
+    }
+    let floors: Vec<f64> = rings
+        .iter()
+        .map(|(_, s)| -(((s - tip / 2.0).max(0.0)) / slope).min(max_depth))
+        .collect();
+    let deepest = floors.iter().fold(0.0f64, |m, f| m.max(-f));
+    if deepest <= 0.0 {
+        return Err(a.error(
+            0,
+            DEGENERATE,
+            "the regions are too narrow to V-carve with this stepover",
+        ));
+    }
+    let rule = format!(
+        "V-carve the regions, {:.0}° tool, deepest {}",
+        angle.to_degrees(),
+        Number::length(deepest)
+    );
+    op(
+        ring_cut(rings, floors, deepest, stepdown(a, 3)?, rule),
+        tool,
+        deepest,
+    )
+}
+
+/// `surface(shape, tool, profile, stepover, stepdown)`: shape the regions inside the closed
+/// loops by a depth profile — `profile(s)` gives the depth (a length) at distance s from the
+/// boundary; the tool follows rings `stepover` apart at those depths.
+fn surface(i: &mut Interp, a: &Args) -> R {
+    let tool = tool_arg(a, 1)?;
+    let loops = closed_loops(a, 0, "surfacing")?;
+    let profile = a.value(2).cloned().unwrap_or(Value::None);
+    if !matches!(profile, Value::Func(_) | Value::Builtin(_)) {
+        return Err(a
+            .error(
+                2,
+                TYPE,
+                format!(
+                    "`profile` must be a function of the distance from the boundary, found {}",
+                    profile.type_name()
+                ),
+            )
+            .with_help("e.g. `surface(part, ball(3mm), fn(s) { min(s, 4mm) / 2 }, 0.5mm)`"));
+    }
+    let step = if a.has(3) {
+        positive(a, 3, "stepover")?
+    } else {
+        0.3 * tool.diameter
+    };
+    let r = tool.diameter / 2.0;
+    let mut rings = Vec::new();
+    for l in &loops {
+        rings.extend(carve::inset_rings(l, r, step));
+    }
+    let mut floors = Vec::with_capacity(rings.len());
+    for (_, s) in &rings {
+        let arg = super::ArgVal {
+            value: Value::Num(Number::length(*s)),
+            span: a.span(2),
+        };
+        let v = i.call(&profile, vec![(None, arg)], a.span(2), a.span(2))?;
+        let d = super::coerce_number(&v, crate::eval::Dim::LENGTH).ok_or_else(|| {
+            a.error(
+                2,
+                TYPE,
+                format!(
+                    "`profile` must give a depth (a length), gave {}",
+                    v.type_name()
+                ),
+            )
+        })?;
+        if d < 0.0 {
+            return Err(a.error(2, "mgr::making::adds-material", format!("`profile` gives a negative depth ({}) at {} from the boundary: carving only takes material away", Number::length(d), Number::length(*s))));
+        }
+        if d > tool.flute_length {
+            return Err(a.error(
+                2,
+                "mgr::making::too-deep",
+                format!(
+                    "`profile` goes to {}, beyond the tool's flute length",
+                    Number::length(d)
+                ),
+            ));
+        }
+        floors.push(-d);
+    }
+    let deepest = floors.iter().fold(0.0f64, |m, f| m.max(-f));
+    if deepest <= 0.0 {
+        return Err(a.error(2, DEGENERATE, "the profile never goes below the surface"));
+    }
+    let rule = format!(
+        "surface by a depth profile, stepover {}, deepest {}",
+        Number::length(step),
+        Number::length(deepest)
+    );
+    op(
+        ring_cut(rings, floors, deepest, stepdown(a, 4)?, rule),
+        tool,
+        deepest,
+    )
 }
 
 /// `phase(number, name, operations)`: operations with one tool, numbered as the thesis numbers
@@ -586,6 +749,8 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "drill_at", params: &[req("points", Ty::Any), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: a hole at each point (a list, or a shape's points)", run: drill_at },
     Builtin { name: "engrave", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("distance", Ty::Length), opt("side", Ty::Str), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: the tool on the lines (distance 0) or along them at a distance m: \"both\", \"left\", \"right\", \"inside\", \"outside\"", run: engrave },
     Builtin { name: "pocket", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepover", Ty::Length), opt("stepover_ratio", Ty::Number), opt("stepdown", Ty::Length), opt("pattern", Ty::Str), opt("angle", Ty::Angle)], variadic: false, ret: Ty::Any, doc: "carving rule: clear the inside of each closed loop: \"offset\" rings (default), \"zigzag\" or \"linear\" passes at `angle`, then a finishing pass; stepover default 40 % of the diameter", run: pocket },
+    Builtin { name: "vcarve", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), opt("stepover", Ty::Length), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: V-carve the regions of closed loops, deepest on their medial axis (inscribed radius / tan(angle/2), clamped to the tool)", run: vcarve },
+    Builtin { name: "surface", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("profile", Ty::Func), opt("stepover", Ty::Length), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: shape the regions of closed loops by a depth profile, a function of the distance from the boundary", run: surface },
     Builtin { name: "phase", params: &[req("number", Ty::Number), req("name", Ty::Str), req("operations", Ty::List)], variadic: false, ret: Ty::Any, doc: "a phase of the cut order: operations with one tool", run: phase },
     Builtin { name: "carve", params: &[req("stone", Ty::Any), req("phases", Ty::List), opt("safe", Ty::Length)], variadic: false, ret: Ty::Any, doc: "the phases in order on a stone: a job that `emit` writes as G-code (LinuxCNC and GRBL) and a toolpath picture", run: carve_job },
 ];
