@@ -494,7 +494,10 @@ impl Interp {
         }
         let env = super::root_env();
         self.loading.push(src.key.clone());
+        // A module's own `emit`s are its outputs when run by itself, not the importer's.
+        let emitted = self.emits.len();
         let result = self.run_program(&program, &src.file, &env);
+        self.emits.truncate(emitted);
         self.loading.pop();
         result?;
         self.modules.insert(src.key, env.clone());
