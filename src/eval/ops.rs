@@ -74,8 +74,11 @@ fn same_dims(op: BinOp, a: Number, b: Number, span: Span) -> R<(Number, Number)>
     }
 }
 
+/// Absolute floor of `==` on numbers and points: a computed zero (1e-15) equals 0.
+pub const NUM_ABS: f64 = 1e-9;
+
 pub fn numbers_equal(a: f64, b: f64) -> bool {
-    a == b || (a - b).abs() <= NUM_REL * a.abs().max(b.abs()).max(1e-300)
+    a == b || (a - b).abs() <= (NUM_REL * a.abs().max(b.abs())).max(NUM_ABS)
 }
 
 fn arith(op: BinOp, a: Number, b: Number, span: Span) -> R<Value> {
@@ -210,13 +213,15 @@ fn shape_op(op: BinOp, a: &Shape, b: &Shape, span: Span) -> R<Value> {
 }
 
 fn points_equal(p: glam::DVec2, q: glam::DVec2) -> bool {
-    (p - q).length() <= NUM_REL * p.length().max(q.length()).max(1e-300) || p == q
+    (p - q).length() <= (NUM_REL * p.length().max(q.length())).max(NUM_ABS) || p == q
 }
 
 /// Structural equality for `==` on values of the same kind.
 pub fn values_equal(a: &Value, b: &Value) -> Option<bool> {
     Some(match (a, b) {
         (Value::None, Value::None) => true,
+        // Anything is unequal to `none` (so `x == none` tests for a missing value).
+        (Value::None, _) | (_, Value::None) => false,
         (Value::Bool(x), Value::Bool(y)) => x == y,
         (Value::Str(x), Value::Str(y)) => x == y,
         (Value::Num(x), Value::Num(y)) => x.dim == y.dim && numbers_equal(x.v, y.v),

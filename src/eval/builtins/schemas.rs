@@ -284,8 +284,10 @@ fn cuts(g: &Geometry, boundary: &[Element], tol: &Tol) -> Vec<f64> {
             ) => {
                 let d = *q - *a;
                 for pt in intersect::line_circle(*a, d, *center, *radius, tol) {
-                    if b.geometry.spans(pt, tol.eps) {
-                        ts.push((pt - *a).dot(d) / d.length_squared());
+                    let t = (pt - *a).dot(d) / d.length_squared();
+                    // Only crossings on the segment itself cut it.
+                    if (0.0..=1.0).contains(&t) && b.geometry.spans(pt, tol.eps) {
+                        ts.push(t);
                     }
                 }
             }
