@@ -1,0 +1,67 @@
+//! The thesis's chapter-3 patterns I–VIII as example programs: the facts the thesis states
+//! (or that follow from its constructions) checked on what the programs compute — the two
+//! processes of Patterns I and II ending in one shape, the symmetries, and the emergent parts
+//! the matcher counts.
+
+use mgr::diag::SourceFile;
+use mgr::eval::{run_source, Loader, Outcome, Value};
+use mgr::shape::Shape;
+
+fn run_example(name: &str) -> Outcome {
+    let path = format!("examples/{name}.mgr");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let out = run_source(&SourceFile::new(path.clone(), text), Loader::default());
+    let shown: String = out.diagnostics.iter().map(|d| d.render_plain()).collect();
+    assert!(!out.has_errors(), "{path}:\n{shown}");
+    out
+}
+
+/// The shape a program ends with (its last expression statement).
+fn final_shape(out: &Outcome) -> std::sync::Arc<Shape> {
+    match &out.value {
+        Some(Value::Shape(s)) => s.clone(),
+        other => panic!("the program should end with a shape, found {other:?}"),
+    }
+}
+
+/// The numbers a program printed after `key` on one line (`print("key", n, "other", m)`).
+fn printed_numbers(out: &Outcome, key: &str) -> Vec<f64> {
+    let line = out
+        .printed
+        .iter()
+        .find(|l| l.starts_with(key))
+        .unwrap_or_else(|| panic!("nothing printed starting with {key:?}: {:?}", out.printed));
+    line[key.len()..]
+        .split_whitespace()
+        .filter_map(|w| w.parse::<f64>().ok())
+        .collect()
+}
+
+#[test]
+fn both_processes_of_patterns_one_and_two_give_the_same_initial_shape() {
+    let a = run_example("pattern-1-2-process-a");
+    let b = run_example("pattern-1-2-process-b");
+    let (fa, fb) = (final_shape(&a), final_shape(&b));
+    assert!(!fa.is_empty());
+    assert!(
+        fa.same_as(&fb),
+        "process A:\n{}\nprocess B:\n{}",
+        fa.listing(),
+        fb.listing()
+    );
+    assert_eq!(fa.listing(), fb.listing());
+}
+
+#[test]
+fn hexagons_tessellated_on_the_six_fold_grid_make_triangles_and_rhombuses() {
+    let a = run_example("pattern-1-2-process-a");
+    // 12 whole unit triangles and 18 unit rhombuses (reasoned in the program's comments).
+    assert_eq!(
+        printed_numbers(&a, "step 2 emergent:"),
+        vec![12.0, 18.0],
+        "{:?}",
+        a.printed
+    );
+    // The tessellated field: 7 whole six-pointed stars and 7 whole 7r/9 hexagons.
+    assert_eq!(printed_numbers(&a, "step 7 emergent:"), vec![7.0, 7.0]);
+}
