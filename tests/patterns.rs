@@ -65,3 +65,77 @@ fn hexagons_tessellated_on_the_six_fold_grid_make_triangles_and_rhombuses() {
     // The tessellated field: 7 whole six-pointed stars and 7 whole 7r/9 hexagons.
     assert_eq!(printed_numbers(&a, "step 7 emergent:"), vec![7.0, 7.0]);
 }
+
+#[test]
+fn pattern_three_and_its_variations() {
+    let out = run_example("pattern-3");
+    // The two squares' eight star points, the octagon inside them, the eight kites where
+    // neighbouring hexagons overlap.
+    assert_eq!(
+        printed_numbers(&out, "pattern 3 emergent:"),
+        vec![8.0, 1.0, 8.0]
+    );
+    // Variation 2: one kite inside every hexagon between the sixteen new lines.
+    assert_eq!(
+        printed_numbers(&out, "pattern 3 variation 2 emergent:"),
+        vec![8.0]
+    );
+    let emitted: Vec<&str> = out.emits.iter().map(|e| e.name.as_str()).collect();
+    for name in [
+        "pattern-3",
+        "pattern-3-variation-2",
+        "pattern-3-variation-3",
+        "pattern-3-variation-4",
+    ] {
+        assert!(emitted.contains(&name), "{name} in {emitted:?}");
+    }
+}
+
+#[test]
+fn hexagons_that_do_not_touch_make_nothing_new() {
+    let out = run_example("pattern-4");
+    assert_eq!(
+        printed_numbers(&out, "pattern 4 emergent:"),
+        vec![19.0, 0.0, 0.0]
+    );
+    assert_eq!(final_shape(&out).element_count(), 114);
+}
+
+#[test]
+fn octagons_on_the_eight_fold_grid() {
+    let out = run_example("pattern-5");
+    // 8 squares, 16 rhombuses (8 of them the star at the centre), only the 9 drawn octagons.
+    assert_eq!(
+        printed_numbers(&out, "pattern 5 emergent:"),
+        vec![8.0, 16.0, 9.0]
+    );
+}
+
+#[test]
+fn hexagons_with_twelve_fold_symmetry() {
+    let out = run_example("pattern-6");
+    // 12 kites (the twelve-pointed star), 24 rhombuses, 12 drawn + 2 emergent hexagons, no
+    // square and no triangle.
+    assert_eq!(
+        printed_numbers(&out, "pattern 6 emergent:"),
+        vec![12.0, 24.0, 14.0, 0.0, 0.0]
+    );
+}
+
+#[test]
+fn pentagons_and_hexagons_make_half_bow_ties() {
+    let out = run_example("pattern-7");
+    assert_eq!(
+        printed_numbers(&out, "pattern 7 emergent:"),
+        vec![10.0, 1.0]
+    );
+}
+
+#[test]
+fn pattern_eight_has_three_symmetries() {
+    let out = run_example("pattern-8");
+    assert_eq!(
+        printed_numbers(&out, "pattern 8 emergent:"),
+        vec![8.0, 25.0, 24.0]
+    );
+}
