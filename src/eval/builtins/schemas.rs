@@ -631,13 +631,45 @@ fn center_of(a: &Args, s: &Shape, i: usize) -> Result<DVec2, Diagnostic> {
 /// The order of rotational symmetry about `c`: the largest n with a turn of 360°/n mapping the
 /// shape onto itself (1 when only the full turn does).
 pub fn rotation_order(s: &Shape, c: DVec2) -> usize {
-    let limit = (s.element_count() * 2).clamp(1, 360);
-    (1..=limit)
+    // The farthest ends, centres and points from `c` must be permuted by any symmetry: only
+    // orders that map that small set onto itself are worth the full test.
+    let mut pts: Vec<DVec2> = Vec::new();
+    for e in s.elements() {
+        match e.geometry {
+            Geometry::Point(p) => pts.push(p),
+            Geometry::Segment { a, b } => pts.extend([a, b]),
+            Geometry::Circle { center, .. } => pts.push(center),
+            Geometry::Arc {
+                center,
+                radius,
+                start,
+                end,
+            } => pts.extend([
+                center,
+                center + radius * DVec2::new(start.cos(), start.sin()),
+                center + radius * DVec2::new(end.cos(), end.sin()),
+            ]),
+        }
+    }
+    let eps = s.tol().eps * 16.0;
+    let far = pts.iter().map(|p| (*p - c).length()).fold(0.0f64, f64::max);
+    let rim: Vec<DVec2> = pts
+        .into_iter()
+        .filter(|p| (*p - c).length() >= far - eps)
+        .collect();
+    let keeps_rim = |n: usize| {
+        let t = Similarity::rotate(TAU / n as f64, c);
+        rim.iter().all(|p| {
+            let q = t.apply(*p);
+            rim.iter().any(|r| (*r - q).length() <= eps)
+        })
+    };
+    (2..=360usize)
         .rev()
+        .filter(|&n| far > eps && keeps_rim(n))
         .find(|&n| {
-            n == 1
-                || s.transform(&Similarity::rotate(TAU / n as f64, c))
-                    .same_as(s)
+            s.transform(&Similarity::rotate(TAU / n as f64, c))
+                .same_as(s)
         })
         .unwrap_or(1)
 }
@@ -726,7 +758,7 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "extend", params: &[req("shape", Ty::Shape), opt("by", Ty::Length), opt("until", Ty::Shape), opt("ends", Ty::Str)], variadic: false, ret: Ty::Shape, doc: "segments lengthened at \"both\" ends (or \"start\", \"end\") by a length, or until they meet `until`", run: extend },
     Builtin { name: "clip", params: &[req("shape", Ty::Shape), req("boundary", Ty::Shape), opt("keep", Ty::Str)], variadic: false, ret: Ty::Shape, doc: "the parts of a shape \"inside\" (default) or \"outside\" a closed boundary", run: clip },
     Builtin { name: "arc_through", params: &[req("a", Ty::Point), req("b", Ty::Point), req("c", Ty::Point)], variadic: false, ret: Ty::Shape, doc: "the arc from a through b to c", run: arc_through },
-    Builtin { name: "curve", params: &[req("points", Ty::List), opt("closed", Ty::Bool), opt("tangent", Ty::Bool), opt("bulge", Ty::Number)], variadic: false, ret: Ty::Shape, doc: "circular arcs through the points: tangent-continuous biarcs (default) or one arc per pair bulging by `bulge` × chord", run: curve },
+    Builtin { name: "curve", params: &[req("points", Ty::List), opt("closed", Ty::Bool), opt("tangent", Ty::Bool), opt("bulge", Ty::Number)], variadic: false, ret: Ty::Shape, doc: "circular arcs through the points, closed back to the first unless `closed: false`: tangent-continuous biarcs (default) or one arc per pair bulging by `bulge` × chord", run: curve },
     Builtin { name: "symmetry", params: &[req("shape", Ty::Shape), opt("center", Ty::Point)], variadic: false, ret: Ty::List, doc: "[order of rotation, number of mirror lines] about a centre (default the shape's centroid)", run: symmetry },
     Builtin { name: "mirrors", params: &[req("shape", Ty::Shape), opt("center", Ty::Point)], variadic: false, ret: Ty::List, doc: "the angles of the mirror lines through a centre, in [0°, 180°)", run: mirrors },
 ];
