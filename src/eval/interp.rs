@@ -494,10 +494,11 @@ impl Interp {
         }
         let env = super::root_env();
         self.loading.push(src.key.clone());
-        // A module's own `emit`s are its outputs when run by itself, not the importer's.
-        let emitted = self.emits.len();
+        // A module's own `emit`s and `print`s are its outputs when run by itself, not the importer's.
+        let (emitted, printed) = (self.emits.len(), self.printed.len());
         let result = self.run_program(&program, &src.file, &env);
         self.emits.truncate(emitted);
+        self.printed.truncate(printed);
         self.loading.pop();
         result?;
         self.modules.insert(src.key, env.clone());

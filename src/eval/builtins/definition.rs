@@ -78,6 +78,33 @@ fn face_at(_: &mut Interp, a: &Args) -> R {
         })
 }
 
+/// `inset(shape, distance)`: the closed loops of a shape moved inward by the distance (negative:
+/// outward) — the boundary that an engraving at that distance leaves round a part. Loops that
+/// vanish are dropped.
+fn inset(_: &mut Interp, a: &Args) -> R {
+    let s = a.shape(0)?;
+    let d = a.length(1)?;
+    if !d.is_finite() {
+        return Err(a.error(1, RANGE, "`distance` must be a finite length"));
+    }
+    let mut elements = Vec::new();
+    let mut loops = 0;
+    for c in paths::chains(&s).into_iter().filter(|c| c.is_closed()) {
+        loops += 1;
+        for r in paths::offset(&paths::counter_clockwise(&c), d) {
+            elements.extend(paths::elements(&r));
+        }
+    }
+    if loops == 0 {
+        return Err(a.error(
+            0,
+            DEGENERATE,
+            "`inset` needs closed loops: there is none in this shape",
+        ));
+    }
+    Ok(Value::shape(crate::shape::Shape::from_elements(elements)))
+}
+
 /// `area(shape)`: the area enclosed by the closed chains of a shape.
 fn area(_: &mut Interp, a: &Args) -> R {
     let s = a.shape(0)?;
@@ -95,5 +122,6 @@ fn area(_: &mut Interp, a: &Args) -> R {
 pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "faces", params: &[req("shape", Ty::Shape), opt("sides", Ty::Number), opt("min_area", Ty::Number), opt("max_area", Ty::Number)], variadic: false, ret: Ty::List, doc: "definition rule: the bounded regions of the shape's arrangement as closed boundaries, largest first; filter by sides or area (mm²)", run: faces_fn },
     Builtin { name: "face_at", params: &[req("shape", Ty::Shape), req("point", Ty::Point)], variadic: false, ret: Ty::Shape, doc: "definition rule: the smallest face of the arrangement holding the point", run: face_at },
+    Builtin { name: "inset", params: &[req("shape", Ty::Shape), req("distance", Ty::Length)], variadic: false, ret: Ty::Shape, doc: "definition rule: the closed loops moved inward by a distance (negative: outward); vanished loops are dropped", run: inset },
     Builtin { name: "area", params: &[req("shape", Ty::Shape)], variadic: false, ret: Ty::Number, doc: "the area enclosed by a shape's closed chains (mm²)", run: area },
 ];
