@@ -240,8 +240,9 @@ fn check_with_rs274(tp: &Toolpath, name: &str) {
     for (file, tool, strict) in files {
         let canon = dir.join("out.canon");
         let mut cmd = Command::new(&rs);
-        // rs274 keeps a parameter file in its working folder: one folder per run.
-        cmd.current_dir(&dir);
+        // rs274 keeps a parameter file in its working folder and a memory-mapped tool table
+        // in $HOME: both per run, so no run sees another's tools.
+        cmd.current_dir(&dir).env("HOME", &dir);
         cmd.arg("-g");
         if strict {
             cmd.arg("-i").arg(&ini);
