@@ -488,3 +488,26 @@ carve(stone, [phase(1, "dome", [surface(disc, ball(4mm), fn(s) { s / 4 }, 1mm)])
     }
     check_with_rs274(&tp, "surface");
 }
+
+#[test]
+fn a_spiral_pocket_is_one_path_that_stays_inside() {
+    let tp = job(r#"
+let stone = block(60mm, 60mm, 20mm)
+let sq = polygon([(10, 10), (50, 10), (50, 50), (10, 50)])
+carve(stone, [phase(1, "pocket", [pocket(sq, flat(4mm), 2mm, stepover: 1.5mm, pattern: "spiral")])])
+"#);
+    let plunges = tp.blocks[0]
+        .moves
+        .iter()
+        .filter(|m| matches!(m, Move::Rapid(p) if p.z > 0.0))
+        .count();
+    assert_eq!(
+        plunges, 2,
+        "one rapid in, one rapid out: the spiral never lifts"
+    );
+    for p in cut_points(&tp) {
+        let inside = p.x.min(60.0 - p.x).min(p.y).min(60.0 - p.y) - 10.0;
+        assert!(inside >= 2.0 - 1e-6, "{p} is {inside} from the boundary");
+    }
+    check_with_rs274(&tp, "spiral");
+}

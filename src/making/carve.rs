@@ -114,6 +114,69 @@ pub fn pocket_paths(boundary: &Path, radius: f64, stepover: f64) -> Option<Vec<P
     Some(out)
 }
 
+/// The offset rings of a pocket joined into one continuous path, from the middle outwards:
+/// each ring is entered at its vertex nearest to where the last one ended, by a straight link
+/// no longer than about the stepover, so the tool stays down in cleared stone. Where the rings
+/// split into islands the path is broken into one spiral per nest (`None`: the tool does not
+/// fit).
+pub fn pocket_spiral(boundary: &Path, radius: f64, stepover: f64) -> Option<Vec<Path>> {
+    use cavalier_contours::polyline::{PlineSource, PlineSourceMut, Polyline};
+    let rings = pocket_paths(boundary, radius, stepover)?;
+    let mut out: Vec<Path> = Vec::new();
+    let mut current: Option<(Polyline<f64>, DVec2)> = None;
+    for ring in rings {
+        let st = paths::steps(&ring);
+        if st.len() < 2 {
+            continue;
+        }
+        // Vertices of the closed ring (the last step repeats the first).
+        let verts = &st[..st.len() - 1];
+        let link_ok = |at: DVec2| {
+            verts
+                .iter()
+                .map(|(p, _)| (*p - at).length())
+                .fold(f64::INFINITY, f64::min)
+                <= 2.5 * stepover
+        };
+        match &mut current {
+            Some((path, at)) if link_ok(*at) => {
+                let k = (0..verts.len())
+                    .min_by(|&i, &j| {
+                        (verts[i].0 - *at)
+                            .length()
+                            .total_cmp(&(verts[j].0 - *at).length())
+                            .then(i.cmp(&j))
+                    })
+                    .unwrap_or(0);
+                // The link from the last end is straight: its vertex has bulge 0.
+                if let Some(mut last) = path.last() {
+                    last.bulge = 0.0;
+                    path.set_last(last);
+                }
+                for i in 0..=verts.len() {
+                    let (p, b) = verts[(k + i) % verts.len()];
+                    path.add(p.x, p.y, if i == verts.len() { 0.0 } else { b });
+                }
+                *at = verts[k].0;
+            }
+            _ => {
+                if let Some((path, _)) = current.take() {
+                    out.push(path);
+                }
+                let mut path: Polyline<f64> = Polyline::new();
+                for (i, (p, b)) in st.iter().enumerate() {
+                    path.add(p.x, p.y, if i + 1 == st.len() { 0.0 } else { *b });
+                }
+                current = Some((path, verts[0].0));
+            }
+        }
+    }
+    if let Some((path, _)) = current {
+        out.push(path);
+    }
+    Some(out)
+}
+
 /// Rings inset from a closed boundary every `step`, with the inset of each, innermost first —
 /// what V-carving and surfacing by depth profile follow.
 pub fn inset_rings(boundary: &Path, first: f64, step: f64) -> Vec<(Path, f64)> {

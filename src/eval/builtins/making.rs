@@ -327,23 +327,20 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
         "offset".into()
     };
     let angle = if a.has(7) { a.angle(7)? } else { 0.0 };
-    if !matches!(pattern.as_str(), "offset" | "zigzag" | "linear") {
-        let d = a.error(
+    if !matches!(pattern.as_str(), "offset" | "spiral" | "zigzag" | "linear") {
+        return Err(a.error(
             6,
             RANGE,
-            format!("`pattern` is \"offset\", \"zigzag\" or \"linear\", found \"{pattern}\""),
-        );
-        return Err(if pattern == "spiral" {
-            d.with_help("a spiral pattern is not available yet: \"offset\" rings come closest")
-        } else {
-            d
-        });
+            format!("`pattern` is \"offset\", \"spiral\", \"zigzag\" or \"linear\", found \"{pattern}\""),
+        ));
     }
     let mut rings = Vec::new();
     for (k, l) in loops.iter().enumerate() {
         let r = tool.diameter / 2.0;
         let planned = if pattern == "offset" {
             carve::pocket_paths(l, r, step)
+        } else if pattern == "spiral" {
+            carve::pocket_spiral(l, r, step)
         } else {
             carve::pocket_lines(l, r, step, angle)
         };
@@ -748,7 +745,7 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "drill", params: &[req("diameter", Ty::Length), opt("flute", Ty::Length), opt("feed", Ty::Number), opt("plunge", Ty::Number), opt("spindle", Ty::Number)], variadic: false, ret: Ty::Any, doc: "a drill", run: drill_tool },
     Builtin { name: "drill_at", params: &[req("points", Ty::Any), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: a hole at each point (a list, or a shape's points)", run: drill_at },
     Builtin { name: "engrave", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("distance", Ty::Length), opt("side", Ty::Str), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: the tool on the lines (distance 0) or along them at a distance m: \"both\", \"left\", \"right\", \"inside\", \"outside\"", run: engrave },
-    Builtin { name: "pocket", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepover", Ty::Length), opt("stepover_ratio", Ty::Number), opt("stepdown", Ty::Length), opt("pattern", Ty::Str), opt("angle", Ty::Angle)], variadic: false, ret: Ty::Any, doc: "carving rule: clear the inside of each closed loop: \"offset\" rings (default), \"zigzag\" or \"linear\" passes at `angle`, then a finishing pass; stepover default 40 % of the diameter", run: pocket },
+    Builtin { name: "pocket", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepover", Ty::Length), opt("stepover_ratio", Ty::Number), opt("stepdown", Ty::Length), opt("pattern", Ty::Str), opt("angle", Ty::Angle)], variadic: false, ret: Ty::Any, doc: "carving rule: clear the inside of each closed loop: \"offset\" rings (default), one \"spiral\" path through them, \"zigzag\" or \"linear\" passes at `angle`, then a finishing pass; stepover default 40 % of the diameter", run: pocket },
     Builtin { name: "vcarve", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), opt("stepover", Ty::Length), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: V-carve the regions of closed loops, deepest on their medial axis (inscribed radius / tan(angle/2), clamped to the tool)", run: vcarve },
     Builtin { name: "surface", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("profile", Ty::Func), opt("stepover", Ty::Length), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: shape the regions of closed loops by a depth profile, a function of the distance from the boundary", run: surface },
     Builtin { name: "phase", params: &[req("number", Ty::Number), req("name", Ty::Str), req("operations", Ty::List)], variadic: false, ret: Ty::Any, doc: "a phase of the cut order: operations with one tool", run: phase },
