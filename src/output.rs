@@ -45,6 +45,11 @@ pub fn steps_strip(shapes: &[Arc<Shape>], separators: Vec<String>) -> Strip {
             p.push(Style::New, s.elements());
         } else {
             let prev = &shapes[k - 1];
+            // What the step erased, dashed and light, beneath what it kept and added.
+            let erased = prev.difference(s);
+            if !erased.is_empty() {
+                p.push(Style::Erased, erased.elements());
+            }
             p.push(Style::Reference, s.product(prev).elements());
             p.push(Style::New, s.difference(prev).elements());
         }

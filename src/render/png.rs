@@ -100,11 +100,12 @@ impl Canvas {
                 curve,
                 width,
                 color,
+                dash,
                 ..
             } => {
                 let mut pb = PathBuilder::new();
                 self.curve(&mut pb, curve);
-                self.stroke(pixmap, pb, *width, *color);
+                self.stroke_dashed(pixmap, pb, *width, *color, *dash);
             }
             Item::Dot {
                 center,
@@ -154,12 +155,25 @@ impl Canvas {
     }
 
     fn stroke(&self, pixmap: &mut Pixmap, pb: PathBuilder, width: f64, color: Color) {
+        self.stroke_dashed(pixmap, pb, width, color, None);
+    }
+
+    fn stroke_dashed(
+        &self,
+        pixmap: &mut Pixmap,
+        pb: PathBuilder,
+        width: f64,
+        color: Color,
+        dash: Option<f64>,
+    ) {
         let Some(path) = pb.finish() else { return };
+        let on = dash.map(|d| ((d * self.scale) as f32).max(2.0));
         let stroke = Stroke {
             // Hairlines thinner than a pixel are still drawn, antialiased.
             width: ((width * self.scale) as f32).max(0.5),
             line_cap: LineCap::Round,
             line_join: LineJoin::Round,
+            dash: on.and_then(|d| tiny_skia::StrokeDash::new(vec![d, d], 0.0)),
             ..Stroke::default()
         };
         pixmap.stroke_path(&path, &paint(color), &stroke, Transform::identity(), None);

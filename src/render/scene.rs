@@ -42,6 +42,8 @@ pub const BLACK: Color = Color::rgb(0, 0, 0);
 pub const WHITE: Color = Color::rgb(255, 255, 255);
 /// Reference elements: what a step keeps but did not draw.
 pub const GREY: Color = Color::rgb(0x99, 0x99, 0x99);
+/// What a step erased: lighter than the reference grey.
+pub const ERASED: Color = Color::rgb(0xc8, 0xc8, 0xc8);
 
 /// Colours for labelled lines and arcs and for highlights, readable on white and told apart with
 /// the common colour-vision deficiencies (after Okabe and Ito).
@@ -68,6 +70,8 @@ pub enum Style {
     New,
     /// Everything in one palette colour, e.g. a match.
     Highlight(u8),
+    /// Light grey and dashed: what a step erased.
+    Erased,
 }
 
 impl Style {
@@ -76,6 +80,7 @@ impl Style {
             Style::Reference => "reference".into(),
             Style::New => "new".into(),
             Style::Highlight(i) => format!("highlight-{i}"),
+            Style::Erased => "erased".into(),
         }
     }
 
@@ -85,6 +90,7 @@ impl Style {
             Style::Reference => GREY,
             Style::New => BLACK,
             Style::Highlight(i) => palette(i as usize),
+            Style::Erased => ERASED,
         }
     }
 }
@@ -295,7 +301,7 @@ fn curve_color(e: &Element, style: Style, labels: &[Label]) -> Color {
         (_, Some(l)) => {
             let i = labels.iter().position(|x| x == l).unwrap_or(0);
             let c = palette(i);
-            if style == Style::Reference {
+            if matches!(style, Style::Reference | Style::Erased) {
                 c.tint(0.5)
             } else {
                 c
@@ -334,6 +340,7 @@ fn element_item(e: &Element, style: Style, labels: &[Label], m: &Metrics) -> Ite
         width: m.stroke_width(w),
         color: curve_color(e, style, labels),
         source: Some(source),
+        dash: (style == Style::Erased).then_some(m.line_width * 4.0),
     }
 }
 
@@ -346,6 +353,7 @@ fn point_item(p: DVec2, label: Option<&Label>, weight: f64, color: Color, m: &Me
         width: lw,
         color,
         source: None,
+        dash: None,
     };
     let dot = |r| Item::Dot {
         center: p,
@@ -358,6 +366,7 @@ fn point_item(p: DVec2, label: Option<&Label>, weight: f64, color: Color, m: &Me
         width: lw + 2.0 * m.line_width,
         color: WHITE,
         source: None,
+        dash: None,
     };
     let cross = |curve: Curve| vec![halo(&curve), stroke(curve)];
     let marks = match label.map(|l| &**l) {
@@ -496,6 +505,8 @@ pub(crate) enum Item {
         color: Color,
         /// Set when the stroke draws an element (not a mark or an arrow).
         source: Option<Source>,
+        /// Dash and gap length, for erased elements.
+        dash: Option<f64>,
     },
     Dot {
         center: DVec2,
@@ -571,11 +582,13 @@ impl Item {
                 width,
                 color,
                 source,
+                dash,
             } => Item::Stroke {
                 curve: curve.translated(by),
                 width: *width,
                 color: *color,
                 source: source.clone(),
+                dash: *dash,
             },
             Item::Dot {
                 center,

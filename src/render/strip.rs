@@ -166,6 +166,7 @@ fn separator_items(sep: &Separator, x: f64, width: f64, y: f64, len: f64, m: &Me
         width: m.line_width,
         color: BLACK,
         source: None,
+        dash: None,
     }];
     if !sep.caption.is_empty() {
         items.push(Item::Text {

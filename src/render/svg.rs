@@ -140,8 +140,12 @@ impl Writer {
                 width,
                 color,
                 source,
+                dash,
             } => {
                 let mut attrs = String::new();
+                if let Some(d) = dash {
+                    let _ = write!(attrs, " stroke-dasharray=\"{} {}\"", num(*d), num(*d));
+                }
                 if let Some(Source { label, weight }) = source {
                     if let Some(l) = label {
                         let _ = write!(attrs, " data-mgr-label=\"{}\"", escape(l));
