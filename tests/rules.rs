@@ -143,3 +143,12 @@ apply_random(inset, grid, 7) == apply_random(inset, grid, 7)"
     ));
     assert!(matches!(out.value, Some(Value::Bool(true))));
 }
+
+#[test]
+fn vector_and_list_helpers() {
+    let out = ok("[dot(vec(1, 2), vec(3, 4)) == 11, unit(vec(3, 4), 10mm) == vec(6, 8), flatten([[1, [2, 3]], [4]]) == [1, 2, 3, 4]]");
+    match out.value {
+        Some(Value::List(items)) => assert!(items.iter().all(|v| matches!(v, Value::Bool(true)))),
+        _ => panic!("a list"),
+    }
+}

@@ -589,7 +589,28 @@ fn centroid(_: &mut Interp, a: &Args) -> R {
     ))
 }
 
+/// `dot(u, v)`: the dot product of two vectors (an area, mm²).
+fn dot(_: &mut Interp, a: &Args) -> R {
+    let (u, v) = (a.vector(0)?, a.vector(1)?);
+    Ok(Value::Num(Number {
+        v: u.dot(v),
+        dim: crate::eval::Dim { len: 2, ang: 0 },
+    }))
+}
+
+/// `unit(v, length)`: the vector in the same direction with the given length (default 1 mm).
+fn unit(_: &mut Interp, a: &Args) -> R {
+    let v = a.vector(0)?;
+    let len = if a.has(1) { a.length(1)? } else { 1.0 };
+    if v.length() == 0.0 || !v.is_finite() {
+        return Err(a.error(0, DEGENERATE, "the zero vector has no direction"));
+    }
+    Ok(Value::Vector(v.normalize() * len))
+}
+
 pub static BUILTINS: &[Builtin] = &[
+    Builtin { name: "dot", params: &[req("u", Ty::Vector), req("v", Ty::Vector)], variadic: false, ret: Ty::Number, doc: "the dot product of two vectors (mm²)", run: dot },
+    Builtin { name: "unit", params: &[req("v", Ty::Vector), opt("length", Ty::Length)], variadic: false, ret: Ty::Vector, doc: "the vector in the same direction with the given length (default 1 mm)", run: unit },
     Builtin { name: "point", params: &[req("x", Ty::Length), req("y", Ty::Length)], variadic: false, ret: Ty::Point, doc: "the point (x, y); `(x, y)` is the same", run: point },
     Builtin { name: "vec", params: &[req("x", Ty::Length), req("y", Ty::Length)], variadic: false, ret: Ty::Vector, doc: "the vector (x, y); a point minus a point is a vector", run: vector },
     Builtin { name: "polar", params: &[req("center", Ty::Point), req("radius", Ty::Length), req("angle", Ty::Angle)], variadic: false, ret: Ty::Point, doc: "the point at a distance and angle from a centre", run: polar },

@@ -258,6 +258,21 @@ fn require(i: &mut Interp, a: &Args) -> R {
     }
 }
 
+/// `flatten(list)`: the items of nested lists in one list, in order.
+fn flatten(_: &mut Interp, a: &Args) -> R {
+    fn walk(items: &[Value], out: &mut Vec<Value>) {
+        for v in items {
+            match v {
+                Value::List(inner) => walk(inner, out),
+                other => out.push(other.clone()),
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(&a.list(0)?, &mut out);
+    Ok(Value::list(out))
+}
+
 fn contains(_: &mut Interp, a: &Args) -> R {
     let items = a.list(0)?;
     let v = a.value(1).cloned().unwrap_or(Value::None);
@@ -427,6 +442,14 @@ pub static BUILTINS: &[Builtin] = &[
         ret: Ty::None,
         doc: "in a function: stop with an error at the function's call when the condition is false (parameter checks)",
         run: require,
+    },
+    Builtin {
+        name: "flatten",
+        params: &[req("list", Ty::List)],
+        variadic: false,
+        ret: Ty::List,
+        doc: "the items of nested lists in one list, in order",
+        run: flatten,
     },
     Builtin {
         name: "contains",
