@@ -1006,17 +1006,7 @@ fn join_arcs(pieces: Vec<Piece>) -> Vec<Geometry> {
 }
 
 fn finite(g: &Geometry) -> bool {
-    match g {
-        Geometry::Point(p) => p.is_finite(),
-        Geometry::Segment { a, b } => a.is_finite() && b.is_finite(),
-        Geometry::Arc {
-            center,
-            radius,
-            start,
-            end,
-        } => center.is_finite() && radius.is_finite() && start.is_finite() && end.is_finite(),
-        Geometry::Circle { center, radius } => center.is_finite() && radius.is_finite(),
-    }
+    g.is_finite()
 }
 
 #[cfg(test)]

@@ -230,17 +230,7 @@ impl Picture {
 
 /// Whether every coordinate of the element is finite (others are left out of pictures).
 fn is_finite(e: &Element) -> bool {
-    match &e.geometry {
-        Geometry::Point(p) => p.is_finite(),
-        Geometry::Segment { a, b } => a.is_finite() && b.is_finite(),
-        Geometry::Arc {
-            center,
-            radius,
-            start,
-            end,
-        } => center.is_finite() && radius.is_finite() && start.is_finite() && end.is_finite(),
-        Geometry::Circle { center, radius } => center.is_finite() && radius.is_finite(),
-    }
+    e.geometry.is_finite()
 }
 
 /// A usable stroke weight: positive and finite, else the default.

@@ -117,6 +117,21 @@ impl Element {
 }
 
 impl Geometry {
+    /// Whether every coordinate of the element is a finite number.
+    pub fn is_finite(&self) -> bool {
+        match self {
+            Geometry::Point(p) => p.is_finite(),
+            Geometry::Segment { a, b } => a.is_finite() && b.is_finite(),
+            Geometry::Arc {
+                center,
+                radius,
+                start,
+                end,
+            } => center.is_finite() && radius.is_finite() && start.is_finite() && end.is_finite(),
+            Geometry::Circle { center, radius } => center.is_finite() && radius.is_finite(),
+        }
+    }
+
     /// Whether a point on the element's carrier lies within the element — its span along a
     /// line, its sweep along a circle — allowing `eps` at the ends.
     pub fn spans(&self, p: DVec2, eps: f64) -> bool {
