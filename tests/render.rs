@@ -332,47 +332,9 @@ fn fixture(name: &str) -> Arc<SourceFile> {
 
 /// One line per element, rounded, for snapshots.
 fn listing(es: &[Element]) -> String {
-    use std::fmt::Write;
-    let f = |x: f64| {
-        let s = format!("{x:.4}");
-        if s == "-0.0000" {
-            "0.0000".to_string()
-        } else {
-            s
-        }
-    };
-    let pt = |v: DVec2| format!("({}, {})", f(v.x), f(v.y));
-    let mut out = String::new();
-    for e in es {
-        let g = match &e.geometry {
-            Geometry::Point(a) => format!("point {}", pt(*a)),
-            Geometry::Segment { a, b } => format!("segment {} {}", pt(*a), pt(*b)),
-            Geometry::Circle { center, radius } => {
-                format!("circle {} r {}", pt(*center), f(*radius))
-            }
-            Geometry::Arc {
-                center,
-                radius,
-                start,
-                end,
-            } => format!(
-                "arc {} r {} from {}° to {}°",
-                pt(*center),
-                f(*radius),
-                f(start.to_degrees()),
-                f(end.to_degrees())
-            ),
-        };
-        let _ = write!(out, "{g}");
-        if let Some(l) = &e.label {
-            let _ = write!(out, " label {l:?}");
-        }
-        if e.weight != 1.0 {
-            let _ = write!(out, " weight {}", f(e.weight));
-        }
-        out.push('\n');
-    }
-    out
+    es.iter()
+        .map(|e| mgr::shape::element_line(e) + "\n")
+        .collect()
 }
 
 #[test]

@@ -237,7 +237,7 @@ pub fn pocket_lines(boundary: &Path, radius: f64, stepover: f64, angle: f64) -> 
             n * c + d * (dmin - 1.0),
             n * c + d * (dmax + 1.0),
         )]);
-        let inside = crate::eval::builtins::schemas::clip_shape(&line, &edges, true);
+        let inside = crate::shape::clip::clip(&line, &edges, true);
         let mut pieces: Vec<(DVec2, DVec2)> = inside
             .elements()
             .into_iter()

@@ -472,6 +472,10 @@ fn find_matches_in(
         Frame::PointDir { a1, line, circle } => {
             let ra1 = &reg_a.points[a1];
             let l = &a.lines()[line];
+            // The image of the line is a carrier of the design: through c1 when the line passes
+            // through the frame point, otherwise any carrier.
+            let through = (DVec2::new(-l.dir.y, l.dir.x).dot(ra1.pos - l.base)).abs() <= ta.eps;
+            let all: Vec<usize> = (0..c.lines().len()).collect();
             for (c1, rp) in reg_c.points.iter().enumerate() {
                 if !ra1.fits_into(rp) {
                     continue;
@@ -486,10 +490,6 @@ fn find_matches_in(
                         .collect(),
                     (GroupKind::Similarity, None) => Vec::new(),
                 };
-                // The image of the line is a carrier of the design: through c1 when the line
-                // passes through the frame point, otherwise any carrier.
-                let through = (DVec2::new(-l.dir.y, l.dir.x).dot(ra1.pos - l.base)).abs() <= ta.eps;
-                let all: Vec<usize> = (0..c.lines().len()).collect();
                 let candidates = if through { &rp.lines } else { &all };
                 for &m in candidates {
                     let d = c.lines()[m].dir;

@@ -7,6 +7,7 @@
 //! are matched up with the tolerance policy of [`crate::geom::tol`].
 
 pub mod arrangement;
+pub mod clip;
 pub mod element;
 pub mod intervals;
 mod listing;

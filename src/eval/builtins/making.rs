@@ -392,21 +392,26 @@ fn closed_loops(a: &Args, i: usize, what: &str) -> Result<Vec<paths::Path>, Diag
     Ok(loops)
 }
 
+/// A cut along rings that go to different depths; its deepest point, or `None` when no ring
+/// goes below the surface.
 fn ring_cut(
     rings: Vec<(paths::Path, f64)>,
     floors: Vec<f64>,
-    depth: f64,
     step: Option<f64>,
-    rule: String,
-) -> Cut {
-    Cut {
-        paths: rings.into_iter().map(|(p, _)| p).collect(),
-        points: Vec::new(),
-        depths: carve::passes(0.0, depth, step),
-        rule,
-        one_way: false,
-        floors,
-    }
+    rule: impl FnOnce(f64) -> String,
+) -> Option<(Cut, f64)> {
+    let deepest = floors.iter().fold(0.0f64, |m, f| m.max(-f));
+    (deepest > 0.0).then(|| {
+        let cut = Cut {
+            paths: rings.into_iter().map(|(p, _)| p).collect(),
+            points: Vec::new(),
+            depths: carve::passes(0.0, deepest, step),
+            rule: rule(deepest),
+            one_way: false,
+            floors,
+        };
+        (cut, deepest)
+    })
 }
 
 /// `vcarve(shape, tool, stepover, stepdown)`: V-carve the regions inside the closed loops: the
@@ -438,24 +443,22 @@ fn vcarve(_: &mut Interp, a: &Args) -> R {
         .iter()
         .map(|(_, s)| -(((s - tip / 2.0).max(0.0)) / slope).min(max_depth))
         .collect();
-    let deepest = floors.iter().fold(0.0f64, |m, f| m.max(-f));
-    if deepest <= 0.0 {
+    let step_down = stepdown(a, 3)?;
+    let rule = |deepest: f64| {
+        format!(
+            "V-carve the regions, {:.0}° tool, deepest {}",
+            angle.to_degrees(),
+            Number::length(deepest)
+        )
+    };
+    let Some((cut, deepest)) = ring_cut(rings, floors, step_down, rule) else {
         return Err(a.error(
             0,
             DEGENERATE,
             "the regions are too narrow to V-carve with this stepover",
         ));
-    }
-    let rule = format!(
-        "V-carve the regions, {:.0}° tool, deepest {}",
-        angle.to_degrees(),
-        Number::length(deepest)
-    );
-    op(
-        ring_cut(rings, floors, deepest, stepdown(a, 3)?, rule),
-        tool,
-        deepest,
-    )
+    };
+    op(cut, tool, deepest)
 }
 
 /// `surface(shape, tool, profile, stepover, stepdown)`: shape the regions inside the closed
@@ -519,20 +522,18 @@ fn surface(i: &mut Interp, a: &Args) -> R {
         }
         floors.push(-d);
     }
-    let deepest = floors.iter().fold(0.0f64, |m, f| m.max(-f));
-    if deepest <= 0.0 {
+    let step_down = stepdown(a, 4)?;
+    let rule = |deepest: f64| {
+        format!(
+            "surface by a depth profile, stepover {}, deepest {}",
+            Number::length(step),
+            Number::length(deepest)
+        )
+    };
+    let Some((cut, deepest)) = ring_cut(rings, floors, step_down, rule) else {
         return Err(a.error(2, DEGENERATE, "the profile never goes below the surface"));
-    }
-    let rule = format!(
-        "surface by a depth profile, stepover {}, deepest {}",
-        Number::length(step),
-        Number::length(deepest)
-    );
-    op(
-        ring_cut(rings, floors, deepest, stepdown(a, 4)?, rule),
-        tool,
-        deepest,
-    )
+    };
+    op(cut, tool, deepest)
 }
 
 /// `phase(number, name, operations)`: operations with one tool, numbered as the thesis numbers
