@@ -15,5 +15,6 @@ pub mod render;
 pub mod repl;
 pub mod rules;
 pub mod shape;
+pub mod stone;
 pub mod syntax;
 pub mod toolpath;

@@ -1,0 +1,393 @@
+//! The voxel stone (thesis §4.3, §5.1–5.2): what the tools leave, as opposed to the drawing.
+//!
+//! The stock is a grid of vertical columns, each a sorted list of disjoint runs of solid in z
+//! (not a dense 3-D bitmap). A 3-axis cut only ever removes an interval of a column, so a block
+//! carved from above keeps one run per column: 8 bytes per column, 72 MB for a 300 × 300 mm
+//! block at 0.1 mm. Columns with more than one run (curved stocks, undercuts) keep the rest in a
+//! side table, so the common case pays nothing for the rare one.
+//!
+//! The grid: column (ix, iy) has its centre at `origin + ((ix + 0.5) res, (iy + 0.5) res)`. Every
+//! question the stone answers (height, section, volume) is asked of column centres; a column is
+//! cut where the tool's swept volume covers its centre line.
+//!
+//! - `sim` — subtracting the exact swept volume of each move (see there);
+//! - `read` — height field, levels, sections as shapes, profiles, islands, volume;
+//! - `export` — binary STL, `.npy` height maps, hillshade PNG.
+
+use std::collections::BTreeMap;
+
+use glam::DVec2;
+
+use crate::diag::Diagnostic;
+use crate::toolpath::ir::Stock;
+
+/// Resolution used when a program names none: fine enough for pieces up to about 300 mm.
+pub const DEFAULT_RESOLUTION: f64 = 0.1;
+
+/// Memory the stone may take when nothing else is said (bytes).
+pub const DEFAULT_MEMORY_LIMIT: u64 = 4 << 30;
+
+/// A run of solid in one column: `lo ≤ z ≤ hi`, in millimetres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Run {
+    pub lo: f32,
+    pub hi: f32,
+}
+
+impl Run {
+    /// The marker for a column with no solid left.
+    pub const EMPTY: Run = Run {
+        lo: f32::INFINITY,
+        hi: f32::NEG_INFINITY,
+    };
+
+    pub fn is_empty(self) -> bool {
+        !(self.lo <= self.hi)
+    }
+}
+
+/// The columns' layout in the plane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid {
+    /// Corner of column (0, 0).
+    pub origin: DVec2,
+    /// Column width in mm (square columns).
+    pub res: f64,
+    pub nx: usize,
+    pub ny: usize,
+}
+
+impl Grid {
+    /// Centre of column (ix, iy).
+    pub fn center(&self, ix: usize, iy: usize) -> DVec2 {
+        self.origin + DVec2::new((ix as f64 + 0.5) * self.res, (iy as f64 + 0.5) * self.res)
+    }
+
+    /// The columns whose centres have x in `[x0, x1]` (clamped to the grid; empty when none).
+    pub fn columns_between_x(&self, x0: f64, x1: f64) -> std::ops::Range<usize> {
+        index_range(x0 - self.origin.x, x1 - self.origin.x, self.res, self.nx)
+    }
+
+    /// The rows whose centres have y in `[y0, y1]`.
+    pub fn rows_between_y(&self, y0: f64, y1: f64) -> std::ops::Range<usize> {
+        index_range(y0 - self.origin.y, y1 - self.origin.y, self.res, self.ny)
+    }
+
+    pub fn len(&self) -> usize {
+        self.nx * self.ny
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    pub fn index(&self, ix: usize, iy: usize) -> usize {
+        iy * self.nx + ix
+    }
+
+    /// Area of one column's footprint (mm²).
+    pub fn cell_area(&self) -> f64 {
+        self.res * self.res
+    }
+}
+
+/// Indices i in 0..n with (i + 0.5) res in [a, b].
+fn index_range(a: f64, b: f64, res: f64, n: usize) -> std::ops::Range<usize> {
+    if !(a <= b) {
+        return 0..0;
+    }
+    let lo = (a / res - 0.5).ceil().max(0.0);
+    let hi = ((b / res - 0.5).floor() + 1.0).min(n as f64);
+    if hi <= lo {
+        return 0..0;
+    }
+    lo as usize..hi as usize
+}
+
+/// The carved stone: the stock's columns as runs of solid.
+#[derive(Debug, Clone)]
+pub struct Stone {
+    pub grid: Grid,
+    /// What the stone was before carving.
+    pub stock: Stock,
+    /// The highest run of each column (`Run::EMPTY` when nothing is left), row by row.
+    pub(crate) top: Vec<Run>,
+    /// Further runs below the top one, for the few columns that have them, highest first.
+    pub(crate) lower: BTreeMap<usize, Vec<Run>>,
+}
+
+/// Bytes one column costs.
+const BYTES_PER_COLUMN: u64 = std::mem::size_of::<Run>() as u64;
+
+impl Stone {
+    /// The memory a stock at a resolution needs, in bytes (before any cut splits a column).
+    pub fn memory_needed(stock: &Stock, res: f64) -> u64 {
+        let (nx, ny) = grid_size(stock, res);
+        (nx as u64)
+            .saturating_mul(ny as u64)
+            .saturating_mul(BYTES_PER_COLUMN)
+    }
+
+    /// A fresh stock at resolution `res` (mm), refusing one that would need more than `limit`
+    /// bytes.
+    pub fn new(stock: &Stock, res: f64, limit: u64) -> Result<Stone, Diagnostic> {
+        if !(res.is_finite() && res > 0.0) {
+            return Err(Diagnostic::error(
+                "mgr::stone::resolution",
+                format!("the stone's resolution must be a positive length, not {res} mm"),
+            ));
+        }
+        let needed = Stone::memory_needed(stock, res);
+        if needed > limit {
+            return Err(Diagnostic::error(
+                "mgr::stone::memory",
+                format!(
+                    "a stone of {} at {res} mm needs {} of memory, over the limit of {}",
+                    stock.describe(),
+                    human_bytes(needed),
+                    human_bytes(limit)
+                ),
+            )
+            .with_help(format!(
+                "use a coarser resolution (at {} mm it needs {}) or raise the limit",
+                res * 2.0,
+                human_bytes(Stone::memory_needed(stock, res * 2.0))
+            )));
+        }
+        let (nx, ny) = grid_size(stock, res);
+        let grid = Grid {
+            origin: DVec2::ZERO,
+            res,
+            nx,
+            ny,
+        };
+        let full = match stock {
+            Stock::Block { thickness, .. } => Run {
+                lo: -*thickness as f32,
+                hi: 0.0,
+            },
+        };
+        Ok(Stone {
+            grid,
+            stock: stock.clone(),
+            top: vec![full; grid.len()],
+            lower: BTreeMap::new(),
+        })
+    }
+
+    /// The z of the top surface of column (ix, iy); `None` when the column is cut through.
+    pub fn top_z(&self, ix: usize, iy: usize) -> Option<f32> {
+        let r = self.top[self.grid.index(ix, iy)];
+        (!r.is_empty()).then_some(r.hi)
+    }
+
+    /// The runs of a column, highest first.
+    pub fn runs(&self, ix: usize, iy: usize) -> impl Iterator<Item = Run> + '_ {
+        let i = self.grid.index(ix, iy);
+        let top = self.top[i];
+        std::iter::once(top)
+            .filter(|r| !r.is_empty())
+            .chain(self.lower.get(&i).into_iter().flatten().copied())
+    }
+
+    /// Whether the centre line of column (ix, iy) is solid at height z.
+    pub fn solid_at(&self, ix: usize, iy: usize, z: f32) -> bool {
+        self.runs(ix, iy).any(|r| r.lo <= z && z <= r.hi)
+    }
+
+    /// Remove `lo ≤ z ≤ hi` from column `i` (row-major index).
+    pub fn remove(&mut self, i: usize, lo: f32, hi: f32) {
+        if !(lo <= hi) {
+            return;
+        }
+        let top = self.top[i];
+        if top.is_empty() {
+            return;
+        }
+        // The common case: a cut from above into the only run.
+        if hi >= top.hi && !self.lower.contains_key(&i) {
+            self.top[i] = if lo <= top.lo {
+                Run::EMPTY
+            } else {
+                Run {
+                    lo: top.lo,
+                    hi: top.hi.min(lo),
+                }
+            };
+            return;
+        }
+        let mut runs: Vec<Run> = self.runs_at(i).collect();
+        runs = subtract_runs(&runs, lo, hi);
+        self.set_runs(i, runs);
+    }
+
+    /// Lower column `i`'s solid to nothing above `z` (a cut from above: the tool and its shank).
+    pub fn cut_from_above(&mut self, i: usize, z: f32) {
+        self.remove(i, z, f32::INFINITY);
+    }
+
+    fn runs_at(&self, i: usize) -> impl Iterator<Item = Run> + '_ {
+        std::iter::once(self.top[i])
+            .filter(|r| !r.is_empty())
+            .chain(self.lower.get(&i).into_iter().flatten().copied())
+    }
+
+    fn set_runs(&mut self, i: usize, runs: Vec<Run>) {
+        let mut it = runs.into_iter();
+        self.top[i] = it.next().unwrap_or(Run::EMPTY);
+        let rest: Vec<Run> = it.collect();
+        if rest.is_empty() {
+            self.lower.remove(&i);
+        } else {
+            self.lower.insert(i, rest);
+        }
+    }
+
+    /// Volume of solid left (mm³).
+    pub fn solid_volume(&self) -> f64 {
+        let mut v = 0.0f64;
+        for r in &self.top {
+            if !r.is_empty() {
+                v += (r.hi - r.lo) as f64;
+            }
+        }
+        for runs in self.lower.values() {
+            for r in runs {
+                v += (r.hi - r.lo) as f64;
+            }
+        }
+        v * self.grid.cell_area()
+    }
+
+    /// Volume of the stock before carving, at this resolution (mm³).
+    pub fn stock_volume(&self) -> f64 {
+        match &self.stock {
+            Stock::Block { thickness, .. } => {
+                self.grid.len() as f64 * self.grid.cell_area() * thickness
+            }
+        }
+    }
+
+    /// Volume the tools removed (mm³).
+    pub fn removed_volume(&self) -> f64 {
+        self.stock_volume() - self.solid_volume()
+    }
+
+    /// Bytes the columns take now.
+    pub fn memory_used(&self) -> u64 {
+        let lower: u64 = self
+            .lower
+            .values()
+            .map(|v| 48 + v.len() as u64 * BYTES_PER_COLUMN)
+            .sum();
+        self.top.len() as u64 * BYTES_PER_COLUMN + lower
+    }
+}
+
+/// Runs (highest first) minus `[lo, hi]`, highest first.
+fn subtract_runs(runs: &[Run], lo: f32, hi: f32) -> Vec<Run> {
+    let mut out = Vec::with_capacity(runs.len() + 1);
+    for &r in runs {
+        if r.hi < lo || r.lo > hi {
+            out.push(r);
+            continue;
+        }
+        if r.hi > hi {
+            out.push(Run { lo: hi, hi: r.hi });
+        }
+        if r.lo < lo {
+            out.push(Run { lo: r.lo, hi: lo });
+        }
+    }
+    out
+}
+
+fn grid_size(stock: &Stock, res: f64) -> (usize, usize) {
+    match stock {
+        Stock::Block { width, depth, .. } => (cells(*width, res), cells(*depth, res)),
+    }
+}
+
+/// Columns across a length: at least one, rounded to the nearest whole number.
+fn cells(len: f64, res: f64) -> usize {
+    let n = (len / res).round();
+    if n.is_finite() && n >= 1.0 {
+        n.min(usize::MAX as f64 / 2.0) as usize
+    } else {
+        1
+    }
+}
+
+/// Bytes for people: "72.0 MB", "4.0 GiB".
+pub fn human_bytes(b: u64) -> String {
+    const GIB: f64 = (1u64 << 30) as f64;
+    const MIB: f64 = (1u64 << 20) as f64;
+    let b = b as f64;
+    if b >= GIB {
+        format!("{:.1} GiB", b / GIB)
+    } else if b >= MIB {
+        format!("{:.1} MiB", b / MIB)
+    } else {
+        format!("{:.0} KiB", b / 1024.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn block(w: f64, d: f64, t: f64) -> Stock {
+        Stock::Block {
+            width: w,
+            depth: d,
+            thickness: t,
+            material: "test".into(),
+        }
+    }
+
+    #[test]
+    fn a_300mm_block_at_a_tenth_fits_in_72_megabytes() {
+        let need = Stone::memory_needed(&block(300.0, 300.0, 50.0), 0.1);
+        assert_eq!(need, 3000 * 3000 * 8);
+    }
+
+    #[test]
+    fn too_fine_a_resolution_is_refused_with_the_memory_it_needs() {
+        let e = Stone::new(&block(300.0, 300.0, 50.0), 0.001, 1 << 30).unwrap_err();
+        assert_eq!(e.code, "mgr::stone::memory");
+        assert!(e.message.contains("670.6 GiB"), "{}", e.message);
+        assert!(e.message.contains("1.0 GiB"), "{}", e.message);
+    }
+
+    #[test]
+    fn index_ranges_take_the_centres_inside() {
+        assert_eq!(index_range(0.0, 1.0, 0.1, 100), 0..10);
+        assert_eq!(index_range(0.04, 0.16, 0.1, 100), 0..2);
+        assert_eq!(index_range(0.06, 0.14, 0.1, 100).len(), 0);
+        assert_eq!(index_range(-5.0, 0.0, 0.1, 100), 0..0);
+        assert_eq!(index_range(9.0, 20.0, 0.1, 100), 90..100);
+    }
+
+    #[test]
+    fn removing_from_the_middle_splits_a_column_and_the_volume_follows() {
+        let mut s = Stone::new(&block(1.0, 1.0, 10.0), 0.5, 1 << 20).unwrap();
+        s.remove(0, -6.0, -4.0);
+        let runs: Vec<Run> = s.runs(0, 0).collect();
+        assert_eq!(
+            runs,
+            vec![
+                Run { lo: -4.0, hi: 0.0 },
+                Run {
+                    lo: -10.0,
+                    hi: -6.0
+                }
+            ]
+        );
+        assert!(s.solid_at(0, 0, -2.0) && !s.solid_at(0, 0, -5.0) && s.solid_at(0, 0, -8.0));
+        s.cut_from_above(0, -7.0);
+        assert_eq!(s.top_z(0, 0), Some(-7.0));
+        assert!((s.removed_volume() - 7.0 * 0.25).abs() < 1e-9);
+        s.cut_from_above(1, -20.0);
+        assert_eq!(s.top_z(1, 0), None);
+    }
+}
