@@ -14,6 +14,8 @@
 //! - `read` — height field, levels, sections as shapes, profiles, islands, volume;
 //! - `export` — binary STL, `.npy` height maps, hillshade PNG.
 
+pub mod sim;
+
 use std::collections::BTreeMap;
 
 use glam::DVec2;
@@ -43,6 +45,21 @@ impl Run {
 
     pub fn is_empty(self) -> bool {
         !(self.lo <= self.hi)
+    }
+
+    /// The run left of a column's only run after everything above `z` is cut away: the one
+    /// rule for a cut from above, shared by [`Stone::remove`] and the simulation's bands.
+    pub(crate) fn cut_from_above(self, z: f32) -> Run {
+        if self.is_empty() || z.is_nan() {
+            self
+        } else if z <= self.lo {
+            Run::EMPTY
+        } else {
+            Run {
+                lo: self.lo,
+                hi: self.hi.min(z),
+            }
+        }
     }
 }
 
@@ -206,14 +223,7 @@ impl Stone {
         }
         // The common case: a cut from above into the only run.
         if hi >= top.hi && !self.lower.contains_key(&i) {
-            self.top[i] = if lo <= top.lo {
-                Run::EMPTY
-            } else {
-                Run {
-                    lo: top.lo,
-                    hi: top.hi.min(lo),
-                }
-            };
+            self.top[i] = top.cut_from_above(lo);
             return;
         }
         let mut runs: Vec<Run> = self.runs_at(i).collect();
