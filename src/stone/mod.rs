@@ -16,6 +16,7 @@
 
 pub mod sim;
 
+use std::cmp::Ordering;
 use std::collections::BTreeMap;
 
 use glam::DVec2;
@@ -44,7 +45,8 @@ impl Run {
     };
 
     pub fn is_empty(self) -> bool {
-        !(self.lo <= self.hi)
+        // NaN bounds count as empty.
+        self.lo.partial_cmp(&self.hi).is_none_or(Ordering::is_gt)
     }
 
     /// The run left of a column's only run after everything above `z` is cut away: the one
@@ -110,7 +112,7 @@ impl Grid {
 
 /// Indices i in 0..n with (i + 0.5) res in [a, b].
 fn index_range(a: f64, b: f64, res: f64, n: usize) -> std::ops::Range<usize> {
-    if !(a <= b) {
+    if a.partial_cmp(&b).is_none_or(Ordering::is_gt) {
         return 0..0;
     }
     let lo = (a / res - 0.5).ceil().max(0.0);
@@ -214,7 +216,7 @@ impl Stone {
 
     /// Remove `lo ≤ z ≤ hi` from column `i` (row-major index).
     pub fn remove(&mut self, i: usize, lo: f32, hi: f32) {
-        if !(lo <= hi) {
+        if lo.partial_cmp(&hi).is_none_or(Ordering::is_gt) {
             return;
         }
         let top = self.top[i];

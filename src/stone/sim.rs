@@ -46,6 +46,7 @@
 //! Rapids cut too (a real machine would) and are reported. Moves with a non-finite coordinate
 //! are skipped (counted, not cut, and the tool stays where it was).
 
+use std::cmp::Ordering;
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
@@ -303,7 +304,7 @@ impl Line {
                 }
                 let half = ((r2 - perp2) / self.l2).sqrt();
                 let (lo, hi) = ((tc - half).max(0.0), (tc + half).min(1.0));
-                if !(lo <= hi) {
+                if lo.partial_cmp(&hi).is_none_or(Ordering::is_gt) {
                     return f64::INFINITY;
                 }
                 let dz = self.b.z - self.a.z;
@@ -371,7 +372,9 @@ fn ball_ramp(a: DVec3, dd: DVec3, r: f64, q: DVec2) -> f64 {
 fn golden_min(lo: f64, hi: f64, len: f64, f: impl Fn(f64) -> f64) -> f64 {
     const G: f64 = 0.618_033_988_749_894_8;
     let mut best = f(lo).min(f(hi));
-    if !(hi > lo) || !(len > 1e-7) {
+    if hi.partial_cmp(&lo) != Some(Ordering::Greater)
+        || len.partial_cmp(&1e-7) != Some(Ordering::Greater)
+    {
         return best;
     }
     let iters = ((len / 1e-7).ln() / (1.0 / G).ln())
@@ -723,7 +726,8 @@ impl Chunk {
             }
             Move::Arc { to, center, ccw } => {
                 let rho = (from.truncate() - center).length();
-                if !(rho > 1e-9) {
+                // Finite ends make a finite (or infinite), never NaN, radius.
+                if rho <= 1e-9 {
                     self.push(grid, Shape::Line(Line::new(from, to)), profile, tag);
                     return;
                 }
@@ -961,7 +965,13 @@ fn run(
                     Move::Arc { center, .. } => center.is_finite(),
                     _ => true,
                 };
-            if !finite || !pos.is_finite() {
+            if !finite {
+                continue;
+            }
+            if !pos.is_finite() {
+                // Starting from nowhere (a non-finite `start`): the move only says where the
+                // tool is now.
+                pos = m.end();
                 continue;
             }
             let tag = chunk.moves.len() as u32;
