@@ -48,6 +48,7 @@
 
 use std::cmp::Ordering;
 use std::io::IsTerminal;
+use std::ops::Range;
 use std::time::{Duration, Instant};
 
 use glam::{DVec2, DVec3};
@@ -206,7 +207,7 @@ impl Profile {
     }
 
     /// h at squared distance `d2` (clamped to [0, R²]): the ball needs no square root of it.
-    #[inline]
+    #[inline(always)]
     fn h2(&self, d2: f64) -> f64 {
         match *self {
             Profile::Flat { .. } => 0.0,
@@ -250,9 +251,10 @@ enum LineKind {
 struct Line {
     a: DVec3,
     b: DVec3,
-    /// XY direction b − a and its squared length.
+    /// XY direction b − a, its squared length and that's inverse.
     d: DVec2,
     l2: f64,
+    inv_l2: f64,
     kind: LineKind,
 }
 
@@ -267,58 +269,79 @@ impl Line {
         } else {
             LineKind::Ramp
         };
-        Line { a, b, d, l2, kind }
+        Line {
+            a,
+            b,
+            d,
+            l2,
+            inv_l2: 1.0 / l2,
+            kind,
+        }
     }
 
-    /// The cut's lower end at column centre q, or +∞ when the move cannot reach q.
-    #[inline]
+    /// The cut's lower end at column centre q, or +∞ when the move cannot reach q (the row
+    /// loops call the three kinds directly).
+    #[cfg(test)]
     fn zmin(&self, p: &Profile, q: DVec2) -> f64 {
+        match self.kind {
+            LineKind::Vertical => self.zmin_vertical(p, q),
+            LineKind::Horizontal => self.zmin_horizontal(p, q),
+            LineKind::Ramp => self.zmin_ramp(p, q),
+        }
+    }
+
+    /// A plunge or retract: the tool's lowest position, over q's distance from the axis.
+    #[inline(always)]
+    fn zmin_vertical(&self, p: &Profile, q: DVec2) -> f64 {
+        let r = p.radius();
+        let d2 = (q - self.a.truncate()).length_squared();
+        if d2 > r * r {
+            f64::INFINITY
+        } else {
+            self.a.z.min(self.b.z) + p.h2(d2)
+        }
+    }
+
+    /// Constant z: h is nondecreasing, so the nearest point of the segment is the lowest.
+    #[inline(always)]
+    fn zmin_horizontal(&self, p: &Profile, q: DVec2) -> f64 {
+        let r = p.radius();
+        let w = q - self.a.truncate();
+        let t = (w.dot(self.d) * self.inv_l2).clamp(0.0, 1.0);
+        let d2 = (w - self.d * t).length_squared();
+        if d2 > r * r {
+            f64::INFINITY
+        } else {
+            self.a.z + p.h2(d2)
+        }
+    }
+
+    /// A ramp: z(t) + h(|c(t) − q|) is convex in t; its minimum on the feasible interval.
+    fn zmin_ramp(&self, p: &Profile, q: DVec2) -> f64 {
         let r = p.radius();
         let r2 = r * r;
         let w = q - self.a.truncate();
-        match self.kind {
-            LineKind::Vertical => {
-                let d2 = w.length_squared();
-                if d2 > r2 {
-                    f64::INFINITY
-                } else {
-                    self.a.z.min(self.b.z) + p.h2(d2)
-                }
-            }
-            LineKind::Horizontal => {
-                let t = (w.dot(self.d) / self.l2).clamp(0.0, 1.0);
-                let d2 = (w - self.d * t).length_squared();
-                if d2 > r2 {
-                    f64::INFINITY
-                } else {
-                    self.a.z + p.h2(d2)
-                }
-            }
-            LineKind::Ramp => {
-                // The feasible interval: |w − t d| ≤ R, a quadratic in t about the nearest
-                // point tc.
-                let tc = w.dot(self.d) / self.l2;
-                let perp2 = (w - self.d * tc).length_squared();
-                if perp2 > r2 {
-                    return f64::INFINITY;
-                }
-                let half = ((r2 - perp2) / self.l2).sqrt();
-                let (lo, hi) = ((tc - half).max(0.0), (tc + half).min(1.0));
-                if lo.partial_cmp(&hi).is_none_or(Ordering::is_gt) {
-                    return f64::INFINITY;
-                }
-                let dz = self.b.z - self.a.z;
-                match *p {
-                    // z(t) alone: lowest at one end of the interval.
-                    Profile::Flat { .. } => self.a.z + dz * if dz > 0.0 { lo } else { hi },
-                    Profile::Ball { r } => ball_ramp(self.a, self.b - self.a, r, q),
-                    _ => {
-                        let len = (hi - lo) * (self.b - self.a).length();
-                        golden_min(lo, hi, len, |t| {
-                            self.a.z + dz * t + p.h2((w - self.d * t).length_squared())
-                        })
-                    }
-                }
+        // The feasible interval: |w − t d| ≤ R, a quadratic in t about the nearest point tc.
+        let tc = w.dot(self.d) * self.inv_l2;
+        let perp2 = (w - self.d * tc).length_squared();
+        if perp2 > r2 {
+            return f64::INFINITY;
+        }
+        let half = ((r2 - perp2) * self.inv_l2).sqrt();
+        let (lo, hi) = ((tc - half).max(0.0), (tc + half).min(1.0));
+        if lo.partial_cmp(&hi).is_none_or(Ordering::is_gt) {
+            return f64::INFINITY;
+        }
+        let dz = self.b.z - self.a.z;
+        match *p {
+            // z(t) alone: lowest at one end of the interval.
+            Profile::Flat { .. } => self.a.z + dz * if dz > 0.0 { lo } else { hi },
+            Profile::Ball { r } => ball_ramp(self.a, self.b - self.a, r, q),
+            _ => {
+                let len = (hi - lo) * (self.b - self.a).length();
+                golden_min(lo, hi, len, |t| {
+                    self.a.z + dz * t + p.h2((w - self.d * t).length_squared())
+                })
             }
         }
     }
@@ -564,8 +587,9 @@ struct Prim {
 /// Where the cuts go: a band of rows of the top runs, or the whole stone (when some column has
 /// runs below its top one, which the bands do not carry).
 trait Columns {
-    /// Lower column (ix, iy) to z; whether that removed stone.
-    fn cut(&mut self, ix: usize, iy: usize, z: f32) -> bool;
+    /// Lower each column `ix` of `xs` in row `iy` to `z(ix)` (+∞: not reached); whether that
+    /// removed stone.
+    fn cut_row(&mut self, iy: usize, xs: Range<usize>, z: impl FnMut(usize) -> f64) -> bool;
 }
 
 /// Whether lowering `before` to z removes stone (more than rounding).
@@ -582,29 +606,47 @@ struct Band<'a> {
 
 impl Columns for Band<'_> {
     #[inline]
-    fn cut(&mut self, ix: usize, iy: usize, z: f32) -> bool {
-        let r = &mut self.top[(iy - self.row0) * self.nx + ix];
-        let before = *r;
-        *r = before.cut_from_above(z);
-        removes(before, z)
+    fn cut_row(&mut self, iy: usize, xs: Range<usize>, mut z: impl FnMut(usize) -> f64) -> bool {
+        let start = (iy - self.row0) * self.nx;
+        let row = &mut self.top[start..start + self.nx][xs.clone()];
+        let mut cut = false;
+        for (r, ix) in row.iter_mut().zip(xs) {
+            let z = z(ix);
+            if z < f64::INFINITY {
+                let z = z as f32;
+                let before = *r;
+                *r = before.cut_from_above(z);
+                cut |= removes(before, z);
+            }
+        }
+        cut
     }
 }
 
 struct Whole<'a>(&'a mut Stone);
 
 impl Columns for Whole<'_> {
-    fn cut(&mut self, ix: usize, iy: usize, z: f32) -> bool {
-        let i = self.0.grid.index(ix, iy);
-        let before = self.0.top[i];
-        self.0.cut_from_above(i, z);
-        removes(before, z)
+    fn cut_row(&mut self, iy: usize, xs: Range<usize>, mut z: impl FnMut(usize) -> f64) -> bool {
+        let mut cut = false;
+        for ix in xs {
+            let z = z(ix);
+            if z < f64::INFINITY {
+                let z = z as f32;
+                let i = self.0.grid.index(ix, iy);
+                let before = self.0.top[i];
+                self.0.cut_from_above(i, z);
+                cut |= removes(before, z);
+            }
+        }
+        cut
     }
 }
 
 /// Apply one primitive to the rows `rows` (already within the grid and the columns' owner).
-fn apply(prim: &Prim, grid: &Grid, rows: std::ops::Range<usize>, cols: &mut impl Columns) -> bool {
+fn apply(prim: &Prim, grid: &Grid, rows: Range<usize>, cols: &mut impl Columns) -> bool {
     let p = &prim.profile;
     let r = p.radius();
+    let r2 = r * r;
     let mut cut = false;
     let x_of = |ix: usize| grid.origin.x + (ix as f64 + 0.5) * grid.res;
     for iy in rows {
@@ -615,30 +657,30 @@ fn apply(prim: &Prim, grid: &Grid, rows: std::ops::Range<usize>, cols: &mut impl
                     continue;
                 };
                 let range = grid.columns_between_x(x0, x1);
-                if l.kind == LineKind::Horizontal && matches!(p, Profile::Flat { .. }) {
-                    // Every column the flat bottom reaches is cut to the move's z.
-                    let z = l.a.z as f32;
-                    for ix in range {
-                        cut |= cols.cut(ix, iy, z);
+                let q = |ix| DVec2::new(x_of(ix), y);
+                // One loop per kind of move, so that each is compiled on its own.
+                cut |= match l.kind {
+                    LineKind::Horizontal if matches!(p, Profile::Flat { .. }) => {
+                        // Every column the flat bottom reaches is cut to the move's z.
+                        cols.cut_row(iy, range, |_| l.a.z)
                     }
-                } else {
-                    for ix in range {
-                        let z = l.zmin(p, DVec2::new(x_of(ix), y));
-                        if z < f64::INFINITY {
-                            cut |= cols.cut(ix, iy, z as f32);
-                        }
+                    LineKind::Horizontal => {
+                        cols.cut_row(iy, range, |ix| l.zmin_horizontal(p, q(ix)))
                     }
-                }
+                    LineKind::Vertical => cols.cut_row(iy, range, |ix| l.zmin_vertical(p, q(ix))),
+                    LineKind::Ramp => cols.cut_row(iy, range, |ix| l.zmin_ramp(p, q(ix))),
+                };
             }
             Shape::Arc(a) => {
-                let r2 = r * r;
                 for (x0, x1) in a.row(r, y).into_iter().flatten() {
-                    for ix in grid.columns_between_x(x0, x1) {
+                    cut |= cols.cut_row(iy, grid.columns_between_x(x0, x1), |ix| {
                         let d2 = a.dist2(DVec2::new(x_of(ix), y));
                         if d2 <= r2 {
-                            cut |= cols.cut(ix, iy, (a.z + p.h2(d2)) as f32);
+                            a.z + p.h2(d2)
+                        } else {
+                            f64::INFINITY
                         }
-                    }
+                    });
                 }
             }
         }
@@ -858,7 +900,7 @@ impl Progress {
                 indicatif::ProgressDrawTarget::hidden(),
             );
             if let Ok(style) = indicatif::ProgressStyle::with_template(
-                "cutting the stone [{bar:40}] {pos}/{len} moves, {elapsed} (about {eta} left)",
+                "cutting the stone {bar:30} {pos}/{len} moves, about {eta} left",
             ) {
                 bar.set_style(style.progress_chars("=> "));
             }
