@@ -709,3 +709,27 @@ fn parallel_and_sequential_give_the_same_columns() {
     assert!(!rs.rapid_cuts.is_empty());
     assert!(rs.removed_volume > 1000.0);
 }
+
+#[test]
+fn columns_with_several_runs_are_cut_from_above() {
+    let tp = job(
+        stock(10.0, 10.0, 5.0),
+        vec![flat(2.0)],
+        vec![path(&[(2.0, 5.0), (8.0, 5.0)], -2.0)],
+    );
+    let mut stone = Stone::new(&tp.stock, 0.1, 1 << 30).unwrap();
+    // A void inside a column the groove crosses, and one in a column it does not.
+    let (ix, iy, jy) = (col(&stone, 5.0), col(&stone, 5.0), col(&stone, 8.0));
+    let (i, j) = (stone.grid.index(ix, iy), stone.grid.index(ix, jy));
+    stone.remove(i, -1.5, -1.0);
+    stone.remove(j, -3.0, -2.5);
+    let before = stone.solid_volume();
+    let report = simulate(&mut stone, &tp, &quiet()).unwrap();
+    let runs = |iy| -> Vec<(f32, f32)> { stone.runs(ix, iy).map(|r| (r.lo, r.hi)).collect() };
+    assert_eq!(runs(iy), vec![(-5.0, -2.0)]);
+    assert_eq!(runs(jy), vec![(-2.5, 0.0), (-5.0, -3.0)]);
+    assert!((before - stone.solid_volume() - report.removed_volume).abs() < 1e-9);
+    // Beside the voids, the groove is the same as in a plain stone.
+    let (plain, _) = run(&tp, 0.1);
+    assert_eq!(differing(&plain, &stone, 0.0), 0);
+}

@@ -29,7 +29,8 @@
 //!   to about 1e-7 mm.
 //! - Arcs at constant z: the nearest point of the arc to q is its radial projection when that
 //!   lies within the sweep, else the nearer end — exact. Helical arcs are split into chords
-//!   whose sagitta is at most res/20 (the only approximation in the module).
+//!   whose sagitta is at most res/20 — the only geometric approximation here (beyond
+//!   heights kept as f32, about 4e-6 mm at 50 mm).
 //!
 //! Only columns that can be touched are visited: for each row, the x-range where the row's
 //! centre line meets the move's R-neighbourhood (a capsule for a segment; for an arc, the annulus
@@ -41,7 +42,9 @@
 //! applies, in job order, every move whose bounding box meets it. Every column's value is
 //! computed by the same code either way, so a parallel run gives the same bytes as a sequential
 //! one. Per band the moves are applied in order, so "did this rapid cut stone?" is answered
-//! against the state the stone really had at that moment.
+//! against the state the stone really had at that moment. Moves are taken a chunk at a time
+//! (a bounded amount of work and memory), which is also when the progress bar moves; small
+//! chunks are run on the calling thread.
 //!
 //! Rapids cut too (a real machine would) and are reported. Moves with a non-finite coordinate
 //! are skipped (counted, not cut, and the tool stays where it was).
@@ -694,6 +697,7 @@ fn apply(prim: &Prim, grid: &Grid, rows: Range<usize>, cols: &mut impl Columns) 
 /// Primitives per chunk, and the estimated column visits after which a chunk is run: bounds
 /// the memory a long job takes and lets the progress bar move.
 const CHUNK_PRIMS: usize = 1 << 15;
+const CHUNK_MOVES: usize = 1 << 16;
 const CHUNK_WORK: f64 = 8e6;
 /// Below this many estimated column visits a chunk is run on one thread.
 const PARALLEL_WORK: f64 = 2e5;
@@ -767,8 +771,13 @@ impl Chunk {
                 self.push(grid, Shape::Line(Line::new(from, p)), profile, tag)
             }
             Move::Arc { to, center, ccw } => {
+                // The radius is the start's (the end's may differ by rounding; G-code
+                // controllers refuse arcs whose ends disagree by more than a few microns).
                 let rho = (from.truncate() - center).length();
-                // Finite ends make a finite (or infinite), never NaN, radius.
+                if !rho.is_finite() {
+                    // Finite coordinates, but too far apart to measure: nothing sensible to cut.
+                    return;
+                }
                 if rho <= 1e-9 {
                     self.push(grid, Shape::Line(Line::new(from, to)), profile, tag);
                     return;
@@ -813,7 +822,9 @@ impl Chunk {
     }
 
     fn full(&self) -> bool {
-        self.prims.len() >= CHUNK_PRIMS || self.work >= CHUNK_WORK
+        self.prims.len() >= CHUNK_PRIMS
+            || self.moves.len() >= CHUNK_MOVES
+            || self.work >= CHUNK_WORK
     }
 
     /// Apply the chunk to the stone; the moves (by tag) that removed stone.
