@@ -21,6 +21,8 @@ use glam::DVec2;
 use crate::diag::Diagnostic;
 use crate::toolpath::ir::Stock;
 
+pub mod export;
+
 /// Resolution used when a program names none: fine enough for pieces up to about 300 mm.
 pub const DEFAULT_RESOLUTION: f64 = 0.1;
 

@@ -1,0 +1,875 @@
+//! Exports of the carved stone: a binary STL mesh, a `.npy` height map with its JSON sidecar, and
+//! a hillshade PNG.
+//!
+//! # The STL mesh
+//!
+//! The stone is exported as a height field over its solid columns (a column with more than one
+//! run — an undercut — is exported as its envelope: solid from the stock's bottom to the top of
+//! its highest run). The mesh is closed (every edge belongs to exactly two triangles, once in each
+//! direction), oriented outwards (counter-clockwise seen from outside), and has no degenerate
+//! triangles. It has three parts:
+//!
+//! - **Top**: a triangulation of the solid region's footprint. The footprint is the union of the
+//!   squares of the columns not cut through, so its boundary runs along the columns' edges. Its
+//!   vertices are the centres of the columns that matter, at their top z, and the corners on the
+//!   boundary, at the mean top z of the solid columns touching them. spade's constrained
+//!   Delaunay triangulation takes the boundary as constraint edges.
+//! - **Walls**: a vertical quad (two triangles) under every boundary edge, from the top surface
+//!   down to the bottom: the four sides of the stock and the sides of every through-cut.
+//! - **Bottom**: a second constrained triangulation of the same footprint with the boundary
+//!   vertices only, at the stock's bottom, facing down.
+//!
+//! Which vertices stay: a column's centre is dropped where its 3 × 3 neighbourhood is planar
+//! (within the tolerance), so flat plateaus and even slopes become a few large triangles; a
+//! boundary corner is dropped where the boundary runs straight through it and its height equals
+//! both neighbours' along the boundary. Then the mesh is **checked**: every dropped centre is
+//! compared with the triangle over it, and where one is off by more than the tolerance the worst
+//! of each triangle goes back in, until none is. So the error bound is measured, not hoped for:
+//!
+//! - at the centre of every solid column, the top surface is within `tolerance` (default 1 µm)
+//!   of the column's top z;
+//! - the footprint is the columns' union exactly, except where two solid columns touch only at a
+//!   corner (the two others cut through): there each keeps a corner cut back by a quarter of a
+//!   column along the diagonal (`res² / 4` of footprint each), so that the two sides of the
+//!   through-cut do not share an edge and the mesh stays manifold;
+//! - between centres the surface is linear, as in any height-field mesh: a step between two
+//!   neighbouring columns becomes a slope one column wide (half a column either side of their
+//!   common edge), so the mesh departs from the voxel staircase by up to the step's height within
+//!   half a column of it; the volume stays close to the columns' volume, since the slopes
+//!   remove on one side what they add on the other.
+//!
+//! Columns cut through are not in the footprint: a through-cut is a real hole, with vertical
+//! walls at the columns' edges. A stone cut through everywhere exports as an empty mesh.
+
+use std::fmt::Write as _;
+
+use spade::{
+    ConstrainedDelaunayTriangulation, HasPosition, HierarchyHintGenerator, Point2, Triangulation,
+};
+use tiny_skia::Pixmap;
+
+use super::Stone;
+use crate::diag::Diagnostic;
+
+/// One triangle: three vertices (x, y, z) in millimetres, counter-clockwise seen from outside.
+pub type Triangle = [[f32; 3]; 3];
+
+/// How finely the STL mesh follows the stone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StlOptions {
+    /// Largest height difference (mm) allowed between the mesh and a column's top at the
+    /// column's centre.
+    pub tolerance: f64,
+}
+
+impl Default for StlOptions {
+    fn default() -> StlOptions {
+        StlOptions { tolerance: 0.001 }
+    }
+}
+
+/// The stone's surface as triangles, with how many of them are top, walls and bottom.
+#[derive(Debug, Clone, Default)]
+pub struct Mesh {
+    pub triangles: Vec<Triangle>,
+    pub top: usize,
+    pub walls: usize,
+    pub bottom: usize,
+}
+
+/// The carved stone as a binary STL (mm), at the default tolerance.
+pub fn stl(stone: &Stone) -> Vec<u8> {
+    stl_with(stone, &StlOptions::default())
+}
+
+/// The carved stone as a binary STL (mm).
+pub fn stl_with(stone: &Stone, opts: &StlOptions) -> Vec<u8> {
+    let m = mesh(stone, opts);
+    stl_bytes(&m.triangles, &header_text(stone, &m))
+}
+
+fn header_text(stone: &Stone, m: &Mesh) -> String {
+    format!(
+        "mgr stone, mm, {} x {} columns at {} mm: {} top, {} wall, {} bottom triangles",
+        stone.grid.nx, stone.grid.ny, stone.grid.res, m.top, m.walls, m.bottom
+    )
+}
+
+/// Binary STL of triangles: an 80-byte header (never starting with "solid"), the count, and per
+/// triangle its unit normal, its three vertices and a zero attribute word.
+pub fn stl_bytes(triangles: &[Triangle], header: &str) -> Vec<u8> {
+    let mut out = Vec::with_capacity(84 + triangles.len() * 50);
+    let mut head = [b' '; 80];
+    for (d, s) in head.iter_mut().zip(header.bytes().filter(u8::is_ascii)) {
+        *d = s;
+    }
+    if head.starts_with(b"solid") {
+        head[0] = b'_';
+    }
+    out.extend_from_slice(&head);
+    let count = u32::try_from(triangles.len()).unwrap_or(u32::MAX);
+    out.extend_from_slice(&count.to_le_bytes());
+    for t in triangles.iter().take(count as usize) {
+        for c in normal(t) {
+            out.extend_from_slice(&c.to_le_bytes());
+        }
+        for v in t {
+            for c in v {
+                out.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+        out.extend_from_slice(&[0, 0]);
+    }
+    out
+}
+
+/// The unit normal of a counter-clockwise triangle (zero for a degenerate one).
+pub fn normal(t: &Triangle) -> [f32; 3] {
+    let p = |i: usize| glam::DVec3::new(t[i][0] as f64, t[i][1] as f64, t[i][2] as f64);
+    let n = (p(1) - p(0)).cross(p(2) - p(0));
+    let len = n.length();
+    if len > 0.0 && len.is_finite() {
+        let n = n / len;
+        [n.x as f32, n.y as f32, n.z as f32]
+    } else {
+        [0.0; 3]
+    }
+}
+
+/// The top z of every column (row by row) where solid is left; `None` where it is cut through.
+/// Columns with several runs count as their envelope (the highest run's top).
+fn solid_tops(stone: &Stone) -> Vec<Option<f32>> {
+    let bottom = -(stone.stock.thickness() as f32);
+    let g = stone.grid;
+    let mut out = Vec::with_capacity(g.len());
+    for iy in 0..g.ny {
+        for ix in 0..g.nx {
+            out.push(stone.top_z(ix, iy).filter(|&z| z > bottom && z.is_finite()));
+        }
+    }
+    out
+}
+
+/// Lattice coordinates in quarters of a column: corner (i, j) at (4i, 4j), the centre of
+/// column (i, j) at (4i + 2, 4j + 2).
+#[derive(Debug, Clone, Copy)]
+struct Vert {
+    p: Point2<f64>,
+    /// Height (mm).
+    z: f64,
+}
+
+impl HasPosition for Vert {
+    type Scalar = f64;
+    fn position(&self) -> Point2<f64> {
+        self.p
+    }
+}
+
+type FaceId = spade::handles::FixedFaceHandle<spade::handles::InnerTag>;
+
+type Cdt = ConstrainedDelaunayTriangulation<Vert, (), (), (), HierarchyHintGenerator<f64>>;
+
+/// Heights of the columns with out-of-grid lookups as `None`.
+struct Field<'a> {
+    h: &'a [Option<f32>],
+    nx: i64,
+    ny: i64,
+}
+
+impl Field<'_> {
+    fn at(&self, i: i64, j: i64) -> Option<f32> {
+        if i < 0 || j < 0 || i >= self.nx || j >= self.ny {
+            return None;
+        }
+        self.h[(j * self.nx + i) as usize]
+    }
+
+    fn solid(&self, i: i64, j: i64) -> bool {
+        self.at(i, j).is_some()
+    }
+
+    /// Whether the 3 × 3 neighbourhood of a solid column lies in one plane, within `tol`
+    /// (neighbours cut through or outside the grid are left out).
+    fn locally_planar(&self, i: i64, j: i64, tol: f64) -> bool {
+        let Some(z0) = self.at(i, j) else {
+            return false;
+        };
+        let z0 = z0 as f64;
+        let slope = |a: Option<f32>, b: Option<f32>| match (a, b) {
+            (Some(l), Some(r)) => (r as f64 - l as f64) / 2.0,
+            (None, Some(r)) => r as f64 - z0,
+            (Some(l), None) => z0 - l as f64,
+            (None, None) => 0.0,
+        };
+        let gx = slope(self.at(i - 1, j), self.at(i + 1, j));
+        let gy = slope(self.at(i, j - 1), self.at(i, j + 1));
+        for dj in -1..=1 {
+            for di in -1..=1 {
+                if let Some(z) = self.at(i + di, j + dj) {
+                    let want = z0 + di as f64 * gx + dj as f64 * gy;
+                    if (z as f64 - want).abs() > tol {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
+    }
+}
+
+/// Directions along the grid lines, counter-clockwise: +x, +y, -x, -y.
+const DIRS: [(i64, i64); 4] = [(1, 0), (0, 1), (-1, 0), (0, -1)];
+
+/// The columns left and right of the grid edge leaving corner (i, j) in direction `d`.
+fn sides(i: i64, j: i64, d: usize) -> ((i64, i64), (i64, i64)) {
+    match d {
+        0 => ((i, j), (i, j - 1)),
+        1 => ((i - 1, j), (i, j)),
+        2 => ((i - 1, j - 1), (i - 1, j)),
+        _ => ((i, j - 1), (i - 1, j - 1)),
+    }
+}
+
+/// One corner on a boundary loop (solid on the left).
+#[derive(Debug, Clone, Copy)]
+struct LoopCorner {
+    /// Position in lattice quarters (moved off the corner at a pinch).
+    x: i64,
+    y: i64,
+    z: f64,
+    turn: bool,
+    pinch: bool,
+}
+
+/// The boundary of the solid footprint as closed loops along the grid lines, solid on the left
+/// (outer loops counter-clockwise, holes clockwise). At a corner where two solid columns touch
+/// diagonally the loop turns left, keeping to one column, and the corner moves a quarter column
+/// into that column.
+fn boundary_loops(f: &Field) -> Vec<Vec<LoopCorner>> {
+    let (nx, ny) = (f.nx, f.ny);
+    // Visited boundary edges: horizontal ones by (i, j) for the edge from corner (i, j) to
+    // (i + 1, j); vertical ones from (i, j) to (i, j + 1).
+    let mut seen_h = vec![false; (nx * (ny + 1)) as usize];
+    let mut seen_v = vec![false; ((nx + 1) * ny) as usize];
+    let edge_slot = |i: i64, j: i64, d: usize| -> (bool, usize) {
+        match d {
+            0 => (true, (j * nx + i) as usize),
+            2 => (true, (j * nx + i - 1) as usize),
+            1 => (false, (j * (nx + 1) + i) as usize),
+            _ => (false, ((j - 1) * (nx + 1) + i) as usize),
+        }
+    };
+    let is_out = |i: i64, j: i64, d: usize| -> bool {
+        let ((li, lj), (ri, rj)) = sides(i, j, d);
+        f.solid(li, lj) && !f.solid(ri, rj)
+    };
+    let mut loops = Vec::new();
+    let mut starts: Vec<(i64, i64, usize)> = Vec::new();
+    for j in 0..=ny {
+        for i in 0..nx {
+            if f.solid(i, j) != f.solid(i, j - 1) {
+                starts.push(if f.solid(i, j) {
+                    (i, j, 0)
+                } else {
+                    (i + 1, j, 2)
+                });
+            }
+        }
+    }
+    for (si, sj, sd) in starts {
+        let (horiz, slot) = edge_slot(si, sj, sd);
+        let seen = if horiz { seen_h[slot] } else { seen_v[slot] };
+        if seen {
+            continue;
+        }
+        // Edges of the loop as (corner, direction out of it).
+        let mut edges: Vec<(i64, i64, usize)> = Vec::new();
+        let (mut i, mut j, mut d) = (si, sj, sd);
+        loop {
+            let (horiz, slot) = edge_slot(i, j, d);
+            if horiz {
+                seen_h[slot] = true;
+            } else {
+                seen_v[slot] = true;
+            }
+            edges.push((i, j, d));
+            i += DIRS[d].0;
+            j += DIRS[d].1;
+            // Left first keeps to one column at a diagonal pinch.
+            let next = [(d + 1) % 4, d, (d + 3) % 4]
+                .into_iter()
+                .find(|&n| is_out(i, j, n));
+            match next {
+                Some(n) => d = n,
+                // Cannot happen on a consistent boundary; stop rather than loop.
+                None => break,
+            }
+            // Each edge has one successor and one predecessor, so the walk comes back to its
+            // start; the cap only guards against a bug looping for ever.
+            if (i, j, d) == (si, sj, sd) || edges.len() > seen_h.len() + seen_v.len() {
+                break;
+            }
+        }
+        let n = edges.len();
+        let mut corners = Vec::with_capacity(n);
+        for k in 0..n {
+            let (i, j, d) = edges[k];
+            let din = edges[(k + n - 1) % n].2;
+            let ne = f.solid(i, j);
+            let nw = f.solid(i - 1, j);
+            let sw = f.solid(i - 1, j - 1);
+            let se = f.solid(i, j - 1);
+            let pinch = ne == sw && nw == se && ne != nw;
+            let (x, y, z) = if pinch {
+                let ((ci, cj), _) = sides(i, j, d);
+                let z = f.at(ci, cj).unwrap_or(0.0) as f64;
+                let sx = if ci >= i { 1 } else { -1 };
+                let sy = if cj >= j { 1 } else { -1 };
+                (4 * i + sx, 4 * j + sy, z)
+            } else {
+                let around = [(i, j), (i - 1, j), (i - 1, j - 1), (i, j - 1)];
+                let (mut sum, mut count) = (0.0f64, 0u32);
+                for (ci, cj) in around {
+                    if let Some(z) = f.at(ci, cj) {
+                        sum += z as f64;
+                        count += 1;
+                    }
+                }
+                (4 * i, 4 * j, sum / count.max(1) as f64)
+            };
+            corners.push(LoopCorner {
+                x,
+                y,
+                z,
+                turn: din != d,
+                pinch,
+            });
+        }
+        loops.push(corners);
+    }
+    loops
+}
+
+/// The corners of a loop that stay: turns, pinches and their neighbours, and changes of height.
+fn kept_corners(corners: &[LoopCorner]) -> Vec<LoopCorner> {
+    let n = corners.len();
+    (0..n)
+        .filter(|&k| {
+            let c = corners[k];
+            let prev = corners[(k + n - 1) % n];
+            let next = corners[(k + 1) % n];
+            c.turn || c.pinch || prev.pinch || next.pinch || c.z != prev.z || c.z != next.z
+        })
+        .map(|k| corners[k])
+        .collect()
+}
+
+/// The inner faces inside the footprint: flooded from the left of every boundary edge, never
+/// across one. Indexed by face index.
+fn inside_faces(cdt: &Cdt, segments: &[[usize; 2]]) -> Vec<bool> {
+    let mut inside = vec![false; cdt.num_all_faces()];
+    let mut stack = Vec::new();
+    for &[a, b] in segments {
+        let (a, b) = (
+            spade::handles::FixedVertexHandle::from_index(a),
+            spade::handles::FixedVertexHandle::from_index(b),
+        );
+        if let Some(e) = cdt.get_edge_from_neighbors(a, b) {
+            if let Some(face) = e.face().as_inner() {
+                let k = face.fix().index();
+                if !inside[k] {
+                    inside[k] = true;
+                    stack.push(face.fix());
+                }
+            }
+        }
+    }
+    while let Some(f) = stack.pop() {
+        for e in cdt.face(f).adjacent_edges() {
+            if e.is_constraint_edge() {
+                continue;
+            }
+            if let Some(g) = e.rev().face().as_inner() {
+                let k = g.fix().index();
+                if !inside[k] {
+                    inside[k] = true;
+                    stack.push(g.fix());
+                }
+            }
+        }
+    }
+    inside
+}
+
+fn build_cdt(vertices: Vec<Vert>, segments: &[[usize; 2]]) -> Option<Cdt> {
+    let n = vertices.len();
+    let cdt = Cdt::try_bulk_load_cdt(vertices, segments.to_vec(), |_| {}).ok()?;
+    // Every vertex has its own position, so handles are the input indices.
+    (cdt.num_vertices() == n).then_some(cdt)
+}
+
+/// The stone's surface as a closed, outward-oriented triangle mesh (see the module docs).
+pub fn mesh(stone: &Stone, opts: &StlOptions) -> Mesh {
+    let g = stone.grid;
+    let tol = if opts.tolerance.is_finite() && opts.tolerance >= 0.0 {
+        opts.tolerance
+    } else {
+        StlOptions::default().tolerance
+    };
+    let tops = solid_tops(stone);
+    let f = Field {
+        h: &tops,
+        nx: g.nx as i64,
+        ny: g.ny as i64,
+    };
+    let loops: Vec<Vec<LoopCorner>> = boundary_loops(&f).iter().map(|l| kept_corners(l)).collect();
+    let mut boundary: Vec<Vert> = Vec::new();
+    let mut segments: Vec<[usize; 2]> = Vec::new();
+    for l in &loops {
+        let base = boundary.len();
+        for c in l {
+            boundary.push(Vert {
+                p: Point2::new(c.x as f64, c.y as f64),
+                z: c.z,
+            });
+        }
+        for k in 0..l.len() {
+            segments.push([base + k, base + (k + 1) % l.len()]);
+        }
+    }
+    if boundary.is_empty() {
+        return Mesh::default();
+    }
+
+    // Centres that stay at first: where the neighbourhood is not planar.
+    let mut kept = vec![false; g.len()];
+    let mut interior = Vec::new();
+    for j in 0..f.ny {
+        for i in 0..f.nx {
+            if let Some(z) = f.at(i, j) {
+                if !f.locally_planar(i, j, tol) {
+                    kept[(j * f.nx + i) as usize] = true;
+                    interior.push(centre(i, j, z));
+                }
+            }
+        }
+    }
+    let mut top_vertices = boundary.clone();
+    top_vertices.extend(interior);
+    let Some(mut top) = build_cdt(top_vertices, &segments) else {
+        return Mesh::default();
+    };
+    // Check every centre against the triangle over it; put the worst of each triangle back.
+    // A triangle checked once stays good until an insertion replaces it, and every triangle an
+    // insertion makes has the new vertex as a corner: later rounds check only those.
+    let inside = inside_faces(&top, &segments);
+    let mut to_check: Vec<FaceId> = top
+        .inner_faces()
+        .map(|face| face.fix())
+        .filter(|face| inside[face.index()])
+        .collect();
+    for round in 0.. {
+        let mut add: Vec<(i64, i64)> = Vec::new();
+        for &id in &to_check {
+            let vs = top.face(id).vertices().map(|v| *v.data());
+            if let Some(w) = check_face(&vs, &f, tol, round >= 16, &mut add) {
+                add.push(w);
+            }
+        }
+        let mut new_vertices = Vec::new();
+        for (i, j) in add {
+            let k = (j * f.nx + i) as usize;
+            if kept[k] {
+                continue;
+            }
+            kept[k] = true;
+            if let Some(z) = f.at(i, j) {
+                if let Ok(v) = top.insert(centre(i, j, z)) {
+                    new_vertices.push(v);
+                }
+            }
+        }
+        if new_vertices.is_empty() {
+            break;
+        }
+        to_check.clear();
+        for v in new_vertices {
+            for e in top.vertex(v).out_edges() {
+                if let Some(face) = e.face().as_inner() {
+                    to_check.push(face.fix());
+                }
+            }
+        }
+        to_check.sort_unstable_by_key(|f| f.index());
+        to_check.dedup_by_key(|f| f.index());
+    }
+
+    let origin = g.origin;
+    let q = g.res / 4.0;
+    let bottom_z = -(stone.stock.thickness() as f32);
+    let pos = |v: &Vert, z: f32| -> [f32; 3] {
+        [
+            (origin.x + v.p.x * q) as f32,
+            (origin.y + v.p.y * q) as f32,
+            z,
+        ]
+    };
+    let mut m = Mesh::default();
+    let inside = inside_faces(&top, &segments);
+    for face in top.inner_faces() {
+        if inside[face.fix().index()] {
+            let [a, b, c] = face.vertices().map(|v| *v.data());
+            m.triangles.push([
+                pos(&a, a.z as f32),
+                pos(&b, b.z as f32),
+                pos(&c, c.z as f32),
+            ]);
+        }
+    }
+    m.top = m.triangles.len();
+    for &[a, b] in &segments {
+        let (a, b) = (&boundary[a], &boundary[b]);
+        let (at, bt) = (pos(a, a.z as f32), pos(b, b.z as f32));
+        let (ab, bb) = (pos(a, bottom_z), pos(b, bottom_z));
+        m.triangles.push([ab, bb, bt]);
+        m.triangles.push([ab, bt, at]);
+    }
+    m.walls = m.triangles.len() - m.top;
+    if let Some(under) = build_cdt(boundary.clone(), &segments) {
+        let inside = inside_faces(&under, &segments);
+        for face in under.inner_faces() {
+            if inside[face.fix().index()] {
+                let [a, b, c] = face.vertices().map(|v| *v.data());
+                m.triangles
+                    .push([pos(&a, bottom_z), pos(&c, bottom_z), pos(&b, bottom_z)]);
+            }
+        }
+    }
+    m.bottom = m.triangles.len() - m.top - m.walls;
+    m
+}
+
+fn centre(i: i64, j: i64, z: f32) -> Vert {
+    Vert {
+        p: Point2::new((4 * i + 2) as f64, (4 * j + 2) as f64),
+        z: z as f64,
+    }
+}
+
+/// The column centres under a face whose height the face misses by more than `tol`: the worst
+/// one is returned; with `all`, every one is pushed to `out` instead.
+fn check_face(
+    vs: &[Vert; 3],
+    f: &Field,
+    tol: f64,
+    all: bool,
+    out: &mut Vec<(i64, i64)>,
+) -> Option<(i64, i64)> {
+    let p = vs.map(|v| (v.p.x as i64, v.p.y as i64));
+    let cross = |a: (i64, i64), b: (i64, i64), c: (i64, i64)| {
+        (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)
+    };
+    let area2 = cross(p[0], p[1], p[2]);
+    if area2 <= 0 {
+        return None;
+    }
+    let (xmin, xmax) = (
+        p[0].0.min(p[1].0).min(p[2].0),
+        p[0].0.max(p[1].0).max(p[2].0),
+    );
+    let (ymin, ymax) = (
+        p[0].1.min(p[1].1).min(p[2].1),
+        p[0].1.max(p[1].1).max(p[2].1),
+    );
+    // Centres at 4i + 2 within [min, max].
+    let lo = |m: i64| (m - 2).div_euclid(4) + i64::from((m - 2).rem_euclid(4) != 0);
+    let hi = |m: i64| (m - 2).div_euclid(4);
+    let (i0, i1) = (lo(xmin).max(0), hi(xmax).min(f.nx - 1));
+    let (j0, j1) = (lo(ymin).max(0), hi(ymax).min(f.ny - 1));
+    let mut worst: Option<((i64, i64), f64)> = None;
+    for j in j0..=j1 {
+        let cy = 4 * j + 2;
+        // Where the row's line crosses the triangle, widened by a column and then tested
+        // exactly.
+        let (mut xl, mut xr) = (f64::INFINITY, f64::NEG_INFINITY);
+        for k in 0..3 {
+            let (a, b) = (p[k], p[(k + 1) % 3]);
+            if (a.1 <= cy && cy <= b.1) || (b.1 <= cy && cy <= a.1) {
+                let x = if a.1 == b.1 {
+                    xl = xl.min(a.0.min(b.0) as f64);
+                    xr = xr.max(a.0.max(b.0) as f64);
+                    continue;
+                } else {
+                    a.0 as f64 + (b.0 - a.0) as f64 * (cy - a.1) as f64 / (b.1 - a.1) as f64
+                };
+                xl = xl.min(x);
+                xr = xr.max(x);
+            }
+        }
+        if xl > xr {
+            continue;
+        }
+        let ia = (((xl - 2.0) / 4.0).floor() as i64).max(i0);
+        let ib = (((xr - 2.0) / 4.0).ceil() as i64).min(i1);
+        for i in ia..=ib {
+            let c = (4 * i + 2, cy);
+            let w0 = cross(p[1], p[2], c);
+            let w1 = cross(p[2], p[0], c);
+            let w2 = cross(p[0], p[1], c);
+            if w0 < 0 || w1 < 0 || w2 < 0 {
+                continue;
+            }
+            let Some(z) = f.at(i, j) else { continue };
+            let zi =
+                (w0 as f64 * vs[0].z + w1 as f64 * vs[1].z + w2 as f64 * vs[2].z) / area2 as f64;
+            let err = (zi - z as f64).abs();
+            if err > tol {
+                if all {
+                    out.push((i, j));
+                } else if worst.is_none_or(|(_, e)| err > e) {
+                    worst = Some(((i, j), err));
+                }
+            }
+        }
+    }
+    worst.map(|(c, _)| c)
+}
+
+/// The height map: z of the top surface per column, −thickness where cut through, row by row.
+fn height_values(stone: &Stone) -> Vec<f32> {
+    let bottom = -(stone.stock.thickness() as f32);
+    solid_tops(stone)
+        .into_iter()
+        .map(|z| z.unwrap_or(bottom))
+        .collect()
+}
+
+/// The height map as NPY (format 1.0): little-endian f32, shape `(ny, nx)`, C order; row `iy`
+/// holds the columns at y = (iy + 0.5) × resolution, from x = 0 up. Values: z of the top surface
+/// (0 uncut, negative where carved, −thickness where cut through).
+pub fn npy_height_map(stone: &Stone) -> Vec<u8> {
+    let g = stone.grid;
+    let dict = format!(
+        "{{'descr': '<f4', 'fortran_order': False, 'shape': ({}, {}), }}",
+        g.ny, g.nx
+    );
+    // Magic (6) + version (2) + header length (2) + dict + padding + newline: a multiple of 64.
+    let unpadded = 10 + dict.len() + 1;
+    let total = unpadded.div_ceil(64) * 64;
+    let header_len = total - 10;
+    let mut out = Vec::with_capacity(total + g.len() * 4);
+    out.extend_from_slice(b"\x93NUMPY\x01\x00");
+    out.extend_from_slice(&(header_len.min(u16::MAX as usize) as u16).to_le_bytes());
+    out.extend_from_slice(dict.as_bytes());
+    out.resize(total - 1, b' ');
+    out.push(b'\n');
+    for z in height_values(stone) {
+        out.extend_from_slice(&z.to_le_bytes());
+    }
+    out
+}
+
+/// The sidecar of [`npy_height_map`]: what the numbers mean, as JSON with a fixed key order and
+/// fixed decimals.
+pub fn height_map_json(stone: &Stone) -> String {
+    let g = stone.grid;
+    let values = height_values(stone);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &z in &values {
+        lo = lo.min(z as f64);
+        hi = hi.max(z as f64);
+    }
+    if values.is_empty() {
+        (lo, hi) = (0.0, 0.0);
+    }
+    let mut s = String::new();
+    s.push_str("{\n");
+    s.push_str("  \"format\": \"mgr height map\",\n");
+    s.push_str("  \"dtype\": \"<f4\",\n");
+    let _ = writeln!(s, "  \"shape\": [{}, {}],", g.ny, g.nx);
+    s.push_str("  \"order\": \"C: row = y index (row 0 at the lowest y), column = x index\",\n");
+    s.push_str("  \"units\": \"mm\",\n");
+    let _ = writeln!(
+        s,
+        "  \"origin\": [{}, {}],",
+        fixed(g.origin.x),
+        fixed(g.origin.y)
+    );
+    let _ = writeln!(s, "  \"resolution\": {},", fixed(g.res));
+    s.push_str(
+        "  \"cell_centre\": \"x = origin[0] + (column + 0.5) * resolution, y = origin[1] + (row + 0.5) * resolution\",\n",
+    );
+    s.push_str(
+        "  \"value\": \"z of the top surface: 0 where uncut, negative where carved, -thickness where cut through\",\n",
+    );
+    let _ = writeln!(s, "  \"z_top\": {},", fixed(0.0));
+    let _ = writeln!(s, "  \"z_bottom\": {},", fixed(-stone.stock.thickness()));
+    let _ = writeln!(s, "  \"z_range\": [{}, {}],", fixed(lo), fixed(hi));
+    let _ = writeln!(s, "  \"stock\": {}", json_string(&stone.stock.describe()));
+    s.push_str("}\n");
+    s
+}
+
+/// Six decimals, no negative zero, `null` for what is not a number.
+fn fixed(x: f64) -> String {
+    if !x.is_finite() {
+        return "null".into();
+    }
+    let s = format!("{x:.6}");
+    if s.starts_with('-') && s[1..].bytes().all(|b| b == b'0' || b == b'.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
+fn json_string(text: &str) -> String {
+    let mut s = String::with_capacity(text.len() + 2);
+    s.push('"');
+    for c in text.chars() {
+        match c {
+            '"' => s.push_str("\\\""),
+            '\\' => s.push_str("\\\\"),
+            '\n' => s.push_str("\\n"),
+            '\r' => s.push_str("\\r"),
+            '\t' => s.push_str("\\t"),
+            c if (c as u32) < 0x20 => {
+                let _ = write!(s, "\\u{:04x}", c as u32);
+            }
+            c => s.push(c),
+        }
+    }
+    s.push('"');
+    s
+}
+
+/// How the hillshade is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShadeOptions {
+    /// Largest width or height of the image; a larger grid is scaled down by an integer factor,
+    /// averaging the columns of each block.
+    pub max_pixels: u32,
+    /// Contour lines every so many millimetres below the top, or none.
+    pub contour_interval: Option<f64>,
+}
+
+impl Default for ShadeOptions {
+    fn default() -> ShadeOptions {
+        ShadeOptions {
+            max_pixels: 1024,
+            contour_interval: None,
+        }
+    }
+}
+
+const STONE: [f64; 3] = [214.0, 208.0, 196.0];
+const HOLE: [f64; 3] = [36.0, 38.0, 44.0];
+const CONTOUR: [f64; 3] = [120.0, 62.0, 30.0];
+
+/// The stone seen from above as a PNG: hillshade with light from the north-west at 45°
+/// elevation (Lambertian on the height field's normals, ambient 0.3), a grey stone colour a
+/// little darker with depth (down to 60 % at the bottom), columns cut through in a dark slate,
+/// optional contour lines. One pixel per column, or fewer: blocks of k × k columns averaged so
+/// that neither side exceeds `max_pixels`. North (+y) is up: the image's bottom row is y = 0.
+pub fn hillshade_png(stone: &Stone, opts: &ShadeOptions) -> Result<Vec<u8>, Diagnostic> {
+    let png_error = |msg: String| Diagnostic::error("mgr::stone::png", msg);
+    if opts.max_pixels == 0 {
+        return Err(png_error(
+            "the image needs at least one pixel a side".into(),
+        ));
+    }
+    if let Some(c) = opts.contour_interval {
+        if !(c.is_finite() && c > 0.0) {
+            return Err(png_error(format!(
+                "the contour interval must be a positive length, not {c} mm"
+            )));
+        }
+    }
+    let g = stone.grid;
+    let (nx, ny) = (g.nx, g.ny);
+    let thickness = stone.stock.thickness();
+    let tops = solid_tops(stone);
+    let bottom = -thickness;
+    let h = |i: usize, j: usize| tops[j * nx + i].map_or(bottom, |z| z as f64);
+    let k = nx.max(ny).div_ceil(opts.max_pixels as usize).max(1);
+    let (w, ht) = (nx.div_ceil(k), ny.div_ceil(k));
+    let mut sum = vec![[0.0f64; 4]; w * ht];
+    let light = glam::DVec3::new(-1.0, 1.0, std::f64::consts::SQRT_2).normalize();
+    for j in 0..ny {
+        for i in 0..nx {
+            let colour = match tops[j * nx + i] {
+                None => HOLE,
+                Some(z) => {
+                    let dx = |a: usize, b: usize| (h(b, j) - h(a, j)) / ((b - a) as f64 * g.res);
+                    let dy = |a: usize, b: usize| (h(i, b) - h(i, a)) / ((b - a) as f64 * g.res);
+                    let gx = dx(i.saturating_sub(1), (i + 1).min(nx - 1).max(i));
+                    let gy = dy(j.saturating_sub(1), (j + 1).min(ny - 1).max(j));
+                    let gx = if gx.is_finite() { gx } else { 0.0 };
+                    let gy = if gy.is_finite() { gy } else { 0.0 };
+                    let n = glam::DVec3::new(-gx, -gy, 1.0).normalize();
+                    let lambert = n.dot(light).max(0.0);
+                    let depth = if thickness > 0.0 {
+                        (-(z as f64) / thickness).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    let v = (0.3 + 0.7 * lambert) * (1.0 - 0.4 * depth);
+                    STONE.map(|c| c * v)
+                }
+            };
+            let s = &mut sum[(j / k) * w + i / k];
+            for c in 0..3 {
+                s[c] += colour[c];
+            }
+            s[3] += 1.0;
+        }
+    }
+    // Mean heights per pixel, for the contours.
+    let mut mean_h = vec![0.0f64; w * ht];
+    if opts.contour_interval.is_some() {
+        let mut counts = vec![0u32; w * ht];
+        for j in 0..ny {
+            for i in 0..nx {
+                let p = (j / k) * w + i / k;
+                mean_h[p] += h(i, j);
+                counts[p] += 1;
+            }
+        }
+        for (m, c) in mean_h.iter_mut().zip(&counts) {
+            *m /= (*c).max(1) as f64;
+        }
+    }
+    let band = |z: f64, step: f64| (-z / step + 1e-9).floor() as i64;
+    let mut pixmap = Pixmap::new(w as u32, ht as u32).ok_or_else(|| {
+        png_error(format!(
+            "an image of {w} x {ht} pixels cannot be made; lower the maximum size"
+        ))
+    })?;
+    let data = pixmap.data_mut();
+    for py in 0..ht {
+        for px in 0..w {
+            let s = sum[py * w + px];
+            let mut c = [s[0], s[1], s[2]].map(|v| v / s[3].max(1.0));
+            if let Some(step) = opts.contour_interval {
+                let here = band(mean_h[py * w + px], step);
+                let right = (px + 1 < w).then(|| band(mean_h[py * w + px + 1], step));
+                let up = (py + 1 < ht).then(|| band(mean_h[(py + 1) * w + px], step));
+                if right.is_some_and(|b| b != here) || up.is_some_and(|b| b != here) {
+                    for (v, l) in c.iter_mut().zip(CONTOUR) {
+                        *v = 0.25 * *v + 0.75 * l;
+                    }
+                }
+            }
+            // Row 0 of the image is the top: the highest y.
+            let o = ((ht - 1 - py) * w + px) * 4;
+            for ch in 0..3 {
+                data[o + ch] = c[ch].round().clamp(0.0, 255.0) as u8;
+            }
+            data[o + 3] = 255;
+        }
+    }
+    pixmap
+        .encode_png()
+        .map_err(|e| png_error(format!("the PNG could not be encoded: {e}")))
+}

@@ -1,0 +1,427 @@
+//! Exports of the carved stone: the STL read back and checked for closure, orientation and
+//! volume; the `.npy` header byte for byte; the JSON sidecar; the hillshade decoded.
+
+use std::collections::HashMap;
+
+use glam::DVec2;
+use mgr::stone::export::{self, ShadeOptions, StlOptions};
+use mgr::stone::Stone;
+use mgr::toolpath::ir::Stock;
+
+fn block(w: f64, d: f64, t: f64) -> Stock {
+    Stock::Block {
+        width: w,
+        depth: d,
+        thickness: t,
+        material: "oak".into(),
+    }
+}
+
+fn stone(w: f64, d: f64, t: f64, res: f64) -> Stone {
+    Stone::new(&block(w, d, t), res, 1 << 30).unwrap()
+}
+
+/// Lower every column whose centre is within `width / 2` of the segment to `-depth`.
+fn groove(s: &mut Stone, a: (f64, f64), b: (f64, f64), width: f64, depth: f64) {
+    let (a, b) = (DVec2::from(a), DVec2::from(b));
+    for iy in 0..s.grid.ny {
+        for ix in 0..s.grid.nx {
+            let p = s.grid.center(ix, iy);
+            let ab = b - a;
+            let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+            if (a + ab * t - p).length() <= width / 2.0 {
+                let i = s.grid.index(ix, iy);
+                s.cut_from_above(i, -depth as f32);
+            }
+        }
+    }
+}
+
+/// A stone with grooves at two depths, a ball-like dish and a slot cut through.
+fn carved() -> Stone {
+    let mut s = stone(60.0, 40.0, 10.0, 0.5);
+    groove(&mut s, (5.0, 5.0), (55.0, 35.0), 4.0, 2.0);
+    groove(&mut s, (5.0, 35.0), (55.0, 5.0), 2.0, 1.0);
+    // A spherical dish: every column's own height.
+    for iy in 0..s.grid.ny {
+        for ix in 0..s.grid.nx {
+            let p = s.grid.center(ix, iy) - DVec2::new(15.0, 20.0);
+            let r2 = 36.0 - p.length_squared();
+            if r2 > 0.0 {
+                let i = s.grid.index(ix, iy);
+                s.cut_from_above(i, -(r2.sqrt() as f32) * 0.5);
+            }
+        }
+    }
+    // A slot through the stone.
+    groove(&mut s, (40.0, 10.0), (50.0, 30.0), 3.0, 20.0);
+    s
+}
+
+struct Stl {
+    count: u32,
+    tris: Vec<([f32; 3], [[f32; 3]; 3])>,
+}
+
+fn read_stl(bytes: &[u8]) -> Stl {
+    assert!(bytes.len() >= 84, "no header");
+    assert!(
+        !bytes.starts_with(b"solid"),
+        "binary STL must not start with 'solid'"
+    );
+    let f = |o: usize| f32::from_le_bytes(bytes[o..o + 4].try_into().unwrap());
+    let count = u32::from_le_bytes(bytes[80..84].try_into().unwrap());
+    assert_eq!(
+        bytes.len(),
+        84 + 50 * count as usize,
+        "size matches the count"
+    );
+    let mut tris = Vec::new();
+    for k in 0..count as usize {
+        let o = 84 + 50 * k;
+        let n = [f(o), f(o + 4), f(o + 8)];
+        let mut v = [[0.0; 3]; 3];
+        for (j, vj) in v.iter_mut().enumerate() {
+            for (c, x) in vj.iter_mut().enumerate() {
+                *x = f(o + 12 + 12 * j + 4 * c);
+            }
+        }
+        assert_eq!(&bytes[o + 48..o + 50], &[0, 0]);
+        tris.push((n, v));
+    }
+    Stl { count, tris }
+}
+
+type Key = [u32; 3];
+
+fn key(v: [f32; 3]) -> Key {
+    v.map(f32::to_bits)
+}
+
+/// Every directed edge once, its reverse once: closed, manifold, consistently oriented.
+fn assert_closed(stl: &Stl) {
+    let mut directed: HashMap<(Key, Key), u32> = HashMap::new();
+    for (_, v) in &stl.tris {
+        let k = v.map(key);
+        assert!(
+            k[0] != k[1] && k[1] != k[2] && k[0] != k[2],
+            "degenerate {v:?}"
+        );
+        for (a, b) in [(k[0], k[1]), (k[1], k[2]), (k[2], k[0])] {
+            *directed.entry((a, b)).or_default() += 1;
+        }
+    }
+    for (&(a, b), &n) in &directed {
+        assert_eq!(n, 1, "directed edge {a:?} -> {b:?} used {n} times");
+        assert_eq!(
+            directed.get(&(b, a)),
+            Some(&1),
+            "edge {a:?} -> {b:?} has no opposite: the mesh is open"
+        );
+    }
+}
+
+fn signed_volume(stl: &Stl) -> f64 {
+    let mut v = 0.0;
+    for (_, t) in &stl.tris {
+        let p = t.map(|q| glam::DVec3::new(q[0] as f64, q[1] as f64, q[2] as f64));
+        v += p[0].dot(p[1].cross(p[2])) / 6.0;
+    }
+    v
+}
+
+fn assert_normals_match_winding(stl: &Stl) {
+    for (n, t) in &stl.tris {
+        let p = t.map(|q| glam::DVec3::new(q[0] as f64, q[1] as f64, q[2] as f64));
+        let w = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
+        let n = glam::DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
+        assert!((n.length() - 1.0).abs() < 1e-5, "unit normal {n}");
+        assert!(n.dot(w) > 0.999, "normal {n} against winding {w}");
+    }
+}
+
+/// Outward, part by part: the top faces up, the bottom down, and a point just outside an
+/// axis-aligned wall is in a column cut through or off the stone.
+fn assert_outward(s: &Stone) {
+    let m = export::mesh(s, &StlOptions::default());
+    let bottom = -(s.stock.thickness() as f32);
+    for (k, t) in m.triangles.iter().enumerate() {
+        let n = export::normal(t);
+        let c = [0, 1, 2].map(|i| (t[0][i] + t[1][i] + t[2][i]) as f64 / 3.0);
+        if k < m.top {
+            assert!(n[2] > 0.0, "top face {t:?} looks down");
+        } else if k < m.top + m.walls {
+            assert!(n[2].abs() < 1e-6, "wall {t:?} is not vertical");
+            if n[0].abs() > 0.999 || n[1].abs() > 0.999 {
+                let out = DVec2::new(c[0], c[1])
+                    + DVec2::new(n[0] as f64, n[1] as f64) * 0.1 * s.grid.res;
+                let (x, y) = ((out - s.grid.origin) / s.grid.res).floor().into();
+                let off = x < 0.0 || y < 0.0 || x >= s.grid.nx as f64 || y >= s.grid.ny as f64;
+                assert!(
+                    off || s.top_z(x as usize, y as usize).is_none(),
+                    "wall {t:?} faces solid"
+                );
+            }
+        } else {
+            assert!(n[2] < -0.999, "bottom face {t:?} does not look down");
+            assert!(t.iter().all(|v| v[2] == bottom));
+        }
+    }
+}
+
+fn check_stl(s: &Stone) -> Stl {
+    let bytes = export::stl(s);
+    let stl = read_stl(&bytes);
+    assert_eq!(stl.count as usize, stl.tris.len());
+    assert_closed(&stl);
+    assert_normals_match_winding(&stl);
+    assert_outward(s);
+    stl
+}
+
+#[test]
+fn a_flat_stone_is_a_box_of_a_dozen_triangles() {
+    let s = stone(300.0, 200.0, 18.0, 0.5);
+    let stl = check_stl(&s);
+    assert!(stl.tris.len() <= 20, "{} triangles", stl.tris.len());
+    assert_eq!(stl.tris.len(), 12);
+    let v = signed_volume(&stl);
+    assert!((v - 300.0 * 200.0 * 18.0).abs() < 1.0, "volume {v}");
+}
+
+#[test]
+fn a_carved_stone_is_closed_oriented_and_holds_its_volume() {
+    let s = carved();
+    let stl = check_stl(&s);
+    let v = signed_volume(&stl);
+    let solid = s.solid_volume();
+    assert!(
+        (v - solid).abs() / solid < 0.01,
+        "mesh {v} vs columns {solid}"
+    );
+    // The removed volume is the sharper test: within a few per cent.
+    let removed_mesh = s.stock_volume() - v;
+    let removed = s.removed_volume();
+    println!("solid: mesh {v} vs {solid}; removed: mesh {removed_mesh} vs {removed}");
+    assert!(
+        (removed_mesh - removed).abs() / removed < 0.05,
+        "removed: mesh {removed_mesh} vs columns {removed}"
+    );
+    // Smaller than two triangles per column where most of the stone is flat.
+    let columns = s.grid.len();
+    assert!(
+        stl.tris.len() < columns / 2,
+        "{} triangles for {columns} columns",
+        stl.tris.len()
+    );
+}
+
+#[test]
+fn the_mesh_passes_through_every_columns_top_within_the_tolerance() {
+    let s = carved();
+    let m = export::mesh(&s, &StlOptions::default());
+    let mut seen = vec![false; s.grid.len()];
+    for t in &m.triangles[..m.top] {
+        let p = t.map(|q| DVec2::new(q[0] as f64, q[1] as f64));
+        let area = (p[1] - p[0]).perp_dot(p[2] - p[0]);
+        assert!(area > 0.0, "top triangles face up");
+        for iy in 0..s.grid.ny {
+            for ix in 0..s.grid.nx {
+                let c = s.grid.center(ix, iy);
+                let w = [
+                    (p[2] - p[1]).perp_dot(c - p[1]) / area,
+                    (p[0] - p[2]).perp_dot(c - p[2]) / area,
+                    (p[1] - p[0]).perp_dot(c - p[0]) / area,
+                ];
+                if w.iter().any(|&x| x < -1e-9) {
+                    continue;
+                }
+                let z: f64 = (0..3).map(|k| w[k] * t[k][2] as f64).sum();
+                let want = s.top_z(ix, iy).expect("solid under the top") as f64;
+                assert!(
+                    (z - want).abs() <= 1e-3 + 1e-5,
+                    "({ix}, {iy}): {z} vs {want}"
+                );
+                seen[s.grid.index(ix, iy)] = true;
+            }
+        }
+    }
+    for iy in 0..s.grid.ny {
+        for ix in 0..s.grid.nx {
+            assert_eq!(
+                seen[s.grid.index(ix, iy)],
+                s.top_z(ix, iy).is_some(),
+                "column ({ix}, {iy}) covered exactly when solid"
+            );
+        }
+    }
+}
+
+#[test]
+fn cuts_through_are_holes_with_walls_and_diagonal_touches_stay_manifold() {
+    let mut s = stone(4.0, 4.0, 2.0, 1.0);
+    // Two through-holes touching only at a corner, and one at the edge.
+    s.cut_from_above(s.grid.index(1, 1), -5.0);
+    s.cut_from_above(s.grid.index(2, 2), -5.0);
+    s.cut_from_above(s.grid.index(3, 0), -5.0);
+    let stl = check_stl(&s);
+    let v = signed_volume(&stl);
+    // The diagonal pinch cuts a quarter column off each of the two solid columns there.
+    let want = s.solid_volume() - 2.0 * 0.25 * 2.0;
+    assert!((v - want).abs() < 1e-3, "volume {v}, want {want}");
+    // A column cut through at the edge: the outline follows it.
+    let mut s = stone(3.0, 3.0, 1.0, 1.0);
+    s.cut_from_above(s.grid.index(1, 0), -1.0);
+    let stl = check_stl(&s);
+    assert!((signed_volume(&stl) - 8.0).abs() < 1e-4);
+    // Nothing left: an empty mesh.
+    let mut s = stone(2.0, 2.0, 1.0, 1.0);
+    for i in 0..4 {
+        s.cut_from_above(i, -3.0);
+    }
+    assert_eq!(read_stl(&export::stl(&s)).count, 0);
+}
+
+/// A small generator for random stones, the same on every run.
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> u64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        self.0 >> 33
+    }
+}
+
+#[test]
+fn random_stones_give_closed_meshes_of_the_right_volume() {
+    let mut r = Lcg(7);
+    for case in 0..60 {
+        let nx = 1 + (r.next() % 9) as usize;
+        let ny = 1 + (r.next() % 9) as usize;
+        let mut s = stone(nx as f64, ny as f64, 3.0, 1.0);
+        let levels = 1 + r.next() % 4;
+        for i in 0..s.grid.len() {
+            match r.next() % 6 {
+                0 => s.cut_from_above(i, -4.0),
+                1 | 2 => s.cut_from_above(i, -((r.next() % levels) as f32) * 0.5),
+                _ => {}
+            }
+        }
+        let stl = read_stl(&export::stl(&s));
+        assert_closed(&stl);
+        assert_normals_match_winding(&stl);
+        let v = signed_volume(&stl);
+        assert!(v >= -1e-6, "case {case}: negative volume {v}");
+        // Pinches (a quarter column off two columns each) and the slopes between levels move
+        // the volume a little; tiny stones full of pinches are the worst case.
+        assert!(
+            (v - s.solid_volume()).abs() <= 0.1 * s.stock_volume() + 1e-6,
+            "case {case}: {v} vs {}",
+            s.solid_volume()
+        );
+    }
+}
+
+#[test]
+fn the_stl_is_the_same_on_every_run_and_coarser_tolerances_shrink_it() {
+    let s = carved();
+    assert_eq!(export::stl(&s), export::stl(&s));
+    let fine = export::mesh(&s, &StlOptions::default());
+    let coarse = export::mesh(&s, &StlOptions { tolerance: 0.05 });
+    assert!(coarse.triangles.len() < fine.triangles.len());
+    println!(
+        "carved {}x{}: {} triangles ({} top, {} walls, {} bottom); at 0.05 mm: {}",
+        s.grid.nx,
+        s.grid.ny,
+        fine.triangles.len(),
+        fine.top,
+        fine.walls,
+        fine.bottom,
+        coarse.triangles.len()
+    );
+}
+
+#[test]
+fn the_npy_header_is_numpys_and_the_values_are_the_tops() {
+    let mut s = stone(3.0, 2.0, 5.0, 1.0);
+    s.cut_from_above(s.grid.index(1, 0), -1.5);
+    s.cut_from_above(s.grid.index(2, 1), -9.0);
+    let npy = export::npy_height_map(&s);
+    let mut want =
+        b"\x93NUMPY\x01\x00\x76\x00{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3), }"
+            .to_vec();
+    want.resize(127, b' ');
+    want.push(b'\n');
+    assert_eq!(&npy[..128], &want[..]);
+    assert_eq!(npy.len(), 128 + 6 * 4);
+    let at = |row: usize, col: usize| {
+        let o = 128 + 4 * (row * 3 + col);
+        f32::from_le_bytes(npy[o..o + 4].try_into().unwrap())
+    };
+    assert_eq!(at(0, 0), 0.0);
+    assert_eq!(at(0, 1), -1.5);
+    assert_eq!(at(1, 2), -5.0, "cut through: the bottom");
+}
+
+#[test]
+fn the_sidecar_says_what_the_numbers_mean() {
+    let mut s = stone(3.0, 2.0, 5.0, 0.5);
+    s.cut_from_above(0, -1.25);
+    insta::assert_snapshot!(export::height_map_json(&s));
+}
+
+#[test]
+fn the_hillshade_decodes_at_the_grids_size_and_shows_the_carving() {
+    let mut s = stone(40.0, 30.0, 10.0, 0.5);
+    groove(&mut s, (5.0, 15.0), (35.0, 15.0), 4.0, 3.0);
+    let png = export::hillshade_png(&s, &ShadeOptions::default()).unwrap();
+    assert_eq!(
+        png,
+        export::hillshade_png(&s, &ShadeOptions::default()).unwrap()
+    );
+    let img = tiny_skia::Pixmap::decode_png(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (80, 60));
+    let px = |x: u32, y: u32| {
+        let p = img.pixel(x, y).unwrap();
+        (p.red(), p.green(), p.blue())
+    };
+    // The groove's walls (y = 13 and 17 mm, rows from the top of the image) differ from the
+    // untouched corner; the stone is grey.
+    let corner = px(2, 2);
+    assert!(corner.0 > 100 && corner.0.abs_diff(corner.2) < 40);
+    let wall = px(40, 60 - 1 - 26);
+    let other_wall = px(40, 60 - 1 - 33);
+    assert_ne!(wall, corner);
+    assert_ne!(other_wall, corner);
+    // Light from the north-west: the groove's south wall faces north and is lit, its north
+    // wall faces south and is darker.
+    assert!(wall.0 > other_wall.0, "{wall:?} vs {other_wall:?}");
+
+    // Scaled down by averaging, with contours.
+    let opts = ShadeOptions {
+        max_pixels: 32,
+        contour_interval: Some(1.0),
+    };
+    let small = tiny_skia::Pixmap::decode_png(&export::hillshade_png(&s, &opts).unwrap()).unwrap();
+    assert_eq!((small.width(), small.height()), (27, 20));
+    assert!(export::hillshade_png(
+        &s,
+        &ShadeOptions {
+            max_pixels: 0,
+            contour_interval: None
+        }
+    )
+    .is_err());
+    let bad = export::hillshade_png(
+        &s,
+        &ShadeOptions {
+            max_pixels: 10,
+            contour_interval: Some(f64::NAN),
+        },
+    )
+    .unwrap_err();
+    assert_eq!(bad.code, "mgr::stone::png");
+}
