@@ -1,0 +1,514 @@
+//! G-code read back into the toolpath IR: every example file mgr wrote reads back as the IR it
+//! was written from; units, incremental moves, modal motion and arcs; every unsupported word a
+//! diagnostic naming its line; the `--tool` and `--stock` specs.
+
+use glam::{DVec2, DVec3};
+use mgr::diag::SourceFile;
+use mgr::eval::{run_source, Loader, Value};
+use mgr::making::Making;
+use mgr::toolpath::ir::{Move, Stock, Tool, ToolKind, Toolpath};
+use mgr::toolpath::read::{parse_stock_spec, parse_tool_spec, read_gcode, read_gcode_named};
+
+fn stock() -> Stock {
+    parse_stock_spec("100x100x20").unwrap()
+}
+
+fn flat(d: f64) -> Tool {
+    parse_tool_spec(&format!("1=flat:{d}")).unwrap().1
+}
+
+fn one_tool() -> Vec<(u32, Tool)> {
+    vec![(1, flat(2.0))]
+}
+
+fn read(text: &str) -> Toolpath {
+    match read_gcode(text, &one_tool(), stock()) {
+        Ok(tp) => tp,
+        Err(e) => panic!("{}", e.render_plain()),
+    }
+}
+
+fn moves(tp: &Toolpath) -> Vec<Move> {
+    tp.blocks.iter().flat_map(|b| b.moves.clone()).collect()
+}
+
+fn close(a: DVec3, b: DVec3, tol: f64) -> bool {
+    (a - b).abs().max_element() <= tol
+}
+
+fn same_move(a: &Move, b: &Move, tol: f64) -> bool {
+    match (a, b) {
+        (Move::Rapid(p), Move::Rapid(q)) | (Move::Linear(p), Move::Linear(q)) => close(*p, *q, tol),
+        (
+            Move::Arc {
+                to: p,
+                center: c,
+                ccw: d,
+            },
+            Move::Arc {
+                to: q,
+                center: e,
+                ccw: f,
+            },
+        ) => d == f && close(*p, *q, tol) && (*c - *e).abs().max_element() <= tol,
+        _ => false,
+    }
+}
+
+/// The jobs the examples make, by emit name.
+fn example_jobs() -> Vec<(String, Toolpath)> {
+    let mut paths: Vec<_> = std::fs::read_dir("examples")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "mgr"))
+        .collect();
+    paths.sort();
+    let mut jobs = Vec::new();
+    for p in paths {
+        let text = std::fs::read_to_string(&p).unwrap();
+        let out = run_source(
+            &SourceFile::new(p.display().to_string(), text),
+            Loader::default(),
+        );
+        for e in &out.emits {
+            if let Value::Making(m) = &e.value {
+                if let Making::Job(tp) = m.as_ref() {
+                    jobs.push((e.name.clone(), tp.clone()));
+                }
+            }
+        }
+    }
+    jobs
+}
+
+/// The moves a file written from `tp` for `tools` (indices) should read back as: the IR's
+/// moves of those tools, and the writer's closing rise unless the IR ends at the safe height.
+fn expected(tp: &Toolpath, tools: &[usize]) -> Vec<(usize, Move)> {
+    let mut out: Vec<(usize, Move)> = Vec::new();
+    for b in tp.blocks.iter().filter(|b| tools.contains(&b.tool)) {
+        out.extend(b.moves.iter().map(|m| (b.tool, *m)));
+    }
+    if let Some(&(t, last)) = out.last() {
+        let end = last.end();
+        if end.z != tp.safe_z {
+            out.push((t, Move::Rapid(DVec3::new(end.x, end.y, tp.safe_z))));
+        }
+    }
+    out
+}
+
+fn check_file(path: &str, tp: &Toolpath, tools: &[usize]) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let defs: Vec<(u32, Tool)> = tools
+        .iter()
+        .map(|&t| (t as u32 + 1, tp.tools[t].clone()))
+        .collect();
+    let got = match read_gcode_named(path, &text, &defs, tp.stock.clone()) {
+        Ok(g) => g,
+        Err(e) => panic!("{}", e.render_plain()),
+    };
+    assert_eq!(got.safe_z, tp.safe_z, "{path}: safe z");
+    assert_eq!(got.stock, tp.stock);
+    let want = expected(tp, tools);
+    let have: Vec<(usize, Move)> = got
+        .blocks
+        .iter()
+        .flat_map(|b| b.moves.iter().map(move |m| (tools[b.tool], *m)))
+        .collect();
+    assert_eq!(have.len(), want.len(), "{path}: move count");
+    for (k, (h, w)) in have.iter().zip(&want).enumerate() {
+        assert_eq!(
+            h.0,
+            w.0,
+            "{path}: move {k} with tool {} not {}",
+            h.0 + 1,
+            w.0 + 1
+        );
+        assert!(
+            same_move(&h.1, &w.1, 1e-4 + 1e-9),
+            "{path}: move {k}: read {:?}, wrote {:?}",
+            h.1,
+            w.1
+        );
+    }
+    // Feeds and speeds come back too.
+    for (k, &t) in tools.iter().enumerate() {
+        let (a, b) = (&got.tools[k], &tp.tools[t]);
+        assert_eq!(
+            (a.feed, a.plunge, a.spindle),
+            (b.feed, b.plunge, b.spindle),
+            "{path}: tool {}",
+            t + 1
+        );
+        assert_eq!((a.kind, a.diameter), (b.kind, b.diameter));
+    }
+    // One block per tool change.
+    let changes = text.matches(" M6").count().max(1);
+    assert_eq!(got.blocks.len(), changes, "{path}: blocks");
+    for (k, b) in got.blocks.iter().enumerate() {
+        assert_eq!(b.phase, k as u32 + 1);
+        assert!(b.rule.starts_with("G-code from line "), "{}", b.rule);
+    }
+}
+
+#[test]
+fn every_example_file_reads_back_as_the_ir_that_wrote_it() {
+    let jobs = example_jobs();
+    assert!(!jobs.is_empty());
+    let mut files = 0;
+    for (name, tp) in &jobs {
+        let mut used: Vec<usize> = Vec::new();
+        for b in &tp.blocks {
+            if !used.contains(&b.tool) {
+                used.push(b.tool);
+            }
+        }
+        check_file(&format!("examples/out/{name}.ngc"), tp, &used);
+        files += 1;
+        if used.len() == 1 {
+            check_file(&format!("examples/out/{name}.grbl.nc"), tp, &used);
+            files += 1;
+        } else {
+            for &t in &used {
+                check_file(&format!("examples/out/{name}-t{}.grbl.nc", t + 1), tp, &[t]);
+                files += 1;
+            }
+        }
+    }
+    // Every G-code file in examples/out was checked.
+    let on_disk = std::fs::read_dir("examples/out")
+        .unwrap()
+        .filter(|e| {
+            let n = e
+                .as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .to_string();
+            n.ends_with(".ngc") || n.ends_with(".grbl.nc")
+        })
+        .count();
+    assert_eq!(files, on_disk);
+}
+
+#[test]
+fn inches_become_millimetres() {
+    let tp = read("G20 G90\nG0 X1 Y2 Z0.5\nG1 Z-0.1 F10\nG1 X2 F20\nG21\nG1 X60\n");
+    let m = moves(&tp);
+    assert!(same_move(
+        &m[0],
+        &Move::Rapid(DVec3::new(25.4, 50.8, 12.7)),
+        1e-9
+    ));
+    assert!(same_move(
+        &m[1],
+        &Move::Linear(DVec3::new(25.4, 50.8, -2.54)),
+        1e-9
+    ));
+    assert!(same_move(
+        &m[2],
+        &Move::Linear(DVec3::new(50.8, 50.8, -2.54)),
+        1e-9
+    ));
+    assert!(same_move(
+        &m[3],
+        &Move::Linear(DVec3::new(60.0, 50.8, -2.54)),
+        1e-9
+    ));
+    assert!((tp.safe_z - 12.7).abs() < 1e-9);
+    assert!(
+        (tp.tools[0].plunge - 254.0).abs() < 1e-9,
+        "feeds in inches per minute"
+    );
+    assert!((tp.tools[0].feed - 508.0).abs() < 1e-9);
+}
+
+#[test]
+fn incremental_moves_add_up() {
+    let tp = read("G90 G0 Z5\nG0 X10 Y10\nG91\nG1 Z-6 F100\nX5\nY5 Z-1\nG90 G1 X0\n");
+    let ends: Vec<DVec3> = moves(&tp).iter().map(Move::end).collect();
+    assert_eq!(
+        ends,
+        vec![
+            DVec3::new(10.0, 10.0, 5.0),
+            DVec3::new(10.0, 10.0, -1.0),
+            DVec3::new(15.0, 10.0, -1.0),
+            DVec3::new(15.0, 15.0, -2.0),
+            DVec3::new(0.0, 15.0, -2.0),
+        ]
+    );
+}
+
+#[test]
+fn motion_is_modal_and_comments_numbers_and_case_are_ignored() {
+    let text = "%\n(a job)\nn10 g0 z5 ; up\nN20 G0X1Y1\n\nN30 G1 Z-1 F100 (down)\nX2\nY2\n  x 3 y 3\ng0 z5\n%\n";
+    let tp = read(text);
+    let m = moves(&tp);
+    // The first rise goes nowhere from the start at the safe height.
+    assert_eq!(m.len(), 6, "{m:?}");
+    assert!(matches!(m[1], Move::Linear(_)) && matches!(m[4], Move::Linear(_)));
+    assert_eq!(m[4].end(), DVec3::new(3.0, 3.0, -1.0));
+    assert!(matches!(m[5], Move::Rapid(p) if p == DVec3::new(3.0, 3.0, 5.0)));
+}
+
+#[test]
+fn arcs_take_their_centres_from_i_j_or_r() {
+    let tp = read("G0 X10 Y0 Z0\nG1 Z-1 F100\nG3 X0 Y10 I-10 J0\nG2 X10 Y0 R10\nG2 X-10 Y0 R-10\nG3 X-10 Y0 I10 Z-2\n");
+    let m = moves(&tp);
+    let arc = |k: usize| match m[k] {
+        Move::Arc { to, center, ccw } => (to, center, ccw),
+        _ => panic!("move {k} is not an arc"),
+    };
+    assert_eq!(arc(2), (DVec3::new(0.0, 10.0, -1.0), DVec2::ZERO, true));
+    // From (0, 10) clockwise to (10, 0), the short way: about the origin.
+    let (_, c, ccw) = arc(3);
+    assert!(!ccw && c.length() < 1e-9, "{c}");
+    // From (10, 0) clockwise to (-10, 0) with R -10: a half circle, centre at the origin.
+    let (_, c, _) = arc(4);
+    assert!(c.length() < 1e-6, "{c}");
+    // A full helical circle.
+    let (to, c, ccw) = arc(5);
+    assert!(ccw && to == DVec3::new(-10.0, 0.0, -2.0) && c == DVec2::ZERO);
+    let e = read_gcode("G1 X10 F100\nG2 X20 Y0 I3 J0\n", &one_tool(), stock()).unwrap_err();
+    assert_eq!(e.code, "mgr::gcode::arc");
+    let e = read_gcode("G1 X10 F100\nG2 X20\n", &one_tool(), stock()).unwrap_err();
+    assert_eq!(e.code, "mgr::gcode::arc");
+    let e = read_gcode("G1 X10 F100\nG2 X10 R5\n", &one_tool(), stock()).unwrap_err();
+    assert_eq!(e.code, "mgr::gcode::arc");
+    let e = read_gcode("G1 X10 F100\nG2 X30 R5\n", &one_tool(), stock()).unwrap_err();
+    assert_eq!(e.code, "mgr::gcode::arc");
+}
+
+#[test]
+fn tools_start_blocks_and_the_start_is_at_the_safe_height() {
+    let tools = vec![(1, flat(2.0)), (7, parse_tool_spec("7=v:6:60").unwrap().1)];
+    let text = "G0 Z8\nT7 M6\nS12000 M3\nG0 X1 Y1\nG1 Z-1 F200\nG1 X5 F700\nG0 Z8\nT1 M6\nG0 X2\nG1 Z-2 F100\nG0 Z8\nM5\nM30\nG1 X100\n";
+    let tp = read_gcode(text, &tools, stock()).unwrap();
+    assert_eq!(tp.safe_z, 8.0);
+    assert_eq!(tp.blocks.len(), 2);
+    assert_eq!((tp.blocks[0].tool, tp.blocks[0].phase), (1, 1));
+    assert_eq!((tp.blocks[1].tool, tp.blocks[1].phase), (0, 2));
+    assert_eq!(tp.blocks[0].rule, "G-code from line 2");
+    assert!(tp.blocks[0].phase_name.starts_with("T7: V-bit"));
+    // The opening rise goes nowhere from (0, 0, safe z); nothing after M30 is read.
+    assert_eq!(
+        tp.blocks[0].moves[0],
+        Move::Rapid(DVec3::new(1.0, 1.0, 8.0))
+    );
+    assert!(moves(&tp).iter().all(|m| m.end().x < 100.0));
+    assert_eq!(
+        (tp.tools[1].plunge, tp.tools[1].feed, tp.tools[1].spindle),
+        (200.0, 700.0, 12000.0)
+    );
+
+    // With several tools and none chosen, a cut is an error; with one, it is that one.
+    let e = read_gcode("G1 X1 F100\n", &tools, stock()).unwrap_err();
+    assert_eq!(e.code, "mgr::gcode::no-tool");
+    assert!(
+        e.help.as_deref().unwrap_or("").contains("T1, T7"),
+        "{:?}",
+        e.help
+    );
+    assert_eq!(read("G1 X1 F100\n").blocks[0].tool, 0);
+    // Rapids alone never need a tool; with no Z anywhere the safe height is 5 mm.
+    let tp = read_gcode("G0 X1\n", &tools, stock()).unwrap();
+    assert!(tp.blocks.is_empty() && tp.safe_z == 5.0);
+    let tp = read("G0 X1\n");
+    assert_eq!(moves(&tp), vec![Move::Rapid(DVec3::new(1.0, 0.0, 5.0))]);
+}
+
+fn error_of(text: &str) -> mgr::diag::Diagnostic {
+    let tools = vec![(1, flat(2.0)), (2, flat(6.0))];
+    match read_gcode_named("job.ngc", text, &tools, stock()) {
+        Ok(_) => panic!("{text:?} was read"),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn every_unsupported_word_names_its_line() {
+    let cases = [
+        ("G41", "mgr::gcode::unsupported"),
+        ("G83 X1 Y1 Z-3 R1 Q1", "mgr::gcode::unsupported"),
+        ("O100 sub", "mgr::gcode::unsupported"),
+        ("#1=5", "mgr::gcode::unsupported"),
+        ("G0 A10", "mgr::gcode::unsupported"),
+        ("G18", "mgr::gcode::unsupported"),
+        ("G4 P1", "mgr::gcode::unsupported"),
+        ("G43 H1", "mgr::gcode::unsupported"),
+        ("M98 P100", "mgr::gcode::unsupported"),
+        ("G1 X1.2.3", "mgr::gcode::syntax"),
+        ("G1 X", "mgr::gcode::syntax"),
+        ("G1 X99999999999", "mgr::gcode::syntax"),
+        ("G1 X1 X2", "mgr::gcode::syntax"),
+        ("G0 G1 X1", "mgr::gcode::syntax"),
+        ("G1 X1 (no end", "mgr::gcode::syntax"),
+        ("G80\nX1", "mgr::gcode::syntax"),
+        ("G1 X1 I2", "mgr::gcode::syntax"),
+        ("T1.5", "mgr::gcode::syntax"),
+        ("T9 M6", "mgr::gcode::unknown-tool"),
+        ("M6", "mgr::gcode::no-tool"),
+    ];
+    let mut shown = String::new();
+    for (body, code) in cases {
+        // Two lines before the one at fault.
+        let text = format!("G21 G90\nG0 Z5\n{body}\n");
+        let e = error_of(&text);
+        assert_eq!(e.code, code, "{body}: {}", e.render_plain());
+        let line = 3 + body.matches('\n').count();
+        assert!(
+            e.message.starts_with(&format!("line {line}: ")),
+            "{body}: {}",
+            e.message
+        );
+        assert!(!e.labels.is_empty(), "{body}: points at the word");
+        shown.push_str(&format!("── {body:?}\n{}\n", e.render_plain()));
+    }
+    insta::assert_snapshot!(shown);
+}
+
+#[test]
+fn an_unknown_tool_lists_the_defined_ones() {
+    let e = error_of("T3 M6\n");
+    assert_eq!(e.code, "mgr::gcode::unknown-tool");
+    assert!(e.message.contains("tool 3"));
+    assert!(e.help.unwrap().contains("T1, T2"));
+    let e = read_gcode("T1\n", &[], stock()).unwrap_err();
+    assert!(e.help.unwrap().contains("no tools are defined"));
+}
+
+#[test]
+fn no_input_makes_it_panic() {
+    let long = "G1 X".to_string() + &"9".repeat(400);
+    let inputs = [
+        "",
+        "\n\n\n",
+        "%",
+        "garbage",
+        "G1 XNaN",
+        "G1 X1e400",
+        "G1 X-",
+        "G1 X.",
+        long.as_str(),
+        "G2 X0 Y0 I0 J0",
+        "G2 X1 Y0 R0.4",
+        "G1 X1e3 F-5",
+        "(",
+        ")",
+        "G1 X1 ; (",
+        "\u{feff}G0 X1",
+        "G0 X1 é",
+        "Ü",
+        "G9999999999999999999",
+        "M-3",
+        "T-1",
+        "G1 Z-1\r\nG1 X5\r\n",
+        "G91 G0 Z1\nG0 Z1\n",
+    ];
+    for text in inputs {
+        let _ = read_gcode(text, &one_tool(), stock());
+        let _ = read_gcode(text, &[], stock());
+    }
+    // Random lines of G-code's own characters.
+    let alphabet = b"GXYZIJRFMSTNgx0123456789012345678901234567.-+ ()%;#\n";
+    let mut seed = 12345u64;
+    for _ in 0..3000 {
+        let mut text = String::new();
+        for _ in 0..40 {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            text.push(alphabet[(seed >> 33) as usize % alphabet.len()] as char);
+        }
+        let _ = read_gcode(&text, &one_tool(), stock());
+    }
+    // A byte-order mark is skipped; CRLF line ends read like plain ones.
+    assert_eq!(moves(&read("\u{feff}G0 X1\n")).len(), 1);
+    assert_eq!(moves(&read("G1 Z-1 F9\r\nG1 X5\r\n")).len(), 2);
+}
+
+#[test]
+fn tool_specs_read_and_bad_ones_say_why() {
+    let (n, t) = parse_tool_spec("1=flat:2").unwrap();
+    assert_eq!((n, t.kind, t.diameter), (1, ToolKind::Flat, 2.0));
+    assert_eq!(t.flute_length, 10.0);
+    let (n, t) = parse_tool_spec("2=v:6:60").unwrap();
+    assert_eq!(n, 2);
+    assert!(
+        matches!(t.kind, ToolKind::V { angle, tip } if (angle.to_degrees() - 60.0).abs() < 1e-9 && tip == 0.0)
+    );
+    let (_, t) = parse_tool_spec("3=v:6").unwrap();
+    assert!(
+        matches!(t.kind, ToolKind::V { angle, .. } if (angle.to_degrees() - 90.0).abs() < 1e-9)
+    );
+    let (_, t) = parse_tool_spec("3=v:6:30:0.2").unwrap();
+    assert!(matches!(t.kind, ToolKind::V { tip, .. } if tip == 0.2));
+    let (_, t) = parse_tool_spec("4=bull:8").unwrap();
+    assert_eq!(t.kind, ToolKind::Bull { corner: 2.0 });
+    let (_, t) = parse_tool_spec("4=bull:8:1").unwrap();
+    assert_eq!(t.kind, ToolKind::Bull { corner: 1.0 });
+    let (_, t) = parse_tool_spec("5=drill:3").unwrap();
+    assert!(
+        matches!(t.kind, ToolKind::Drill { point } if (point.to_degrees() - 118.0).abs() < 1e-9)
+    );
+    let (_, t) = parse_tool_spec("6=ball:12.7").unwrap();
+    assert_eq!(t.kind, ToolKind::Ball);
+    assert!((t.flute_length - 38.1).abs() < 1e-9);
+
+    let err = |s: &str| parse_tool_spec(s).unwrap_err();
+    assert_eq!(
+        err("1=cone:3"),
+        "unknown tool kind 'cone': expected flat, ball, v, bull or drill"
+    );
+    insta::assert_snapshot!([
+        "flat:2",
+        "x=flat:2",
+        "1=flat",
+        "1=flat:",
+        "1=flat:-2",
+        "1=flat:abc",
+        "1=flat:2:3",
+        "1=v:6:200",
+        "1=v:6:60:7",
+        "1=bull:6:4",
+        "1=drill:3:0",
+        "1=ball:NaN",
+        "1=v:6:60:0:1",
+    ]
+    .iter()
+    .map(|s| format!("{s:14} → {}", err(s)))
+    .collect::<Vec<_>>()
+    .join("\n"));
+}
+
+#[test]
+fn stock_specs_read_and_bad_ones_say_why() {
+    assert_eq!(
+        parse_stock_spec("300x300x18").unwrap(),
+        Stock::Block {
+            width: 300.0,
+            depth: 300.0,
+            thickness: 18.0,
+            material: "unnamed material".into()
+        }
+    );
+    assert!(
+        matches!(parse_stock_spec(" 120.5 X 80 x 6.35 ").unwrap(), Stock::Block { width, thickness, .. } if width == 120.5 && thickness == 6.35)
+    );
+    for bad in [
+        "300x300",
+        "300x300x0",
+        "axbxc",
+        "",
+        "1x2x3x4",
+        "-1x2x3",
+        "inf x 2 x 3",
+    ] {
+        let e = parse_stock_spec(bad).unwrap_err();
+        assert!(e.contains("stock"), "{bad}: {e}");
+    }
+    assert_eq!(
+        parse_stock_spec("300x300").unwrap_err(),
+        "expected the stock as WIDTHxDEPTHxTHICKNESS in mm, e.g. 300x300x18, not '300x300'"
+    );
+}
