@@ -14,6 +14,8 @@
 //! - `read` — height field, levels, sections as shapes, profiles, islands, volume;
 //! - `export` — binary STL, `.npy` height maps, hillshade PNG.
 
+pub mod contour;
+
 use std::collections::BTreeMap;
 
 use glam::DVec2;
