@@ -15,6 +15,7 @@
 //! - `export` — binary STL, `.npy` height maps, hillshade PNG.
 
 pub mod contour;
+pub mod fit;
 
 use std::collections::BTreeMap;
 

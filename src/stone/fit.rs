@@ -1,0 +1,1086 @@
+//! Fitting traced loops back to maximal lines and arcs.
+//!
+//! A loop traced from the columns is a polygon of many short steps. It is read back in five
+//! passes, all deterministic:
+//!
+//! 1. **Corners.** A closed Douglas–Peucker simplification at `dp` (≈ ⅓ of a column) keeps the
+//!    vertices a straight or gently curved run can break at.
+//! 2. **Runs.** Starting at the sharpest vertex, the loop is cut greedily into runs: from each
+//!    start, the farthest vertex up to which the points lie within `tol` of one least-squares
+//!    line, and the farthest up to which they lie within `tol` of one least-squares circle. The
+//!    line wins unless the circle reaches strictly farther (lines are preferred). A circle must
+//!    span at least two simplified steps, turn one way only, and turn at most 60° at any inner
+//!    vertex, so a small square is not read as a circle. The last and the first run are joined
+//!    when one curve fits both; a loop that is one circular run is a circle.
+//! 3. **Fits.** Lines are total-least-squares fits of the run as a polyline (exact segment
+//!    moments), circles a Kåsa fit polished by Gauss–Newton on the geometric distance; both
+//!    leave out the run's first and last step when it has enough others, since those are the
+//!    ones a corner cuts off.
+//! 4. **Merging.** Across all the loops of one reading, runs whose carriers agree within `tol`
+//!    (a line: the ends of each lie within `tol` of the other; a circle: centres and radii within
+//!    `tol`) get one common carrier fitted to all of them, so the pieces of a wall interrupted by
+//!    a crossing groove come out on one carrier and fuse in the shape. Neighbouring runs of a
+//!    loop on one carrier become one run.
+//! 5. **Ends.** Consecutive runs meet where their carriers cross, nearest the vertex between
+//!    them (within `junction`). A circle meeting a line almost tangentially (the distance of
+//!    the line from the centre within `tol` of the radius) meets it at the tangent point, and an
+//!    arc between two such lines is moved (keeping its radius) to touch both exactly — the round
+//!    corner a flat tool leaves. An arc whose ends are then off its circle is refitted through
+//!    them. Where carriers do not meet near the vertex, a short segment joins them. So every
+//!    loop stays closed and every line keeps its fitted carrier.
+
+use std::f64::consts::{PI, TAU};
+
+use glam::DVec2;
+
+use crate::shape::Element;
+
+/// Tolerances of a fit, in the units of the drawing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitTol {
+    /// Points of a run lie within this of its line or circle.
+    pub tol: f64,
+    /// Douglas–Peucker tolerance for the candidate break points.
+    pub dp: f64,
+    /// How far from the traced vertex two carriers may meet.
+    pub junction: f64,
+}
+
+impl FitTol {
+    /// The tolerances for a trace on columns `res` apart: a run within 0.6 of a column of its
+    /// curve, breaks found at 0.35 of a column, corners restored up to 10 columns away.
+    pub fn for_resolution(res: f64) -> FitTol {
+        FitTol {
+            tol: 0.6 * res,
+            dp: 0.35 * res,
+            junction: 10.0 * res,
+        }
+    }
+}
+
+/// Largest turn at an inner vertex of a circular run.
+const MAX_ARC_TURN: f64 = PI / 3.0;
+/// Turns against the sense of a circular run up to this are noise.
+const BACK_TURN: f64 = 10.0 * PI / 180.0;
+/// Directions within this (radians) may be one carrier, when their ends agree.
+const MERGE_ANGLE: f64 = 0.05;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Curve {
+    /// Through `p` with unit direction `d`.
+    Line { p: DVec2, d: DVec2 },
+    Circle { c: DVec2, r: f64 },
+}
+
+/// Weighted moments of a polyline (or points), for line fits that can be added up.
+#[derive(Debug, Clone, Copy, Default)]
+struct Moments {
+    w: f64,
+    sx: f64,
+    sy: f64,
+    sxx: f64,
+    sxy: f64,
+    syy: f64,
+}
+
+impl Moments {
+    /// Add the segment `a`–`b` as a uniform density along it.
+    fn add_segment(&mut self, a: DVec2, b: DVec2) {
+        let l = (b - a).length();
+        if !(l > 0.0) {
+            return;
+        }
+        let m = 0.5 * (a + b);
+        let h = b - a;
+        self.w += l;
+        self.sx += l * m.x;
+        self.sy += l * m.y;
+        self.sxx += l * (m.x * m.x + h.x * h.x / 12.0);
+        self.sxy += l * (m.x * m.y + h.x * h.y / 12.0);
+        self.syy += l * (m.y * m.y + h.y * h.y / 12.0);
+    }
+
+    fn add(&mut self, o: &Moments) {
+        self.w += o.w;
+        self.sx += o.sx;
+        self.sy += o.sy;
+        self.sxx += o.sxx;
+        self.sxy += o.sxy;
+        self.syy += o.syy;
+    }
+
+    /// The total-least-squares line.
+    fn line(&self) -> Option<Curve> {
+        if !(self.w > 0.0) {
+            return None;
+        }
+        let m = DVec2::new(self.sx, self.sy) / self.w;
+        let a = self.sxx / self.w - m.x * m.x;
+        let b = self.sxy / self.w - m.x * m.y;
+        let c = self.syy / self.w - m.y * m.y;
+        let theta = 0.5 * (2.0 * b).atan2(a - c);
+        let d = DVec2::new(theta.cos(), theta.sin());
+        (m.is_finite() && d.is_finite()).then_some(Curve::Line { p: m, d })
+    }
+}
+
+fn cross(a: DVec2, b: DVec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+fn perp(d: DVec2) -> DVec2 {
+    DVec2::new(-d.y, d.x)
+}
+
+/// Distance of `q` from a curve (unsigned).
+fn distance(curve: &Curve, q: DVec2) -> f64 {
+    match *curve {
+        Curve::Line { p, d } => cross(d, q - p).abs(),
+        Curve::Circle { c, r } => ((q - c).length() - r).abs(),
+    }
+}
+
+/// The point of a curve nearest `q`.
+fn project(curve: &Curve, q: DVec2) -> DVec2 {
+    match *curve {
+        Curve::Line { p, d } => p + d * (q - p).dot(d),
+        Curve::Circle { c, r } => {
+            let v = q - c;
+            let l = v.length();
+            if l > 0.0 {
+                c + v * (r / l)
+            } else {
+                c + DVec2::new(r, 0.0)
+            }
+        }
+    }
+}
+
+/// Solve a 3 × 3 system by Gaussian elimination with partial pivoting.
+fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
+    for col in 0..3 {
+        let piv = (col..3).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
+        if !(a[piv][col].abs() > 1e-300) {
+            return None;
+        }
+        a.swap(col, piv);
+        b.swap(col, piv);
+        for row in col + 1..3 {
+            let f = a[row][col] / a[col][col];
+            for k in col..3 {
+                a[row][k] -= f * a[col][k];
+            }
+            b[row] -= f * b[col];
+        }
+    }
+    let mut x = [0.0; 3];
+    for row in (0..3).rev() {
+        let mut s = b[row];
+        for k in row + 1..3 {
+            s -= a[row][k] * x[k];
+        }
+        x[row] = s / a[row][row];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// Least-squares circle through weighted points: Kåsa's algebraic fit, then Gauss–Newton on
+/// the geometric distances.
+fn fit_circle(samples: &[(DVec2, f64)]) -> Option<(DVec2, f64)> {
+    if samples.len() < 3 {
+        return None;
+    }
+    let wsum: f64 = samples.iter().map(|s| s.1).sum();
+    if !(wsum > 0.0) {
+        return None;
+    }
+    let o = samples.iter().map(|s| s.0 * s.1).sum::<DVec2>() / wsum;
+    let mut m = [[0.0; 3]; 3];
+    let mut rhs = [0.0; 3];
+    for &(p, w) in samples {
+        let q = p - o;
+        let z = q.length_squared();
+        let v = [q.x, q.y, 1.0];
+        for i in 0..3 {
+            for j in 0..3 {
+                m[i][j] += w * v[i] * v[j];
+            }
+            rhs[i] -= w * v[i] * z;
+        }
+    }
+    let [dd, ee, ff] = solve3(m, rhs)?;
+    let mut c = DVec2::new(-0.5 * dd, -0.5 * ee);
+    let r2 = c.length_squared() - ff;
+    if !(r2 > 0.0) {
+        return None;
+    }
+    let mut r = r2.sqrt();
+    for _ in 0..8 {
+        let mut jtj = [[0.0; 3]; 3];
+        let mut jtr = [0.0; 3];
+        for &(p, w) in samples {
+            let v = p - o - c;
+            let l = v.length();
+            if !(l > 0.0) {
+                continue;
+            }
+            let res = l - r;
+            let j = [-v.x / l, -v.y / l, -1.0];
+            for a in 0..3 {
+                for b in 0..3 {
+                    jtj[a][b] += w * j[a] * j[b];
+                }
+                jtr[a] -= w * j[a] * res;
+            }
+        }
+        let Some(step) = solve3(jtj, jtr) else { break };
+        c += DVec2::new(step[0], step[1]);
+        r += step[2];
+        if step.iter().map(|s| s.abs()).sum::<f64>() < 1e-12 * (1.0 + r) {
+            break;
+        }
+    }
+    (c.is_finite() && r.is_finite() && r > 0.0).then_some((c + o, r))
+}
+
+/// One loop being read: its points and, after the runs pass, its runs.
+struct Loop {
+    pts: Vec<DVec2>,
+    /// Point indices of the simplified vertices, ascending, the first 0.
+    verts: Vec<usize>,
+    runs: Vec<RunFit>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct RunFit {
+    curve: Curve,
+    /// Points `lo ..= hi` (indices taken modulo the loop's length; `hi` may pass it).
+    lo: usize,
+    hi: usize,
+    /// The carrier after merging.
+    carrier: usize,
+}
+
+impl Loop {
+    fn n(&self) -> usize {
+        self.pts.len()
+    }
+
+    fn pt(&self, i: usize) -> DVec2 {
+        self.pts[i % self.pts.len()]
+    }
+
+    /// Vertex `k` of the simplification, counting on past the end (`verts.len()` is the first
+    /// again, one loop later).
+    fn vert(&self, k: usize) -> usize {
+        let m = self.verts.len();
+        self.verts[k % m] + (k / m) * self.n()
+    }
+
+    /// The fitting samples of points `lo ..= hi`: leave the end steps out when there are at
+    /// least four others.
+    fn inner(&self, lo: usize, hi: usize) -> (usize, usize) {
+        if hi >= lo + 6 {
+            (lo + 1, hi - 1)
+        } else {
+            (lo, hi)
+        }
+    }
+
+    fn line_moments(&self, lo: usize, hi: usize) -> Moments {
+        let (a, b) = self.inner(lo, hi);
+        let mut m = Moments::default();
+        for i in a..b {
+            m.add_segment(self.pt(i), self.pt(i + 1));
+        }
+        m
+    }
+
+    fn circle_samples(&self, lo: usize, hi: usize) -> Vec<(DVec2, f64)> {
+        let (a, b) = self.inner(lo, hi);
+        (a..=b)
+            .map(|i| {
+                let p = self.pt(i);
+                let w = 0.5 * ((p - self.pt(i + self.n() - 1)).length()
+                    + (self.pt(i + 1) - p).length());
+                (p, w.max(1e-12))
+            })
+            .collect()
+    }
+
+    fn within(&self, curve: &Curve, lo: usize, hi: usize, tol: f64) -> bool {
+        (lo..=hi).all(|i| distance(curve, self.pt(i)) <= tol)
+    }
+
+    fn fit_line(&self, lo: usize, hi: usize) -> Option<Curve> {
+        self.line_moments(lo, hi).line()
+    }
+
+    /// Signed turn at vertex `k` (from the step before it to the step after it).
+    fn turn(&self, k: usize) -> f64 {
+        let m = self.verts.len();
+        let k = k + m;
+        let (a, b, c) = (
+            self.pt(self.vert(k - 1)),
+            self.pt(self.vert(k)),
+            self.pt(self.vert(k + 1)),
+        );
+        let (u, v) = (b - a, c - b);
+        cross(u, v).atan2(u.dot(v))
+    }
+
+    /// The sense (+1 counter-clockwise, −1 clockwise) of points `lo ..= hi` around `c`, and
+    /// the angle they sweep.
+    fn sweep_about(&self, c: DVec2, lo: usize, hi: usize) -> f64 {
+        let mut s = 0.0;
+        for i in lo..hi {
+            let (u, v) = (self.pt(i) - c, self.pt(i + 1) - c);
+            s += cross(u, v).atan2(u.dot(v));
+        }
+        s
+    }
+
+    /// A circle through vertices `k ..= j` of the simplification, if one fits (see the module
+    /// notes).
+    fn circle_over(&self, k: usize, j: usize, ft: &FitTol, rmax: f64) -> Option<Curve> {
+        if j < k + 2 {
+            return None;
+        }
+        let (lo, hi) = (self.vert(k), self.vert(j));
+        let (c, r) = fit_circle(&self.circle_samples(lo, hi))?;
+        if !(r >= ft.tol && r <= rmax) {
+            return None;
+        }
+        let curve = Curve::Circle { c, r };
+        if !self.within(&curve, lo, hi, ft.tol) {
+            return None;
+        }
+        let sweep = self.sweep_about(c, lo, hi);
+        if sweep.abs() > TAU + 1e-9 {
+            return None;
+        }
+        let sense = sweep.signum();
+        for v in k + 1..j {
+            let t = self.turn(v) * sense;
+            if t > MAX_ARC_TURN || t < -BACK_TURN {
+                return None;
+            }
+        }
+        Some(curve)
+    }
+}
+
+/// Indices of the closed Douglas–Peucker simplification of `pts` at `eps`, ascending.
+fn simplify(pts: &[DVec2], eps: f64) -> Vec<usize> {
+    let n = pts.len();
+    if n < 4 {
+        return (0..n).collect();
+    }
+    let i0 = (0..n)
+        .min_by(|&a, &b| {
+            pts[a]
+                .x
+                .total_cmp(&pts[b].x)
+                .then(pts[a].y.total_cmp(&pts[b].y))
+        })
+        .unwrap_or(0);
+    let i1 = (0..n)
+        .max_by(|&a, &b| {
+            let (da, db) = (
+                (pts[a] - pts[i0]).length_squared(),
+                (pts[b] - pts[i0]).length_squared(),
+            );
+            // The first of equally far points.
+            da.total_cmp(&db).then(b.cmp(&a))
+        })
+        .unwrap_or(0);
+    let mut keep = vec![false; n];
+    keep[i0] = true;
+    keep[i1] = true;
+    let j1 = if i1 > i0 { i1 } else { i1 + n };
+    let mut stack = vec![(i0, j1), (j1, i0 + n)];
+    while let Some((a, b)) = stack.pop() {
+        if b <= a + 1 {
+            continue;
+        }
+        let (pa, pb) = (pts[a % n], pts[b % n]);
+        let d = pb - pa;
+        let l2 = d.length_squared();
+        let mut best = (0.0, a);
+        for k in a + 1..b {
+            let q = pts[k % n] - pa;
+            let dist = if l2 > 0.0 {
+                let t = (q.dot(d) / l2).clamp(0.0, 1.0);
+                (q - t * d).length()
+            } else {
+                q.length()
+            };
+            if dist > best.0 {
+                best = (dist, k);
+            }
+        }
+        if best.0 > eps {
+            keep[best.1 % n] = true;
+            stack.push((a, best.1));
+            stack.push((best.1, b));
+        }
+    }
+    (0..n).filter(|&i| keep[i]).collect()
+}
+
+/// Drop repeated points (and a last point equal to the first).
+fn clean(pts: &[DVec2], eps: f64) -> Vec<DVec2> {
+    let mut out: Vec<DVec2> = Vec::with_capacity(pts.len());
+    for &p in pts {
+        if !p.is_finite() {
+            continue;
+        }
+        if out.last().is_none_or(|q| (p - *q).length() > eps) {
+            out.push(p);
+        }
+    }
+    while out.len() > 1 && (out[0] - out[out.len() - 1]).length() <= eps {
+        out.pop();
+    }
+    out
+}
+
+/// Read one loop into runs (passes 1–3 of the module notes); `None` for a degenerate loop.
+fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
+    let pts = clean(raw, 1e-9 * ft.tol.max(f64::MIN_POSITIVE));
+    if pts.len() < 3 {
+        return None;
+    }
+    let (lo, hi) = pts.iter().fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    let size = (hi - lo).length();
+    let rmax = 100.0 * size.max(ft.tol);
+    let verts = simplify(&pts, ft.dp);
+    if verts.len() < 3 {
+        return None;
+    }
+    let mut lp = Loop {
+        pts,
+        verts,
+        runs: Vec::new(),
+    };
+    // Start at the sharpest vertex (the first of equals), renumbering the points from it.
+    let m = lp.verts.len();
+    let start = (0..m)
+        .max_by(|&a, &b| lp.turn(a).abs().total_cmp(&lp.turn(b).abs()).then(b.cmp(&a)))
+        .unwrap_or(0);
+    let shift = lp.verts[start];
+    let n = lp.n();
+    lp.pts.rotate_left(shift);
+    lp.verts = lp.verts.iter().map(|&v| (v + n - shift) % n).collect();
+    lp.verts.sort_unstable();
+
+    let mut runs: Vec<RunFit> = Vec::new();
+    let mut k = 0;
+    while k < m {
+        let mut jl = k + 1;
+        while jl < m {
+            let (a, b) = (lp.vert(k), lp.vert(jl + 1));
+            match lp.fit_line(a, b) {
+                Some(line) if lp.within(&line, a, b, ft.tol) => jl += 1,
+                _ => break,
+            }
+        }
+        let mut jc = None;
+        let mut j = k + 2;
+        while j <= m {
+            match lp.circle_over(k, j, ft, rmax) {
+                Some(c) => {
+                    jc = Some((j, c));
+                    j += 1;
+                }
+                None => break,
+            }
+        }
+        let (j, curve) = match jc {
+            Some((j, c)) if j > jl => (j, Some(c)),
+            _ => (jl, lp.fit_line(lp.vert(k), lp.vert(jl))),
+        };
+        if let Some(curve) = curve {
+            runs.push(RunFit {
+                curve,
+                lo: lp.vert(k),
+                hi: lp.vert(j),
+                carrier: 0,
+            });
+        }
+        k = j;
+    }
+    // Join the last run and the first across the start when one curve fits both.
+    if runs.len() >= 2 {
+        let (first, last) = (runs[0], runs[runs.len() - 1]);
+        let (lo, hi) = (last.lo, first.hi + n);
+        let joined = match (first.curve, last.curve) {
+            (Curve::Line { .. }, Curve::Line { .. }) => lp
+                .fit_line(lo, hi)
+                .filter(|c| lp.within(c, lo, hi, ft.tol)),
+            (Curve::Circle { .. }, Curve::Circle { .. }) => {
+                let samples = lp.circle_samples(lo, hi);
+                fit_circle(&samples)
+                    .map(|(c, r)| Curve::Circle { c, r })
+                    .filter(|c| lp.within(c, lo, hi, ft.tol))
+            }
+            _ => None,
+        };
+        if let Some(curve) = joined {
+            runs.remove(0);
+            let l = runs.len() - 1;
+            runs[l] = RunFit {
+                curve,
+                lo,
+                hi,
+                carrier: 0,
+            };
+        }
+    }
+    lp.runs = runs;
+    Some(lp)
+}
+
+/// Union–find over carrier indices.
+fn find(parent: &mut [usize], mut i: usize) -> usize {
+    while parent[i] != i {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    i
+}
+
+fn union(parent: &mut [usize], a: usize, b: usize) {
+    let (ra, rb) = (find(parent, a), find(parent, b));
+    if ra != rb {
+        // The smaller index stays the root, so roots do not depend on the order of unions.
+        let (lo, hi) = (ra.min(rb), ra.max(rb));
+        parent[hi] = lo;
+    }
+}
+
+/// Give runs on one carrier (within `tol`) one common carrier (pass 4); returns the carriers.
+fn merge_carriers(loops: &mut [Loop], ft: &FitTol) -> Vec<Curve> {
+    struct Item {
+        lp: usize,
+        run: usize,
+        curve: Curve,
+        /// Ends of the fitted run (on its own carrier).
+        a: DVec2,
+        b: DVec2,
+        moments: Moments,
+        weight: f64,
+    }
+    let mut items: Vec<Item> = Vec::new();
+    for (li, lp) in loops.iter().enumerate() {
+        for (ri, run) in lp.runs.iter().enumerate() {
+            let (a, b) = (project(&run.curve, lp.pt(run.lo)), project(&run.curve, lp.pt(run.hi)));
+            let moments = lp.line_moments(run.lo, run.hi);
+            let weight = match run.curve {
+                Curve::Line { .. } => moments.w,
+                Curve::Circle { .. } => lp.circle_samples(run.lo, run.hi).iter().map(|s| s.1).sum(),
+            };
+            items.push(Item {
+                lp: li,
+                run: ri,
+                curve: run.curve,
+                a,
+                b,
+                moments,
+                weight,
+            });
+        }
+    }
+    let mut parent: Vec<usize> = (0..items.len()).collect();
+    // Lines, by direction angle in [0, π).
+    let mut lines: Vec<(f64, usize)> = items
+        .iter()
+        .enumerate()
+        .filter_map(|(i, it)| match it.curve {
+            Curve::Line { d, .. } => Some((d.y.atan2(d.x).rem_euclid(PI), i)),
+            _ => None,
+        })
+        .collect();
+    lines.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    let same_line = |x: &Item, y: &Item| match (x.curve, y.curve) {
+        (Curve::Line { d: dx, .. }, Curve::Line { d: dy, .. }) => {
+            cross(dx, dy).abs() <= MERGE_ANGLE.sin()
+                && distance(&x.curve, y.a) <= ft.tol
+                && distance(&x.curve, y.b) <= ft.tol
+                && distance(&y.curve, x.a) <= ft.tol
+                && distance(&y.curve, x.b) <= ft.tol
+        }
+        _ => false,
+    };
+    let nl = lines.len();
+    for s in 0..nl {
+        let (ts, i) = lines[s];
+        for &(tt, j) in &lines[s + 1..] {
+            if tt - ts > MERGE_ANGLE {
+                break;
+            }
+            if same_line(&items[i], &items[j]) {
+                union(&mut parent, i, j);
+            }
+        }
+        // Directions near π meet those near 0.
+        if ts > PI - MERGE_ANGLE {
+            for &(tt, j) in &lines[..s] {
+                if tt + PI - ts > MERGE_ANGLE {
+                    break;
+                }
+                if same_line(&items[i], &items[j]) {
+                    union(&mut parent, i, j);
+                }
+            }
+        }
+    }
+    // Circles, by centre x.
+    let mut circles: Vec<(f64, usize)> = items
+        .iter()
+        .enumerate()
+        .filter_map(|(i, it)| match it.curve {
+            Curve::Circle { c, .. } => Some((c.x, i)),
+            _ => None,
+        })
+        .collect();
+    circles.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    for s in 0..circles.len() {
+        let (xs, i) = circles[s];
+        for &(xt, j) in &circles[s + 1..] {
+            if xt - xs > ft.tol {
+                break;
+            }
+            if let (Curve::Circle { c: ci, r: ri }, Curve::Circle { c: cj, r: rj }) =
+                (items[i].curve, items[j].curve)
+            {
+                if (ci - cj).length() <= ft.tol && (ri - rj).abs() <= ft.tol {
+                    union(&mut parent, i, j);
+                }
+            }
+        }
+    }
+    // One carrier per root, from all its members.
+    let mut carrier_of_root = vec![usize::MAX; items.len()];
+    let mut carriers: Vec<Curve> = Vec::new();
+    let mut members: Vec<Vec<usize>> = Vec::new();
+    for i in 0..items.len() {
+        let r = find(&mut parent, i);
+        if carrier_of_root[r] == usize::MAX {
+            carrier_of_root[r] = carriers.len();
+            carriers.push(items[i].curve);
+            members.push(Vec::new());
+        }
+        members[carrier_of_root[r]].push(i);
+    }
+    for (k, ms) in members.iter().enumerate() {
+        if ms.len() < 2 {
+            continue;
+        }
+        match carriers[k] {
+            Curve::Line { .. } => {
+                let mut m = Moments::default();
+                for &i in ms {
+                    m.add(&items[i].moments);
+                }
+                if let Some(line) = m.line() {
+                    carriers[k] = line;
+                }
+            }
+            Curve::Circle { .. } => {
+                let (mut w, mut c, mut r) = (0.0, DVec2::ZERO, 0.0);
+                for &i in ms {
+                    if let Curve::Circle { c: ci, r: ri } = items[i].curve {
+                        w += items[i].weight;
+                        c += items[i].weight * ci;
+                        r += items[i].weight * ri;
+                    }
+                }
+                if w > 0.0 {
+                    carriers[k] = Curve::Circle { c: c / w, r: r / w };
+                }
+            }
+        }
+    }
+    for (i, it) in items.iter().enumerate() {
+        let r = find(&mut parent, i);
+        let k = carrier_of_root[r];
+        let run = &mut loops[it.lp].runs[it.run];
+        run.carrier = k;
+        run.curve = carriers[k];
+    }
+    // Neighbouring runs of a loop on one carrier are one run.
+    for lp in loops.iter_mut() {
+        let mut runs: Vec<RunFit> = Vec::with_capacity(lp.runs.len());
+        for run in lp.runs.drain(..) {
+            match runs.last_mut() {
+                Some(last) if last.carrier == run.carrier => last.hi = run.hi,
+                _ => runs.push(run),
+            }
+        }
+        if runs.len() >= 2 && runs[0].carrier == runs[runs.len() - 1].carrier {
+            let first = runs.remove(0);
+            let l = runs.len() - 1;
+            runs[l].hi = first.hi + lp.n();
+        }
+        lp.runs = runs;
+    }
+    carriers
+}
+
+/// Where one run ends and the next begins.
+#[derive(Debug, Clone, Copy)]
+enum Junction {
+    At(DVec2),
+    /// The previous run ends at the first point, the next begins at the second; a segment
+    /// joins them.
+    Gap(DVec2, DVec2),
+}
+
+impl Junction {
+    fn end_of_prev(self) -> DVec2 {
+        match self {
+            Junction::At(p) | Junction::Gap(p, _) => p,
+        }
+    }
+    fn start_of_next(self) -> DVec2 {
+        match self {
+            Junction::At(p) | Junction::Gap(_, p) => p,
+        }
+    }
+}
+
+fn nearest(v: DVec2, cands: &[DVec2], within: f64) -> Option<DVec2> {
+    cands
+        .iter()
+        .copied()
+        .filter(|p| p.is_finite())
+        .min_by(|a, b| (*a - v).length().total_cmp(&(*b - v).length()))
+        .filter(|p| (*p - v).length() <= within)
+}
+
+/// The foot of the perpendicular from `c` on a line, and the distance.
+fn foot(p: DVec2, d: DVec2, c: DVec2) -> (DVec2, f64) {
+    let f = p + d * (c - p).dot(d);
+    (f, (c - f).length())
+}
+
+fn junction(prev: &Curve, next: &Curve, v: DVec2, ft: &FitTol) -> Junction {
+    let gap = || Junction::Gap(project(prev, v), project(next, v));
+    let j = match (*prev, *next) {
+        (Curve::Line { p: p1, d: d1 }, Curve::Line { p: p2, d: d2 }) => {
+            let den = cross(d1, d2);
+            if den.abs() <= 1e-9 {
+                None
+            } else {
+                let x = p1 + d1 * (cross(p2 - p1, d2) / den);
+                nearest(v, &[x], ft.junction)
+            }
+        }
+        (Curve::Line { p, d }, Curve::Circle { c, r })
+        | (Curve::Circle { c, r }, Curve::Line { p, d }) => {
+            let (f, h) = foot(p, d, c);
+            if (h - r).abs() <= ft.tol {
+                // Tangent: the two meet at the tangent point.
+                Some(f)
+            } else if h < r {
+                let s = (r * r - h * h).sqrt();
+                nearest(v, &[f - s * d, f + s * d], ft.junction)
+            } else {
+                None
+            }
+        }
+        (Curve::Circle { c: c1, r: r1 }, Curve::Circle { c: c2, r: r2 }) => {
+            let e = c2 - c1;
+            let dist = e.length();
+            if !(dist > 0.0) {
+                None
+            } else {
+                let u = e / dist;
+                if (dist - (r1 + r2)).abs() <= ft.tol || (dist - (r1 - r2).abs()).abs() <= ft.tol
+                {
+                    // Tangent circles: midway between their points nearest the vertex.
+                    let p1 = project(prev, v);
+                    let p2 = project(next, p1);
+                    nearest(v, &[0.5 * (p1 + p2)], ft.junction)
+                } else if dist < r1 + r2 && dist > (r1 - r2).abs() {
+                    let a = (r1 * r1 - r2 * r2 + dist * dist) / (2.0 * dist);
+                    let h = (r1 * r1 - a * a).max(0.0).sqrt();
+                    let m = c1 + a * u;
+                    nearest(v, &[m + h * perp(u), m - h * perp(u)], ft.junction)
+                } else {
+                    None
+                }
+            }
+        }
+    };
+    match j {
+        Some(p) => Junction::At(p),
+        None => gap(),
+    }
+}
+
+/// Refit a circle through `s` and `e` (its centre on their bisector) to the samples.
+fn circle_through(c0: DVec2, r0: f64, s: DVec2, e: DVec2, samples: &[(DVec2, f64)]) -> (DVec2, f64) {
+    let chord = e - s;
+    let half = 0.5 * chord.length();
+    if !(half > 0.0) {
+        return (c0, r0);
+    }
+    let m = 0.5 * (s + e);
+    let n = perp(chord / (2.0 * half));
+    let mut t = (c0 - m).dot(n);
+    for _ in 0..20 {
+        let c = m + t * n;
+        let r = (half * half + t * t).sqrt();
+        let (mut num, mut den) = (0.0, 0.0);
+        for &(p, w) in samples {
+            let v = p - c;
+            let l = v.length();
+            if !(l > 0.0) {
+                continue;
+            }
+            let res = l - r;
+            let dres = -v.dot(n) / l - t / r;
+            num += w * res * dres;
+            den += w * dres * dres;
+        }
+        if !(den > 0.0) {
+            break;
+        }
+        let step = -num / den;
+        if !step.is_finite() {
+            break;
+        }
+        t += step;
+        if step.abs() < 1e-12 * (1.0 + r) {
+            break;
+        }
+    }
+    let c = m + t * n;
+    let r = (half * half + t * t).sqrt();
+    if c.is_finite() && r.is_finite() {
+        (c, r)
+    } else {
+        (c0, r0)
+    }
+}
+
+/// Move an arc between two lines it nearly touches so that it touches both (keeping its
+/// radius); `None` when it does not fit that picture.
+fn fillet(prev: &Curve, arc: &Curve, next: &Curve, ft: &FitTol) -> Option<Curve> {
+    let (Curve::Line { p: p1, d: d1 }, Curve::Circle { c, r }, Curve::Line { p: p2, d: d2 }) =
+        (*prev, *arc, *next)
+    else {
+        return None;
+    };
+    let (_, h1) = foot(p1, d1, c);
+    let (_, h2) = foot(p2, d2, c);
+    let den = cross(d1, d2);
+    if (h1 - r).abs() > ft.tol || (h2 - r).abs() > ft.tol || den.abs() < 0.05 {
+        return None;
+    }
+    let (n1, n2) = (perp(d1), perp(d2));
+    let q1 = p1 + n1 * ((c - p1).dot(n1).signum() * r);
+    let q2 = p2 + n2 * ((c - p2).dot(n2).signum() * r);
+    let c2 = q1 + d1 * (cross(q2 - q1, d2) / den);
+    ((c2 - c).length() <= 2.0 * ft.tol && c2.is_finite()).then_some(Curve::Circle { c: c2, r })
+}
+
+/// The elements of one loop (pass 5).
+fn emit(lp: &Loop, ft: &FitTol, out: &mut Vec<Element>) {
+    let q = lp.runs.len();
+    if q == 0 {
+        return;
+    }
+    if q == 1 {
+        if let Curve::Circle { c, r } = lp.runs[0].curve {
+            out.push(Element::circle(c, r));
+        }
+        return;
+    }
+    let mut curves: Vec<Curve> = lp.runs.iter().map(|r| r.curve).collect();
+    if q >= 3 {
+        for i in 0..q {
+            let (p, n) = ((i + q - 1) % q, (i + 1) % q);
+            if let Some(c) = fillet(&lp.runs[p].curve, &lp.runs[i].curve, &lp.runs[n].curve, ft) {
+                curves[i] = c;
+            }
+        }
+    }
+    // junctions[i]: between run i − 1 and run i.
+    let junctions: Vec<Junction> = (0..q)
+        .map(|i| {
+            let p = (i + q - 1) % q;
+            junction(&curves[p], &curves[i], lp.pt(lp.runs[i].lo), ft)
+        })
+        .collect();
+    for i in 0..q {
+        let run = lp.runs[i];
+        let s = junctions[i].start_of_next();
+        let e = junctions[(i + 1) % q].end_of_prev();
+        match curves[i] {
+            Curve::Line { .. } => {
+                if (e - s).length() > 0.0 {
+                    out.push(Element::segment(s, e));
+                }
+            }
+            Curve::Circle { c, r } => {
+                let off = |p: DVec2| ((p - c).length() - r).abs() > 1e-9 * (1.0 + r);
+                let (c, r) = if off(s) || off(e) {
+                    circle_through(c, r, s, e, &lp.circle_samples(run.lo, run.hi))
+                } else {
+                    (c, r)
+                };
+                let expected = lp.sweep_about(c, run.lo, run.hi);
+                let (ts, te) = ((s - c).y.atan2((s - c).x), (e - c).y.atan2((e - c).x));
+                let ccw = expected >= 0.0;
+                let sweep = if ccw {
+                    (te - ts).rem_euclid(TAU)
+                } else {
+                    (ts - te).rem_euclid(TAU)
+                };
+                if (sweep - expected.abs()).abs() > PI {
+                    if expected.abs() > sweep {
+                        out.push(Element::circle(c, r));
+                    } else if (e - s).length() > 0.0 {
+                        out.push(Element::segment(s, e));
+                    }
+                } else if sweep > 0.0 {
+                    let start = if ccw { ts } else { te };
+                    out.push(Element::arc(c, r, start, start + sweep));
+                }
+            }
+        }
+        if let Junction::Gap(a, b) = junctions[(i + 1) % q] {
+            if (b - a).length() > 0.0 {
+                out.push(Element::segment(a, b));
+            }
+        }
+    }
+}
+
+/// Fit closed loops (as traced) to lines and arcs; the elements of all of them, loop by loop.
+pub fn fit_loops(loops: &[Vec<DVec2>], ft: &FitTol) -> Vec<Element> {
+    if !(ft.tol > 0.0 && ft.tol.is_finite()) {
+        return Vec::new();
+    }
+    let mut read: Vec<Loop> = loops.iter().filter_map(|l| read_loop(l, ft)).collect();
+    merge_carriers(&mut read, ft);
+    let mut out = Vec::new();
+    for lp in &read {
+        emit(lp, ft, &mut out);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shape::Geometry;
+
+    fn polygon(corners: &[DVec2], step: f64) -> Vec<DVec2> {
+        let mut out = Vec::new();
+        for i in 0..corners.len() {
+            let (a, b) = (corners[i], corners[(i + 1) % corners.len()]);
+            let k = ((b - a).length() / step).ceil().max(1.0) as usize;
+            for j in 0..k {
+                out.push(a + (b - a) * (j as f64 / k as f64));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn a_dense_square_is_four_segments_with_exact_corners() {
+        let sq = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(10.0, 0.0),
+            DVec2::new(10.0, 10.0),
+            DVec2::new(0.0, 10.0),
+        ];
+        let els = fit_loops(&[polygon(&sq, 0.1)], &FitTol::for_resolution(0.1));
+        assert_eq!(els.len(), 4, "{els:?}");
+        for e in &els {
+            let Geometry::Segment { a, b } = e.geometry else {
+                panic!("{e:?}")
+            };
+            assert!(sq.iter().any(|c| (*c - a).length() < 1e-9), "{a}");
+            assert!(((b - a).length() - 10.0).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn a_sampled_circle_is_one_circle() {
+        let pts: Vec<DVec2> = (0..400)
+            .map(|i| {
+                let t = i as f64 / 400.0 * TAU;
+                // Wobble by a few hundredths, as a trace would.
+                let r = 5.0 + 0.03 * ((7.0 * t).sin());
+                DVec2::new(20.0 + r * t.cos(), 10.0 + r * t.sin())
+            })
+            .collect();
+        let els = fit_loops(&[pts], &FitTol::for_resolution(0.1));
+        assert_eq!(els.len(), 1, "{els:?}");
+        let Geometry::Circle { center, radius } = els[0].geometry else {
+            panic!("{els:?}")
+        };
+        assert!((center - DVec2::new(20.0, 10.0)).length() < 0.02);
+        assert!((radius - 5.0).abs() < 0.02);
+    }
+
+    #[test]
+    fn a_small_square_is_not_a_circle() {
+        let sq = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(0.4, 0.0),
+            DVec2::new(0.4, 0.4),
+            DVec2::new(0.0, 0.4),
+        ];
+        let els = fit_loops(&[polygon(&sq, 0.1)], &FitTol::for_resolution(0.1));
+        assert!(
+            els.iter()
+                .all(|e| matches!(e.geometry, Geometry::Segment { .. })),
+            "{els:?}"
+        );
+    }
+
+    #[test]
+    fn degenerate_loops_give_nothing_and_do_not_panic() {
+        let ft = FitTol::for_resolution(0.1);
+        assert!(fit_loops(&[], &ft).is_empty());
+        assert!(fit_loops(&[vec![]], &ft).is_empty());
+        assert!(fit_loops(&[vec![DVec2::ZERO; 5]], &ft).is_empty());
+        let _ = fit_loops(&[vec![DVec2::ZERO, DVec2::X, DVec2::ZERO]], &ft);
+        let _ = fit_loops(&[vec![DVec2::ZERO, DVec2::X, DVec2::Y]], &ft);
+        let _ = fit_loops(&[vec![DVec2::new(f64::NAN, 0.0), DVec2::X, DVec2::Y]], &ft);
+    }
+
+    #[test]
+    fn collinear_pieces_of_different_loops_share_a_carrier() {
+        // Two rectangles with their bottoms on one slanted line, traced with jitter.
+        let dir = DVec2::new(1.0, 0.3).normalize();
+        let up = perp(dir);
+        let rect = |s0: f64| {
+            let a = dir * s0;
+            [a, a + dir * 8.0, a + dir * 8.0 + up * 4.0, a + up * 4.0]
+        };
+        let jitter = |pts: Vec<DVec2>| -> Vec<DVec2> {
+            pts.into_iter()
+                .enumerate()
+                .map(|(i, p)| p + up * (0.02 * ((i as f64) * 1.7).sin()))
+                .collect()
+        };
+        let loops = vec![
+            jitter(polygon(&rect(0.0), 0.1)),
+            jitter(polygon(&rect(12.0), 0.1)),
+        ];
+        let els = fit_loops(&loops, &FitTol::for_resolution(0.1));
+        let shape = crate::shape::Shape::from_elements(els);
+        // Bottoms on one carrier, tops on another, plus four sides.
+        assert_eq!(shape.lines().len(), 6, "{}", shape.listing());
+    }
+}
