@@ -47,29 +47,42 @@ pub struct FitTol {
 }
 
 impl FitTol {
-    /// The tolerances for a trace on columns `res` apart: a run within 0.6 of a column of its
+    /// The tolerances for a trace on columns `res` apart: a run within ¾ of a column of its
     /// curve, breaks found at 0.35 of a column, corners restored up to 10 columns away.
     pub fn for_resolution(res: f64) -> FitTol {
         FitTol {
-            tol: 0.6 * res,
+            tol: 0.75 * res,
             dp: 0.35 * res,
             junction: 10.0 * res,
         }
     }
 }
 
-/// Largest turn at an inner vertex of a circular run.
-const MAX_ARC_TURN: f64 = PI / 3.0;
+/// Largest turn at an inner vertex of a circular run (measured over [`TURN_SCALE`]).
+const MAX_ARC_TURN: f64 = 65.0 * PI / 180.0;
 /// Turns against the sense of a circular run up to this are noise.
-const BACK_TURN: f64 = 10.0 * PI / 180.0;
+const BACK_TURN: f64 = 25.0 * PI / 180.0;
+/// How much more than the arc's own turn the loop may turn where a tangent arc begins or ends
+/// (the staircase of the columns shows in turns measured over a few of them).
+const TANGENT_NOISE: f64 = 20.0 * PI / 180.0;
+/// Turns are measured over this many fit tolerances (4 × ¾ = 3 columns) each way.
+const TURN_SCALE: f64 = 4.0;
+/// How many failing vertices a run may look past for a farther one that fits.
+const LOOKAHEAD: usize = 3;
 /// Directions within this (radians) may be one carrier, when their ends agree.
 const MERGE_ANGLE: f64 = 0.05;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Curve {
     /// Through `p` with unit direction `d`.
-    Line { p: DVec2, d: DVec2 },
-    Circle { c: DVec2, r: f64 },
+    Line {
+        p: DVec2,
+        d: DVec2,
+    },
+    Circle {
+        c: DVec2,
+        r: f64,
+    },
 }
 
 /// Weighted moments of a polyline (or points), for line fits that can be added up.
@@ -87,7 +100,7 @@ impl Moments {
     /// Add the segment `a`–`b` as a uniform density along it.
     fn add_segment(&mut self, a: DVec2, b: DVec2) {
         let l = (b - a).length();
-        if !(l > 0.0) {
+        if !positive(l) {
             return;
         }
         let m = 0.5 * (a + b);
@@ -111,7 +124,7 @@ impl Moments {
 
     /// The total-least-squares line.
     fn line(&self) -> Option<Curve> {
-        if !(self.w > 0.0) {
+        if !positive(self.w) {
             return None;
         }
         let m = DVec2::new(self.sx, self.sy) / self.w;
@@ -122,6 +135,11 @@ impl Moments {
         let d = DVec2::new(theta.cos(), theta.sin());
         (m.is_finite() && d.is_finite()).then_some(Curve::Line { p: m, d })
     }
+}
+
+/// `x > 0`, false for NaN.
+pub(crate) fn positive(x: f64) -> bool {
+    x > 0.0
 }
 
 fn cross(a: DVec2, b: DVec2) -> f64 {
@@ -160,15 +178,16 @@ fn project(curve: &Curve, q: DVec2) -> DVec2 {
 fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
     for col in 0..3 {
         let piv = (col..3).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
-        if !(a[piv][col].abs() > 1e-300) {
+        if !positive(a[piv][col].abs() - 1e-300) {
             return None;
         }
         a.swap(col, piv);
         b.swap(col, piv);
+        let pivot_row = a[col];
         for row in col + 1..3 {
-            let f = a[row][col] / a[col][col];
-            for k in col..3 {
-                a[row][k] -= f * a[col][k];
+            let f = a[row][col] / pivot_row[col];
+            for (x, p) in a[row].iter_mut().zip(pivot_row).skip(col) {
+                *x -= f * p;
             }
             b[row] -= f * b[col];
         }
@@ -191,7 +210,7 @@ fn fit_circle(samples: &[(DVec2, f64)]) -> Option<(DVec2, f64)> {
         return None;
     }
     let wsum: f64 = samples.iter().map(|s| s.1).sum();
-    if !(wsum > 0.0) {
+    if !positive(wsum) {
         return None;
     }
     let o = samples.iter().map(|s| s.0 * s.1).sum::<DVec2>() / wsum;
@@ -211,7 +230,7 @@ fn fit_circle(samples: &[(DVec2, f64)]) -> Option<(DVec2, f64)> {
     let [dd, ee, ff] = solve3(m, rhs)?;
     let mut c = DVec2::new(-0.5 * dd, -0.5 * ee);
     let r2 = c.length_squared() - ff;
-    if !(r2 > 0.0) {
+    if !positive(r2) {
         return None;
     }
     let mut r = r2.sqrt();
@@ -221,7 +240,7 @@ fn fit_circle(samples: &[(DVec2, f64)]) -> Option<(DVec2, f64)> {
         for &(p, w) in samples {
             let v = p - o - c;
             let l = v.length();
-            if !(l > 0.0) {
+            if !positive(l) {
                 continue;
             }
             let res = l - r;
@@ -246,6 +265,8 @@ fn fit_circle(samples: &[(DVec2, f64)]) -> Option<(DVec2, f64)> {
 /// One loop being read: its points and, after the runs pass, its runs.
 struct Loop {
     pts: Vec<DVec2>,
+    /// Turns are measured between points this far (along the loop) before and after.
+    scale: f64,
     /// Point indices of the simplified vertices, ascending, the first 0.
     verts: Vec<usize>,
     runs: Vec<RunFit>,
@@ -277,18 +298,18 @@ impl Loop {
         self.verts[k % m] + (k / m) * self.n()
     }
 
-    /// The fitting samples of points `lo ..= hi`: leave the end steps out when there are at
-    /// least four others.
-    fn inner(&self, lo: usize, hi: usize) -> (usize, usize) {
-        if hi >= lo + 6 {
+    /// The fitting samples of points `lo ..= hi`; trimmed, without the end steps when there
+    /// are at least eight others (a corner cuts those off).
+    fn inner(&self, lo: usize, hi: usize, trim: bool) -> (usize, usize) {
+        if trim && hi >= lo + 10 {
             (lo + 1, hi - 1)
         } else {
             (lo, hi)
         }
     }
 
-    fn line_moments(&self, lo: usize, hi: usize) -> Moments {
-        let (a, b) = self.inner(lo, hi);
+    fn line_moments(&self, lo: usize, hi: usize, trim: bool) -> Moments {
+        let (a, b) = self.inner(lo, hi, trim);
         let mut m = Moments::default();
         for i in a..b {
             m.add_segment(self.pt(i), self.pt(i + 1));
@@ -296,13 +317,13 @@ impl Loop {
         m
     }
 
-    fn circle_samples(&self, lo: usize, hi: usize) -> Vec<(DVec2, f64)> {
-        let (a, b) = self.inner(lo, hi);
+    fn circle_samples(&self, lo: usize, hi: usize, trim: bool) -> Vec<(DVec2, f64)> {
+        let (a, b) = self.inner(lo, hi, trim);
         (a..=b)
             .map(|i| {
                 let p = self.pt(i);
-                let w = 0.5 * ((p - self.pt(i + self.n() - 1)).length()
-                    + (self.pt(i + 1) - p).length());
+                let w = 0.5
+                    * ((p - self.pt(i + self.n() - 1)).length() + (self.pt(i + 1) - p).length());
                 (p, w.max(1e-12))
             })
             .collect()
@@ -312,19 +333,65 @@ impl Loop {
         (lo..=hi).all(|i| distance(curve, self.pt(i)) <= tol)
     }
 
-    fn fit_line(&self, lo: usize, hi: usize) -> Option<Curve> {
-        self.line_moments(lo, hi).line()
+    fn fit_line(&self, lo: usize, hi: usize, trim: bool) -> Option<Curve> {
+        self.line_moments(lo, hi, trim).line()
+    }
+
+    fn fit_circle(&self, lo: usize, hi: usize, trim: bool) -> Option<Curve> {
+        fit_circle(&self.circle_samples(lo, hi, trim)).map(|(c, r)| Curve::Circle { c, r })
+    }
+
+    /// The curve of the same kind as `kind` fitted to points `lo ..= hi` (untrimmed) and the sum
+    /// of squared distances from it, if every point lies within `tol` of it.
+    fn refit_cost(&self, kind: &Curve, lo: usize, hi: usize, tol: f64) -> Option<(Curve, f64)> {
+        if hi < lo + 1 {
+            return None;
+        }
+        let curve = match kind {
+            Curve::Line { .. } => self.fit_line(lo, hi, false)?,
+            Curve::Circle { .. } => self.fit_circle(lo, hi, false)?,
+        };
+        let mut sum = 0.0;
+        for i in lo..=hi {
+            let d = distance(&curve, self.pt(i));
+            if d > tol {
+                return None;
+            }
+            sum += d * d;
+        }
+        Some((curve, sum))
+    }
+
+    /// The line through points `lo ..= hi` if they all lie within `tol` of it.
+    fn line_within(&self, lo: usize, hi: usize, tol: f64) -> Option<Curve> {
+        self.fit_line(lo, hi, false)
+            .filter(|c| self.within(c, lo, hi, tol))
     }
 
     /// Signed turn at vertex `k` (from the step before it to the step after it).
     fn turn(&self, k: usize) -> f64 {
-        let m = self.verts.len();
-        let k = k + m;
-        let (a, b, c) = (
-            self.pt(self.vert(k - 1)),
-            self.pt(self.vert(k)),
-            self.pt(self.vert(k + 1)),
-        );
+        self.turn_at(self.vert(k))
+    }
+
+    /// Signed turn at point `i`, between the directions from the point `scale` before it (along
+    /// the loop) and to the point `scale` after it: measured over a few columns, so the
+    /// staircase of the columns does not show but a corner does.
+    fn turn_at(&self, i: usize) -> f64 {
+        let n = self.n();
+        let i = i % n;
+        let walk = |fwd: bool| {
+            let (mut j, mut acc) = (i, 0.0);
+            for _ in 0..n {
+                let k = if fwd { (j + 1) % n } else { (j + n - 1) % n };
+                acc += (self.pts[k] - self.pts[j]).length();
+                j = k;
+                if acc >= self.scale {
+                    break;
+                }
+            }
+            self.pts[j]
+        };
+        let (a, b, c) = (walk(false), self.pts[i], walk(true));
         let (u, v) = (b - a, c - b);
         cross(u, v).atan2(u.dot(v))
     }
@@ -347,11 +414,13 @@ impl Loop {
             return None;
         }
         let (lo, hi) = (self.vert(k), self.vert(j));
-        let (c, r) = fit_circle(&self.circle_samples(lo, hi))?;
+        let curve = self.fit_circle(lo, hi, false)?;
+        let Curve::Circle { c, r } = curve else {
+            return None;
+        };
         if !(r >= ft.tol && r <= rmax) {
             return None;
         }
-        let curve = Curve::Circle { c, r };
         if !self.within(&curve, lo, hi, ft.tol) {
             return None;
         }
@@ -359,15 +428,29 @@ impl Loop {
         if sweep.abs() > TAU + 1e-9 {
             return None;
         }
+        if !arc_enough(r, sweep, ft) {
+            return None;
+        }
         let sense = sweep.signum();
         for v in k + 1..j {
             let t = self.turn(v) * sense;
-            if t > MAX_ARC_TURN || t < -BACK_TURN {
+            if !(-BACK_TURN..=MAX_ARC_TURN).contains(&t) {
                 return None;
             }
         }
         Some(curve)
     }
+}
+
+/// Whether an arc of radius `r` sweeping `sweep` strays far enough from its chord to be told
+/// from a line: by more than the tolerance.
+fn arc_enough(r: f64, sweep: f64, ft: &FitTol) -> bool {
+    let sagitta = if sweep.abs() >= PI {
+        r
+    } else {
+        r * (1.0 - (0.5 * sweep).cos())
+    };
+    sagitta > ft.tol
 }
 
 /// Indices of the closed Douglas–Peucker simplification of `pts` at `eps`, ascending.
@@ -457,19 +540,28 @@ fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
     );
     let size = (hi - lo).length();
     let rmax = 100.0 * size.max(ft.tol);
-    let verts = simplify(&pts, ft.dp);
+    let pts = densified(&pts, ft.tol);
+    let perimeter: f64 = (0..pts.len())
+        .map(|i| (pts[(i + 1) % pts.len()] - pts[i]).length())
+        .sum();
+    let mut verts = simplify(&smoothed(&pts), ft.dp);
     if verts.len() < 3 {
-        return None;
+        // A loop of a column or two: every point is a vertex.
+        verts = (0..pts.len()).collect();
     }
     let mut lp = Loop {
         pts,
+        scale: (TURN_SCALE * ft.tol).min(0.25 * perimeter),
         verts,
         runs: Vec::new(),
     };
-    // Start at the sharpest vertex (the first of equals), renumbering the points from it.
+    // Start where the longest step of the simplification starts (the first of equals): a
+    // corner or the end of a straight stretch, not the middle of a round one. The points are
+    // renumbered from there.
     let m = lp.verts.len();
+    let step = |k: usize| (lp.pt(lp.vert(k + 1)) - lp.pt(lp.vert(k))).length();
     let start = (0..m)
-        .max_by(|&a, &b| lp.turn(a).abs().total_cmp(&lp.turn(b).abs()).then(b.cmp(&a)))
+        .max_by(|&a, &b| step(a).total_cmp(&step(b)).then(b.cmp(&a)))
         .unwrap_or(0);
     let shift = lp.verts[start];
     let n = lp.n();
@@ -477,56 +569,102 @@ fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
     lp.verts = lp.verts.iter().map(|&v| (v + n - shift) % n).collect();
     lp.verts.sort_unstable();
 
-    let mut runs: Vec<RunFit> = Vec::new();
-    let mut k = 0;
-    while k < m {
-        let mut jl = k + 1;
-        while jl < m {
-            let (a, b) = (lp.vert(k), lp.vert(jl + 1));
-            match lp.fit_line(a, b) {
-                Some(line) if lp.within(&line, a, b, ft.tol) => jl += 1,
-                _ => break,
+    // Where a line from each vertex can reach (two pointers: a line that fits from k to j
+    // fits from k + 1 to j), looking past a vertex or two that fail (a staircase's jog can
+    // spoil one end); and every vertex an arc from each vertex can end at.
+    let mut line_to = vec![0usize; m];
+    let mut reach = 1;
+    for (k, to) in line_to.iter_mut().enumerate() {
+        let mut jl = reach.max(k + 1);
+        let mut j = jl + 1;
+        while j <= m && j <= jl + LOOKAHEAD {
+            if lp.line_within(lp.vert(k), lp.vert(j), ft.tol).is_some() {
+                jl = j;
             }
+            j += 1;
         }
-        let mut jc = None;
+        *to = jl;
+        reach = jl;
+    }
+    let mut arc_to: Vec<Vec<(usize, f64)>> = vec![Vec::new(); m];
+    for (k, ends) in arc_to.iter_mut().enumerate() {
+        let mut last = k + 1;
         let mut j = k + 2;
-        while j <= m {
-            match lp.circle_over(k, j, ft, rmax) {
-                Some(c) => {
-                    jc = Some((j, c));
-                    j += 1;
-                }
-                None => break,
+        while j <= m && j <= last + LOOKAHEAD {
+            if let Some(Curve::Circle { r, .. }) = lp.circle_over(k, j, ft, rmax) {
+                ends.push((j, r));
+                last = j;
+            }
+            j += 1;
+        }
+    }
+    // The fewest runs from vertex 0 round to vertex m. A line costs 1; an arc costs a little
+    // more, so lines win a tie, unless it leaves and ends the way the loop runs on either side
+    // (a tool's round corner, which at the tolerance two or three lines may cover as well) —
+    // a blunted sharp corner is then a short step and a line, not an arc.
+    const NONE: usize = usize::MAX;
+    let mut best = vec![(f64::INFINITY, NONE, false); m + 1];
+    best[0] = (0.0, NONE, false);
+    for k in 0..m {
+        let here = best[k].0;
+        if !here.is_finite() {
+            continue;
+        }
+        for slot in &mut best[k + 1..=line_to[k]] {
+            if here + 1.0 < slot.0 {
+                *slot = (here + 1.0, k, false);
             }
         }
-        let (j, curve) = match jc {
-            Some((j, c)) if j > jl => (j, Some(c)),
-            _ => (jl, lp.fit_line(lp.vert(k), lp.vert(jl))),
+        for &(j, r) in &arc_to[k] {
+            // Tangent: turning at its ends no more than the arc itself turns over the
+            // measuring scale, give or take the staircase's noise.
+            let limit = lp.scale / r + TANGENT_NOISE;
+            let tangent = lp.turn(k).abs() <= limit && lp.turn(j).abs() <= limit;
+            let cost = here + if tangent { 0.99 } else { 1.01 };
+            if cost < best[j].0 {
+                best[j] = (cost, k, true);
+            }
+        }
+    }
+    let mut pieces: Vec<(usize, usize, bool)> = Vec::new();
+    let mut j = m;
+    while j > 0 && best[j].1 != NONE {
+        let (_, k, arc) = best[j];
+        pieces.push((k, j, arc));
+        j = k;
+    }
+    pieces.reverse();
+    let mut runs: Vec<RunFit> = Vec::new();
+    for (k, j, arc) in pieces {
+        let (lo, hi) = (lp.vert(k), lp.vert(j));
+        let curve = if arc {
+            lp.fit_circle(lo, hi, true)
+                .or_else(|| lp.fit_circle(lo, hi, false))
+        } else {
+            lp.fit_line(lo, hi, true)
         };
         if let Some(curve) = curve {
             runs.push(RunFit {
                 curve,
-                lo: lp.vert(k),
-                hi: lp.vert(j),
+                lo,
+                hi,
                 carrier: 0,
             });
         }
-        k = j;
     }
     // Join the last run and the first across the start when one curve fits both.
     if runs.len() >= 2 {
         let (first, last) = (runs[0], runs[runs.len() - 1]);
         let (lo, hi) = (last.lo, first.hi + n);
+        let fits = |c: &Curve| lp.within(c, lo, hi, ft.tol);
         let joined = match (first.curve, last.curve) {
             (Curve::Line { .. }, Curve::Line { .. }) => lp
-                .fit_line(lo, hi)
-                .filter(|c| lp.within(c, lo, hi, ft.tol)),
-            (Curve::Circle { .. }, Curve::Circle { .. }) => {
-                let samples = lp.circle_samples(lo, hi);
-                fit_circle(&samples)
-                    .map(|(c, r)| Curve::Circle { c, r })
-                    .filter(|c| lp.within(c, lo, hi, ft.tol))
-            }
+                .line_within(lo, hi, ft.tol)
+                .and(lp.fit_line(lo, hi, true)),
+            (Curve::Circle { .. }, Curve::Circle { .. }) => lp
+                .fit_circle(lo, hi, false)
+                .filter(fits)
+                .and(lp.fit_circle(lo, hi, true)),
             _ => None,
         };
         if let Some(curve) = joined {
@@ -541,7 +679,183 @@ fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
         }
     }
     lp.runs = runs;
+    refine_runs(&mut lp, ft);
     Some(lp)
+}
+
+/// Steps a break may move each way when refined, and the longest run (in steps) that may be
+/// given away to its neighbours.
+const BREAK_WINDOW: usize = 8;
+const SHORT_RUN: usize = 32;
+/// A short run is given away when its neighbours take its points within this many tolerances
+/// (the tip of a sharp corner is cut off by up to half a column from each side).
+const ABSORB: f64 = 1.5;
+
+/// Refine the runs: drop short runs whose points the neighbouring curves can take within the
+/// tolerance (a staircase at a sharp corner reads as a tiny chamfer), then move every break to
+/// where the two refitted curves on either side leave the least sum of squared distances.
+/// A line that ran on into a tangent arc within the tolerance gives those points back, so an
+/// arc is fitted to arc points only. Finally every run is refitted leaving out its end steps.
+fn refine_runs(lp: &mut Loop, ft: &FitTol) {
+    let n = lp.n();
+    // Short runs.
+    let mut k = 0;
+    while lp.runs.len() >= 3 && k < lp.runs.len() {
+        let q = lp.runs.len();
+        let run = lp.runs[k];
+        if run.hi - run.lo > SHORT_RUN {
+            k += 1;
+            continue;
+        }
+        let (p, nx) = ((k + q - 1) % q, (k + 1) % q);
+        let (prev, next) = (lp.runs[p], lp.runs[nx]);
+        // In prev's numbering: run starts at prev.hi, next starts at prev.hi + run length.
+        let start = prev.hi;
+        let len = run.hi - run.lo;
+        let next_len = next.hi - next.lo;
+        let mut best: Option<(f64, usize, Curve, Curve)> = None;
+        for t in 0..=len {
+            let b = start + t;
+            let (Some((c1, e1)), Some((c2, e2))) = (
+                lp.refit_cost(&prev.curve, prev.lo, b, ABSORB * ft.tol),
+                lp.refit_cost(&next.curve, b, start + len + next_len, ABSORB * ft.tol),
+            ) else {
+                continue;
+            };
+            if best.as_ref().is_none_or(|x| e1 + e2 < x.0) {
+                best = Some((e1 + e2, t, c1, c2));
+            }
+        }
+        match best {
+            Some((_, t, c1, c2)) => {
+                let b = start + t;
+                lp.runs[p].hi = b;
+                lp.runs[p].curve = c1;
+                let nlo = b % n;
+                lp.runs[nx].lo = nlo;
+                lp.runs[nx].hi = nlo + (start + len + next_len - b);
+                lp.runs[nx].curve = c2;
+                lp.runs.remove(k);
+                // The removal renumbers; look again from the start of what changed.
+                k = k.saturating_sub(1);
+            }
+            None => k += 1,
+        }
+    }
+    // Breaks.
+    let q = lp.runs.len();
+    if q >= 2 {
+        for _ in 0..4 {
+            let mut moved = false;
+            for i in 0..q {
+                let p = (i + q - 1) % q;
+                let (prev, next) = (lp.runs[p], lp.runs[i]);
+                // Only between lines: moving the break between a line and an arc by least
+                // squares starves the arc (fewer points always fit a circle better), and the
+                // round corners are refitted as fillets later anyway.
+                if !matches!(
+                    (prev.curve, next.curve),
+                    (Curve::Line { .. }, Curve::Line { .. })
+                ) {
+                    continue;
+                }
+                let (l1, l2) = (prev.hi - prev.lo, next.hi - next.lo);
+                let back = BREAK_WINDOW.min(l1 / 2).min(l1.saturating_sub(2));
+                let fwd = BREAK_WINDOW.min(l2 / 2).min(l2.saturating_sub(2));
+                if back + fwd == 0 {
+                    continue;
+                }
+                let at = prev.hi; // the break, in prev's numbering
+                let mut best: Option<(f64, usize, Curve, Curve)> = None;
+                for t in 0..=back + fwd {
+                    let b = at - back + t;
+                    let (Some((c1, e1)), Some((c2, e2))) = (
+                        lp.refit_cost(&prev.curve, prev.lo, b, f64::INFINITY),
+                        lp.refit_cost(&next.curve, b, at + l2, f64::INFINITY),
+                    ) else {
+                        continue;
+                    };
+                    let better = match &best {
+                        None => true,
+                        Some(x) => {
+                            e1 + e2 < x.0 * (1.0 - 1e-12)
+                                || (e1 + e2 <= x.0 * (1.0 + 1e-12)
+                                    && t.abs_diff(back) < x.1.abs_diff(back))
+                        }
+                    };
+                    if better {
+                        best = Some((e1 + e2, t, c1, c2));
+                    }
+                }
+                let Some((_, t, c1, c2)) = best else { continue };
+                if t != back {
+                    moved = true;
+                }
+                let b = at - back + t;
+                lp.runs[p].hi = b;
+                lp.runs[p].curve = c1;
+                let nlo = b % n;
+                lp.runs[i].lo = nlo;
+                lp.runs[i].hi = nlo + (at + l2 - b);
+                lp.runs[i].curve = c2;
+            }
+            if !moved {
+                break;
+            }
+        }
+    }
+    for i in 0..lp.runs.len() {
+        let r = lp.runs[i];
+        let refit = match r.curve {
+            Curve::Line { .. } => lp.fit_line(r.lo, r.hi, true),
+            Curve::Circle { .. } => lp.fit_circle(r.lo, r.hi, true).filter(|c| match c {
+                Curve::Circle { c, r: rad } => arc_enough(*rad, lp.sweep_about(*c, r.lo, r.hi), ft),
+                _ => false,
+            }),
+        };
+        // An arc refitted too flat to be one becomes a line.
+        let refit = refit.or_else(|| lp.fit_line(r.lo, r.hi, true));
+        if let Some(c) = refit {
+            lp.runs[i].curve = c;
+        }
+    }
+}
+
+/// The loop with steps longer than `step` divided evenly, so that fits see every stretch.
+fn densified(pts: &[DVec2], step: f64) -> Vec<DVec2> {
+    let n = pts.len();
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let (a, b) = (pts[i], pts[(i + 1) % n]);
+        out.push(a);
+        let k = ((b - a).length() / step).ceil();
+        if k > 1.0 && k < 1e7 {
+            let k = k as usize;
+            for j in 1..k {
+                out.push(a + (b - a) * (j as f64 / k as f64));
+            }
+        }
+    }
+    out
+}
+
+/// A moving average over five points along a closed loop (the points themselves when there
+/// are fewer than eight).
+fn smoothed(pts: &[DVec2]) -> Vec<DVec2> {
+    let n = pts.len();
+    if n < 8 {
+        return pts.to_vec();
+    }
+    (0..n)
+        .map(|i| {
+            (pts[(i + n - 2) % n]
+                + pts[(i + n - 1) % n]
+                + pts[i]
+                + pts[(i + 1) % n]
+                + pts[(i + 2) % n])
+                / 5.0
+        })
+        .collect()
 }
 
 /// Union–find over carrier indices.
@@ -577,11 +891,18 @@ fn merge_carriers(loops: &mut [Loop], ft: &FitTol) -> Vec<Curve> {
     let mut items: Vec<Item> = Vec::new();
     for (li, lp) in loops.iter().enumerate() {
         for (ri, run) in lp.runs.iter().enumerate() {
-            let (a, b) = (project(&run.curve, lp.pt(run.lo)), project(&run.curve, lp.pt(run.hi)));
-            let moments = lp.line_moments(run.lo, run.hi);
+            let (a, b) = (
+                project(&run.curve, lp.pt(run.lo)),
+                project(&run.curve, lp.pt(run.hi)),
+            );
+            let moments = lp.line_moments(run.lo, run.hi, true);
             let weight = match run.curve {
                 Curve::Line { .. } => moments.w,
-                Curve::Circle { .. } => lp.circle_samples(run.lo, run.hi).iter().map(|s| s.1).sum(),
+                Curve::Circle { .. } => lp
+                    .circle_samples(run.lo, run.hi, true)
+                    .iter()
+                    .map(|s| s.1)
+                    .sum(),
             };
             items.push(Item {
                 lp: li,
@@ -667,11 +988,11 @@ fn merge_carriers(loops: &mut [Loop], ft: &FitTol) -> Vec<Curve> {
     let mut carrier_of_root = vec![usize::MAX; items.len()];
     let mut carriers: Vec<Curve> = Vec::new();
     let mut members: Vec<Vec<usize>> = Vec::new();
-    for i in 0..items.len() {
+    for (i, item) in items.iter().enumerate() {
         let r = find(&mut parent, i);
         if carrier_of_root[r] == usize::MAX {
             carrier_of_root[r] = carriers.len();
-            carriers.push(items[i].curve);
+            carriers.push(item.curve);
             members.push(Vec::new());
         }
         members[carrier_of_root[r]].push(i);
@@ -717,14 +1038,14 @@ fn merge_carriers(loops: &mut [Loop], ft: &FitTol) -> Vec<Curve> {
         let mut runs: Vec<RunFit> = Vec::with_capacity(lp.runs.len());
         for run in lp.runs.drain(..) {
             match runs.last_mut() {
-                Some(last) if last.carrier == run.carrier => last.hi = run.hi,
+                Some(last) if last.carrier == run.carrier => last.hi += run.hi - run.lo,
                 _ => runs.push(run),
             }
         }
         if runs.len() >= 2 && runs[0].carrier == runs[runs.len() - 1].carrier {
             let first = runs.remove(0);
             let l = runs.len() - 1;
-            runs[l].hi = first.hi + lp.n();
+            runs[l].hi += first.hi - first.lo;
         }
         lp.runs = runs;
     }
@@ -796,12 +1117,11 @@ fn junction(prev: &Curve, next: &Curve, v: DVec2, ft: &FitTol) -> Junction {
         (Curve::Circle { c: c1, r: r1 }, Curve::Circle { c: c2, r: r2 }) => {
             let e = c2 - c1;
             let dist = e.length();
-            if !(dist > 0.0) {
+            if !positive(dist) {
                 None
             } else {
                 let u = e / dist;
-                if (dist - (r1 + r2)).abs() <= ft.tol || (dist - (r1 - r2).abs()).abs() <= ft.tol
-                {
+                if (dist - (r1 + r2)).abs() <= ft.tol || (dist - (r1 - r2).abs()).abs() <= ft.tol {
                     // Tangent circles: midway between their points nearest the vertex.
                     let p1 = project(prev, v);
                     let p2 = project(next, p1);
@@ -824,10 +1144,16 @@ fn junction(prev: &Curve, next: &Curve, v: DVec2, ft: &FitTol) -> Junction {
 }
 
 /// Refit a circle through `s` and `e` (its centre on their bisector) to the samples.
-fn circle_through(c0: DVec2, r0: f64, s: DVec2, e: DVec2, samples: &[(DVec2, f64)]) -> (DVec2, f64) {
+fn circle_through(
+    c0: DVec2,
+    r0: f64,
+    s: DVec2,
+    e: DVec2,
+    samples: &[(DVec2, f64)],
+) -> (DVec2, f64) {
     let chord = e - s;
     let half = 0.5 * chord.length();
-    if !(half > 0.0) {
+    if !positive(half) {
         return (c0, r0);
     }
     let m = 0.5 * (s + e);
@@ -840,7 +1166,7 @@ fn circle_through(c0: DVec2, r0: f64, s: DVec2, e: DVec2, samples: &[(DVec2, f64
         for &(p, w) in samples {
             let v = p - c;
             let l = v.length();
-            if !(l > 0.0) {
+            if !positive(l) {
                 continue;
             }
             let res = l - r;
@@ -848,7 +1174,7 @@ fn circle_through(c0: DVec2, r0: f64, s: DVec2, e: DVec2, samples: &[(DVec2, f64
             num += w * res * dres;
             den += w * dres * dres;
         }
-        if !(den > 0.0) {
+        if !positive(den) {
             break;
         }
         let step = -num / den;
@@ -869,9 +1195,47 @@ fn circle_through(c0: DVec2, r0: f64, s: DVec2, e: DVec2, samples: &[(DVec2, f64
     }
 }
 
-/// Move an arc between two lines it nearly touches so that it touches both (keeping its
-/// radius); `None` when it does not fit that picture.
-fn fillet(prev: &Curve, arc: &Curve, next: &Curve, ft: &FitTol) -> Option<Curve> {
+/// The centre of the circle of radius `r` touching both lines, on the side of `near`.
+fn fillet_centre(p1: DVec2, d1: DVec2, p2: DVec2, d2: DVec2, r: f64, near: DVec2) -> DVec2 {
+    let (n1, n2) = (perp(d1), perp(d2));
+    let q1 = p1 + n1 * ((near - p1).dot(n1).signum() * r);
+    let q2 = p2 + n2 * ((near - p2).dot(n2).signum() * r);
+    q1 + d1 * (cross(q2 - q1, d2) / cross(d1, d2))
+}
+
+/// Distance of `q` from a filleted corner: the ray along the first line from the tangent point
+/// `t1` away from the corner `x`, the arc of centre `c` from `t1` to `t2`, the ray from `t2`.
+fn fillet_distance(q: DVec2, x: DVec2, c: DVec2, r: f64, t1: DVec2, t2: DVec2) -> f64 {
+    let ray = |t: DVec2| {
+        let u = (t - x).normalize_or_zero();
+        let s = (q - t).dot(u);
+        if s >= 0.0 {
+            cross(u, q - t).abs()
+        } else {
+            (q - t).length()
+        }
+    };
+    let (v1, v2, w) = (t1 - c, t2 - c, q - c);
+    let sense = cross(v1, v2);
+    let on_arc = if sense * cross(v1, w) >= 0.0 && sense * cross(w, v2) >= 0.0 {
+        (w.length() - r).abs()
+    } else {
+        (q - t1).length().min((q - t2).length())
+    };
+    ray(t1).min(ray(t2)).min(on_arc)
+}
+
+/// An arc between two lines it nearly touches, refitted as the fillet touching both: the
+/// radius that best fits the points around the corner (`samples`) to line, arc and line
+/// together — so it does not matter which run the points near the tangent points went to.
+/// `None` when the arc does not fit that picture.
+fn fillet(
+    prev: &Curve,
+    arc: &Curve,
+    next: &Curve,
+    samples: &[DVec2],
+    ft: &FitTol,
+) -> Option<Curve> {
     let (Curve::Line { p: p1, d: d1 }, Curve::Circle { c, r }, Curve::Line { p: p2, d: d2 }) =
         (*prev, *arc, *next)
     else {
@@ -880,34 +1244,90 @@ fn fillet(prev: &Curve, arc: &Curve, next: &Curve, ft: &FitTol) -> Option<Curve>
     let (_, h1) = foot(p1, d1, c);
     let (_, h2) = foot(p2, d2, c);
     let den = cross(d1, d2);
-    if (h1 - r).abs() > ft.tol || (h2 - r).abs() > ft.tol || den.abs() < 0.05 {
+    if (h1 - r).abs() > 2.0 * ft.tol || (h2 - r).abs() > 2.0 * ft.tol || den.abs() < 0.05 {
         return None;
     }
-    let (n1, n2) = (perp(d1), perp(d2));
-    let q1 = p1 + n1 * ((c - p1).dot(n1).signum() * r);
-    let q2 = p2 + n2 * ((c - p2).dot(n2).signum() * r);
-    let c2 = q1 + d1 * (cross(q2 - q1, d2) / den);
-    ((c2 - c).length() <= 2.0 * ft.tol && c2.is_finite()).then_some(Curve::Circle { c: c2, r })
+    let x = p1 + d1 * (cross(p2 - p1, d2) / den);
+    let shape = |rr: f64| {
+        let cc = fillet_centre(p1, d1, p2, d2, rr, c);
+        let (t1, _) = foot(p1, d1, cc);
+        let (t2, _) = foot(p2, d2, cc);
+        (cc, t1, t2)
+    };
+    let cost = |rr: f64| {
+        let (cc, t1, t2) = shape(rr);
+        samples
+            .iter()
+            .map(|q| fillet_distance(*q, x, cc, rr, t1, t2).powi(2))
+            .sum::<f64>()
+    };
+    // Golden-section search for the radius.
+    let (mut a, mut b) = (0.25 * r, 2.0 * r);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut u, mut v) = (b - g * (b - a), a + g * (b - a));
+    let (mut fu, mut fv) = (cost(u), cost(v));
+    for _ in 0..60 {
+        if fu <= fv {
+            b = v;
+            v = u;
+            fv = fu;
+            u = b - g * (b - a);
+            fu = cost(u);
+        } else {
+            a = u;
+            u = v;
+            fu = fv;
+            v = a + g * (b - a);
+            fv = cost(v);
+        }
+    }
+    let rr = 0.5 * (a + b);
+    let (cc, t1, t2) = shape(rr);
+    let fits = samples
+        .iter()
+        .all(|q| fillet_distance(*q, x, cc, rr, t1, t2) <= ft.tol);
+    (fits && cc.is_finite() && rr.is_finite()).then_some(Curve::Circle { c: cc, r: rr })
 }
 
 /// The elements of one loop (pass 5).
 fn emit(lp: &Loop, ft: &FitTol, out: &mut Vec<Element>) {
     let q = lp.runs.len();
-    if q == 0 {
-        return;
-    }
     if q == 1 {
         if let Curve::Circle { c, r } = lp.runs[0].curve {
             out.push(Element::circle(c, r));
+            return;
+        }
+    }
+    if q < 3
+        && lp
+            .runs
+            .iter()
+            .all(|r| matches!(r.curve, Curve::Line { .. }))
+    {
+        // Too small to read as lines: the polygon of its corners, so no loop is lost.
+        let m = lp.verts.len();
+        for k in 0..m {
+            let (a, b) = (lp.pt(lp.verts[k]), lp.pt(lp.verts[(k + 1) % m]));
+            if (b - a).length() > 0.0 {
+                out.push(Element::segment(a, b));
+            }
         }
         return;
     }
     let mut curves: Vec<Curve> = lp.runs.iter().map(|r| r.curve).collect();
     if q >= 3 {
-        for i in 0..q {
+        for (i, curve) in curves.iter_mut().enumerate() {
             let (p, n) = ((i + q - 1) % q, (i + 1) % q);
-            if let Some(c) = fillet(&lp.runs[p].curve, &lp.runs[i].curve, &lp.runs[n].curve, ft) {
-                curves[i] = c;
+            // The arc's points and as many again from each line (at most half of it).
+            let (rp, ri, rn) = (lp.runs[p], lp.runs[i], lp.runs[n]);
+            let len = ri.hi - ri.lo;
+            let before = len.min((rp.hi - rp.lo) / 2);
+            let after = len.min((rn.hi - rn.lo) / 2);
+            let samples: Vec<DVec2> = (ri.lo + lp.n() - before..=ri.hi + lp.n() + after)
+                .map(|k| lp.pt(k))
+                .collect();
+            if let Some(c) = fillet(&rp.curve, &ri.curve, &rn.curve, &samples, ft) {
+                *curve = c;
             }
         }
     }
@@ -931,7 +1351,7 @@ fn emit(lp: &Loop, ft: &FitTol, out: &mut Vec<Element>) {
             Curve::Circle { c, r } => {
                 let off = |p: DVec2| ((p - c).length() - r).abs() > 1e-9 * (1.0 + r);
                 let (c, r) = if off(s) || off(e) {
-                    circle_through(c, r, s, e, &lp.circle_samples(run.lo, run.hi))
+                    circle_through(c, r, s, e, &lp.circle_samples(run.lo, run.hi, true))
                 } else {
                     (c, r)
                 };
@@ -1034,11 +1454,12 @@ mod tests {
 
     #[test]
     fn a_small_square_is_not_a_circle() {
+        // Ten columns wide: a circle cannot come within ¾ of a column of all its sides.
         let sq = [
             DVec2::new(0.0, 0.0),
-            DVec2::new(0.4, 0.0),
-            DVec2::new(0.4, 0.4),
-            DVec2::new(0.0, 0.4),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(1.0, 1.0),
+            DVec2::new(0.0, 1.0),
         ];
         let els = fit_loops(&[polygon(&sq, 0.1)], &FitTol::for_resolution(0.1));
         assert!(
