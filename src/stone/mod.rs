@@ -16,6 +16,7 @@
 
 pub mod contour;
 pub mod fit;
+pub mod read;
 
 use std::collections::BTreeMap;
 
