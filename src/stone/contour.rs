@@ -69,23 +69,20 @@ pub fn trace(
     let ph = win.h + 2;
     let key = |i: usize, j: usize, vertical: bool| ((j * pw + i) as u64) << 1 | vertical as u64;
     let cell = |i: usize, j: usize| -> (i64, i64) {
-        (
-            win.x0 as i64 + i as i64 - 1,
-            win.y0 as i64 + j as i64 - 1,
-        )
+        (win.x0 as i64 + i as i64 - 1, win.y0 as i64 + j as i64 - 1)
     };
     let centre = |c: (i64, i64)| -> DVec2 {
-        grid.origin
-            + DVec2::new(
-                (c.0 as f64 + 0.5) * grid.res,
-                (c.1 as f64 + 0.5) * grid.res,
-            )
+        grid.origin + DVec2::new((c.0 as f64 + 0.5) * grid.res, (c.1 as f64 + 0.5) * grid.res)
     };
     // The point where the boundary crosses from inside padded cell p to outside padded cell q.
     let point = |p: (usize, usize), q: (usize, usize)| -> DVec2 {
         let (a, b) = (cell(p.0, p.1), cell(q.0, q.1));
         let t = crossing((a.0 as usize, a.1 as usize), b);
-        let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.5 };
+        let t = if t.is_finite() {
+            t.clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
         let (ca, cb) = (centre(a), centre(b));
         ca + t * (cb - ca)
     };
@@ -127,7 +124,11 @@ pub fn trace(
             for s in starts {
                 // A saddle pairs each start with the end just before it, cutting each inside
                 // corner off on its own; otherwise there is a single end.
-                let e = if ends.len() == 1 { ends[0] } else { (s + 3) % 4 };
+                let e = if ends.len() == 1 {
+                    ends[0]
+                } else {
+                    (s + 3) % 4
+                };
                 pieces.push(Piece {
                     from: edge(s),
                     to: edge(e),
@@ -195,7 +196,10 @@ mod tests {
         let loops = trace(&g, Window::all(&g), |_, _| true, |_, _| 0.5);
         assert_eq!(loops.len(), 1);
         assert_eq!(loops[0].len(), 4);
-        assert!(signed_area2(&loops[0]) > 0.0, "outer loops run counter-clockwise");
+        assert!(
+            signed_area2(&loops[0]) > 0.0,
+            "outer loops run counter-clockwise"
+        );
         for p in &loops[0] {
             let d = (*p - DVec2::splat(0.5)).abs();
             assert!((d.x + d.y - 0.5).abs() < 1e-12, "{p}");
