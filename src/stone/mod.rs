@@ -14,6 +14,10 @@
 //! - `read` — height field, levels, sections as shapes, profiles, islands, volume;
 //! - `export` — binary STL, `.npy` height maps, hillshade PNG.
 
+pub mod contour;
+pub mod export;
+pub mod fit;
+pub mod read;
 pub mod sim;
 
 use std::cmp::Ordering;
@@ -23,8 +27,6 @@ use glam::DVec2;
 
 use crate::diag::Diagnostic;
 use crate::toolpath::ir::Stock;
-
-pub mod export;
 
 /// Resolution used when a program names none: fine enough for pieces up to about 300 mm.
 pub const DEFAULT_RESOLUTION: f64 = 0.1;
