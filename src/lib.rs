@@ -11,6 +11,7 @@ pub mod geom;
 pub mod io;
 pub mod making;
 pub mod output;
+pub mod place;
 pub mod render;
 pub mod repl;
 pub mod rules;
