@@ -108,6 +108,15 @@ pub fn mama_hatun_column(
     }
     let turn = TAU * radius;
     let r = turn / circles_per_turn as f64;
+    // Rows of the grid times circles per row, bounded so that the strip stays drawable.
+    let circles = (height / (0.5 * 3f64.sqrt() * r) + 4.0) * (circles_per_turn as f64 + 5.0);
+    if circles > 200_000.0 {
+        return Err(Diagnostic::error(
+            "mgr::place::case",
+            format!("a column {height:.1} mm tall with {circles_per_turn} circles round it would need {circles:.0} grid circles"),
+        )
+        .with_help("use a shorter column or fewer circles round it"));
+    }
     let strip = column_strip(radius, height, r);
     let whole: Surface = Cylinder {
         proud: 1.0,

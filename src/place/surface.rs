@@ -317,7 +317,8 @@ impl Surface {
                     && (p.y_axis.length() - 1.0).abs() < 1e-9
                     && p.x_axis.dot(p.y_axis).abs() < 1e-9
                     && p.origin.is_finite();
-                if n < 3 || !a.outline.iter().all(|q| q.is_finite()) || !(area.abs() > 0.0) {
+                let encloses = area.abs() > 0.0;
+                if n < 3 || !a.outline.iter().all(|q| q.is_finite()) || !encloses {
                     return Err(bad_surface(format!(
                         "an archstone's outline needs at least three corners enclosing an area ({n} given)"
                     )));

@@ -166,13 +166,14 @@ fn straight_reach(surface: &Surface, c: DVec2, dir: DVec2, r: f64) -> Option<f64
     if chord(lo) >= r * (1.0 - 1e-15) {
         return Some(lo);
     }
-    let step = r / 16.0;
-    let mut hi = lo + step;
+    // March out in at most 4096 steps to a bound no reachable point lies beyond.
     let limit = 64.0 * r + 4.0 * surface.size();
+    let step = (r / 16.0).max(limit / 4096.0);
+    let mut hi = lo + step;
     while chord(hi) < r {
         lo = hi;
         hi += step;
-        if hi > limit {
+        if hi > limit || !hi.is_finite() {
             return None;
         }
     }
@@ -215,7 +216,7 @@ pub struct PlacedPoint {
 /// How far a paper placement is from isometric, measured on the layout's elements: lengths
 /// from the surface metric (Gauss–Legendre quadrature of `|J c'|`), angles as the change in the
 /// angle each element's tangent makes with the direction from the layout's origin (the
-/// meridian on the hemisphere), at 5 points per quadrature panel.
+/// meridian on the hemisphere), at 4 points per quadrature panel and at the ends.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Distortion {
     /// Largest relative length error of an element, `|L_surface − L_layout| / L_layout`.
@@ -270,7 +271,7 @@ enum Stop {
 }
 
 /// The most samples one placement may make.
-const BUDGET: usize = 4_000_000;
+const BUDGET: usize = 2_000_000;
 
 type Sample = (DVec2, DVec3);
 
@@ -641,17 +642,30 @@ pub fn fit_error(
 ) -> Option<Diagnostic> {
     let mut worst = 0.0f64;
     let (mut lo, mut hi) = (DVec2::INFINITY, DVec2::NEG_INFINITY);
+    let mut unplaceable = false;
     for p in points {
+        if !p.is_finite() {
+            unplaceable = true;
+            continue;
+        }
         worst = worst.max(surface.outside_by(p));
         lo = lo.min(p);
         hi = hi.max(p);
     }
-    if worst <= slack {
+    if worst <= slack && !unplaceable {
         return None;
     }
     let mut parts = Vec::new();
+    if unplaceable {
+        parts.push(
+            "some of it has no place on the surface (coordinates that are not finite numbers)"
+                .to_string(),
+        );
+    }
     let mut help = "make the layout smaller or move it onto the stone".to_string();
+    let off = worst > slack;
     match surface {
+        _ if !off => {}
         Surface::Cylinder(c) => {
             let turn = TAU * c.radius;
             let arc = turn * c.proud;
@@ -724,7 +738,7 @@ pub fn fit_error(
             help = "clip the layout to the stone's outline (erase what does not fit, or merge it into the edge) or make it smaller".to_string();
         }
     }
-    if parts.is_empty() {
+    if off && parts.len() == usize::from(unplaceable) {
         parts.push(format!("it reaches {worst:.1} mm off the stone"));
     }
     Some(
@@ -740,17 +754,32 @@ pub fn fit_error(
     )
 }
 
-/// Gauss–Legendre nodes and weights on [0, 1], 5 points.
+/// Gauss–Legendre nodes and weights on [0, 1], 5 points (from those on [−1, 1]).
 const GL5: [(f64, f64); 5] = [
-    (0.046_910_077_030_668_0, 0.118_463_442_528_094_5),
-    (0.230_765_344_947_158_5, 0.239_314_335_249_683_2),
-    (0.5, 0.284_444_444_444_444_4),
-    (0.769_234_655_052_841_5, 0.239_314_335_249_683_2),
-    (0.953_089_922_969_332_0, 0.118_463_442_528_094_5),
+    (
+        0.5 * (1.0 - 0.906_179_845_938_664),
+        0.5 * 0.236_926_885_056_189_1,
+    ),
+    (
+        0.5 * (1.0 - 0.538_469_310_105_683_1),
+        0.5 * 0.478_628_670_499_366_5,
+    ),
+    (0.5, 0.5 * 0.568_888_888_888_888_9),
+    (
+        0.5 * (1.0 + 0.538_469_310_105_683_1),
+        0.5 * 0.478_628_670_499_366_5,
+    ),
+    (
+        0.5 * (1.0 + 0.906_179_845_938_664),
+        0.5 * 0.236_926_885_056_189_1,
+    ),
 ];
 
+/// `t ↦ (c(t), c'(t))` for a layout element on `t ∈ [0, 1]`.
+type Param<'a> = Box<dyn Fn(f64) -> (DVec2, DVec2) + 'a>;
+
 /// A layout element as `t ∈ [0, 1] ↦ (c(t), c'(t))`, with its number of quadrature panels.
-fn parametrise(g: &Geometry) -> Option<(Box<dyn Fn(f64) -> (DVec2, DVec2) + '_>, usize)> {
+fn parametrise(g: &Geometry) -> Option<(Param<'_>, usize)> {
     match *g {
         Geometry::Segment { a, b } => Some((Box::new(move |t| (a.lerp(b, t), b - a)), 32)),
         Geometry::Circle { center, radius } | Geometry::Arc { center, radius, .. } => {
@@ -821,22 +850,21 @@ pub fn distortion(surface: &Surface, elements: &[Element]) -> Distortion {
         d.max_length_mm = d.max_length_mm.max((ls - ll).abs());
         d.mean_length += rel;
         count += 1;
-        for k in 0..panels {
-            for (x, _) in GL5 {
-                let (p, v) = c((k as f64 + x) / panels as f64);
-                let rho = p.length();
-                if rho <= 1e-9 * ll || v.length() == 0.0 {
-                    continue;
-                }
-                let r = p / rho;
-                let (jx, jy) = surface.jacobian(p);
-                let j = |w: DVec2| jx * w.x + jy * w.y;
-                let flat = unsigned_angle(r.extend(0.0), v.extend(0.0));
-                let err = (unsigned_angle(j(r), j(v)) - flat).abs();
-                d.max_angle = d.max_angle.max(err);
-                angle_sum += err;
-                angle_samples += 1;
+        let samples = 4 * panels;
+        for k in 0..=samples {
+            let (p, v) = c(k as f64 / samples as f64);
+            let rho = p.length();
+            if rho <= 1e-9 * ll || v.length() == 0.0 {
+                continue;
             }
+            let r = p / rho;
+            let (jx, jy) = surface.jacobian(p);
+            let j = |w: DVec2| jx * w.x + jy * w.y;
+            let flat = unsigned_angle(r.extend(0.0), v.extend(0.0));
+            let err = (unsigned_angle(j(r), j(v)) - flat).abs();
+            d.max_angle = d.max_angle.max(err);
+            angle_sum += err;
+            angle_samples += 1;
         }
     }
     if count > 0 {
