@@ -645,6 +645,9 @@ fn odd_inputs_are_diagnostics_not_panics() {
     assert!(place(&layouts[1], &nan, Tool::Rope, Sampling::default()).is_err());
     assert!(mama_hatun_column(100.0, 400.0, 1.5, 6).is_err());
     assert!(mahperi_crown(400.0, 300.0, 340.0).is_err());
+    assert!(mama_hatun_column(1.0, 1e12, 1.0, 6).is_err());
+    assert!(column_strip(100.0, 400.0, 0.0).is_empty());
+    assert!(column_strip(1.0, 1e12, 1e-6).is_empty());
 }
 
 fn tiny() -> Placement {

@@ -36,12 +36,18 @@ fn rectangle(lo: DVec2, hi: DVec2) -> Vec<Element> {
 /// A six-fold circular grid of circles of radius `r` — centres `r` apart along rows, rows
 /// `r·√3/2` apart, every other row shifted by `r/2`, so each circle passes through its six
 /// neighbours' centres — cut to the rectangle `lo..hi`. A row starts at `lo.x`, the first row
-/// at `lo.y + r`.
+/// at `lo.y + r`. Empty for a degenerate rectangle or radius, or one that would take more than
+/// 200 000 circles.
 pub fn six_fold_strip(lo: DVec2, hi: DVec2, r: f64) -> Shape {
     let mut es = Vec::new();
     let dy = r * 3f64.sqrt() / 2.0;
-    let rows = ((hi.y - lo.y) / dy).ceil() as i64 + 1;
-    let cols = ((hi.x - lo.x) / r).ceil() as i64 + 2;
+    let (rows, cols) = ((hi.y - lo.y) / dy, (hi.x - lo.x) / r);
+    let drawable =
+        r.is_finite() && r > 0.0 && lo.is_finite() && hi.is_finite() && hi.x > lo.x && hi.y > lo.y;
+    if !drawable || (rows + 3.0) * (cols + 5.0) > 200_000.0 {
+        return Shape::empty();
+    }
+    let (rows, cols) = (rows.ceil() as i64 + 1, cols.ceil() as i64 + 2);
     for j in -1..=rows {
         let y = lo.y + r + j as f64 * dy;
         let shift = if j.rem_euclid(2) == 1 { 0.5 * r } else { 0.0 };
@@ -87,7 +93,9 @@ pub struct ColumnCase {
 /// repeats every grid radius `r` — so `n·r = 2πR`. With the thesis's six circles round the
 /// column (its six-fold grid), `r = 2πR/6` and `r/R = π/3`: the text's ratio. The ratio reported
 /// is measured on the placed curves, and the seam gap checks that the grid does close. On an
-/// engaged column only the part `proud` of the turn is reachable; the paper is cut to it.
+/// engaged column only the part `proud` of the turn is reachable; the paper is cut to it (for a
+/// column of radius 150 mm standing 3/4 proud: `r` = 157.08 mm, 706.9 mm of the 942.5 mm strip;
+/// the whole strip on that column is `mgr::place::does-not-fit`, by 235.6 mm, 90°).
 pub fn mama_hatun_column(
     radius: f64,
     height: f64,
@@ -230,8 +238,9 @@ pub struct SquinchCase {
 /// 848.5 mm, flat part 475.7 mm, curve radius 424.3 mm); the grid of radius 120 mm is centred
 /// 300 mm up the flat part, so its top circle reaches 64.3 mm into the curved part — "the main
 /// part of the geometry is located on the flat area of the surface and the curved area is
-/// relatively small". The rope's deviation from the paper circles is reported; it is zero on
-/// the flat part.
+/// relatively small". The rope's deviation from the paper circles is reported: zero on the flat
+/// part, at most 0.148 mm (at the top of the top circle, mean 0.003 mm over all the circles) —
+/// "the distortion of the geometry is hard to recognize at this scale".
 pub fn mama_hatun_squinch() -> Result<SquinchCase, Diagnostic> {
     let squinch = Squinch::from_plan(600.0, 600.0, FRAC_PI_2, 900.0)?;
     let (c, r) = (DVec2::new(0.0, 300.0), 120.0);
