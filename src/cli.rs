@@ -223,3 +223,110 @@ pub fn builtins_listing(markdown: bool) -> String {
 pub fn repl(file: Option<&Path>, out: &Path) -> ExitCode {
     crate::repl::run(file, out)
 }
+
+/// What `mgr sim` is asked to do.
+pub struct SimRequest<'a> {
+    pub gcode: &'a Path,
+    /// `WxDxT` in millimetres.
+    pub stock: &'a str,
+    /// `N=KIND:DIAMETER[:EXTRA]`, one per tool.
+    pub tools: &'a [String],
+    pub resolution: f64,
+    /// Memory the stone may take, in MiB.
+    pub memory_limit_mib: u64,
+    pub heightmap: Option<&'a Path>,
+    pub png: Option<&'a Path>,
+    pub stl: Option<&'a Path>,
+    pub json: bool,
+}
+
+fn spec_error(what: &str, spec: &str, why: String) -> Diagnostic {
+    Diagnostic::error("mgr::sim::spec", format!("bad {what} `{spec}`: {why}"))
+}
+
+/// `mgr sim`: simulate G-code (ours or another CAM program's) on a block and write what the
+/// tools left.
+pub fn sim(req: &SimRequest, color: bool) -> ExitCode {
+    match sim_inner(req) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(d) => exit(report(&[d], color)),
+    }
+}
+
+fn sim_inner(req: &SimRequest) -> Result<(), Diagnostic> {
+    use crate::stone::{export, read, sim, Stone};
+    use crate::toolpath::read as gread;
+    let stock =
+        gread::parse_stock_spec(req.stock).map_err(|why| spec_error("stock", req.stock, why))?;
+    let mut tools = Vec::new();
+    for t in req.tools {
+        tools.push(gread::parse_tool_spec(t).map_err(|why| spec_error("tool", t, why))?);
+    }
+    let file = load(req.gcode)?;
+    let path =
+        gread::read_gcode(&file.text, &tools, stock.clone()).map_err(|d| d.in_file(&file))?;
+    let mut stone = Stone::new(
+        &stock,
+        req.resolution,
+        req.memory_limit_mib.saturating_mul(1 << 20),
+    )
+    .map_err(|d| d.with_help("pass a coarser `--resolution` or a larger `--memory-limit` (MiB)"))?;
+    let report = sim::simulate(&mut stone, &path, &sim::SimOptions { progress: true })?;
+    let write = |p: &Path, bytes: &[u8]| {
+        std::fs::write(p, bytes).map_err(|e| {
+            Diagnostic::error(
+                "mgr::io::write",
+                format!("cannot write `{}`: {e}", p.display()),
+            )
+        })?;
+        eprintln!("wrote {}", p.display());
+        Ok::<(), Diagnostic>(())
+    };
+    if let Some(p) = req.heightmap {
+        write(p, &export::npy_height_map(&stone))?;
+        write(
+            &p.with_extension("json"),
+            export::height_map_json(&stone).as_bytes(),
+        )?;
+    }
+    if let Some(p) = req.png {
+        write(
+            p,
+            &export::hillshade_png(&stone, &export::ShadeOptions::default())?,
+        )?;
+    }
+    if let Some(p) = req.stl {
+        write(p, &export::stl(&stone))?;
+    }
+    if !report.rapid_cuts.is_empty() {
+        eprintln!(
+            "warning: {} rapid move{} cut the stone",
+            report.rapid_cuts.len(),
+            if report.rapid_cuts.len() == 1 {
+                ""
+            } else {
+                "s"
+            }
+        );
+    }
+    if req.json {
+        println!("{}", read::summary(&stone).to_json());
+    } else {
+        let levels = read::levels(&stone);
+        println!(
+            "{} moves on {} ({} x {} columns of {} mm): removed {:.1} mm^3, {} level{}",
+            report.moves,
+            stock.describe(),
+            stone.grid.nx,
+            stone.grid.ny,
+            stone.grid.res,
+            stone.removed_volume(),
+            levels.len(),
+            if levels.len() == 1 { "" } else { "s" }
+        );
+        for l in levels {
+            println!("  z = {:.3} mm: {:.1} mm^2", l.z, l.area);
+        }
+    }
+    Ok(())
+}

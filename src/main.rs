@@ -73,6 +73,37 @@ enum Command {
         #[arg(long)]
         list: bool,
     },
+    /// Simulate G-code on a block and read the carved stone: removed volume, levels, islands;
+    /// optionally a height map (.npy + .json), a shaded PNG and an STL mesh.
+    Sim {
+        /// The G-code file (LinuxCNC or GRBL; G0 G1 G2 G3, G17, G20/G21, G90/G91, F S T M3 M5 M6).
+        gcode: PathBuf,
+        /// The block, `WxDxT` in mm; its corner at x = y = 0, its top at z = 0.
+        #[arg(long)]
+        stock: String,
+        /// A tool, `N=KIND:DIAMETER[:EXTRA]`: KIND flat, ball, v (EXTRA: included angle in
+        /// degrees), bull (EXTRA: corner radius), drill (EXTRA: point angle). Repeat per tool.
+        #[arg(long = "tool", required = true)]
+        tools: Vec<String>,
+        /// Column width in mm.
+        #[arg(long, default_value_t = 0.1)]
+        resolution: f64,
+        /// Memory the stone may take, in MiB.
+        #[arg(long, default_value_t = 4096)]
+        memory_limit: u64,
+        /// Write the height map here (.npy, float32, rows along y) with a .json beside it.
+        #[arg(long)]
+        heightmap: Option<PathBuf>,
+        /// Write a shaded render here.
+        #[arg(long)]
+        png: Option<PathBuf>,
+        /// Write a binary STL mesh of the carved stone here.
+        #[arg(long)]
+        stl: Option<PathBuf>,
+        /// Print one JSON object: removed volume, levels, island counts.
+        #[arg(long)]
+        json: bool,
+    },
     /// Explore derivations: define shapes and rules, list and picture matches, apply, undo, save.
     Repl {
         /// A `.mgr` program to load first; the last shape it emits starts the derivation.
@@ -128,6 +159,30 @@ fn main() -> ExitCode {
                 cli::match_files(&lhs, &design, group, json, list, color)
             }
             Command::Repl { file, out } => cli::repl(file.as_deref(), &out),
+            Command::Sim {
+                gcode,
+                stock,
+                tools,
+                resolution,
+                memory_limit,
+                heightmap,
+                png,
+                stl,
+                json,
+            } => cli::sim(
+                &cli::SimRequest {
+                    gcode: &gcode,
+                    stock: &stock,
+                    tools: &tools,
+                    resolution,
+                    memory_limit_mib: memory_limit,
+                    heightmap: heightmap.as_deref(),
+                    png: png.as_deref(),
+                    stl: stl.as_deref(),
+                    json,
+                },
+                color,
+            ),
         });
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,

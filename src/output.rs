@@ -84,6 +84,35 @@ pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
             crate::making::Making::Job(tp) => {
                 Ok((Drawing::Picture(toolpath_picture(tp)), job_listing(tp)))
             }
+            crate::making::Making::Diagram(d) => {
+                let panel = |p: &crate::stone::diagram::Panel| {
+                    let mut pic = Picture::new();
+                    pic.push(Style::Erased, p.section_line.elements());
+                    pic.push(Style::New, p.plan.elements());
+                    pic.push(Style::New, p.vertical.elements());
+                    pic
+                };
+                let listing = format!(
+                    "carving rule {}: {}\n-- before: horizontal section\n{}-- before: vertical section\n{}-- after: horizontal section\n{}-- after: vertical section\n{}",
+                    d.name,
+                    d.rule,
+                    d.before.plan.listing(),
+                    d.before.vertical.listing(),
+                    d.after.plan.listing(),
+                    d.after.vertical.listing()
+                );
+                Ok((
+                    Drawing::Strip(Strip::rule(
+                        panel(&d.before),
+                        panel(&d.after),
+                        Some(&d.name),
+                    )),
+                    listing,
+                ))
+            }
+            crate::making::Making::Carved(stone) => {
+                Ok((Drawing::Picture(stone_picture(stone)), stone_listing(stone)))
+            }
             other => Err(Diagnostic::error(
                 "mgr::eval::type-mismatch",
                 format!(
@@ -173,6 +202,12 @@ pub fn write_emits(emits: &[Emit], dir: &Path) -> Result<Vec<PathBuf>, Diagnosti
     })?;
     let mut written = Vec::new();
     for e in emits {
+        if let Value::Making(m) = &e.value {
+            if let crate::making::Making::Carved(stone) = m.as_ref() {
+                written.extend(write_stone(stone, &e.name, dir)?);
+                continue;
+            }
+        }
         let (drawing, listing) = drawing_of(e)?;
         let svg = dir.join(format!("{}.svg", e.name));
         write(&svg, svg_of(&drawing).as_bytes())?;
@@ -281,25 +316,12 @@ pub fn render_file(
 /// The cutting moves of a job seen from above, one palette colour per phase, over the stone's
 /// outline in grey.
 pub fn toolpath_picture(tp: &crate::toolpath::ir::Toolpath) -> Picture {
-    use crate::shape::{Element, Geometry};
+    use crate::shape::Element;
     let mut p = Picture::new();
     let crate::toolpath::ir::Stock::Block { width, depth, .. } = &tp.stock;
-    let corners = [
-        glam::DVec2::new(0.0, 0.0),
-        glam::DVec2::new(*width, 0.0),
-        glam::DVec2::new(*width, *depth),
-        glam::DVec2::new(0.0, *depth),
-    ];
     p.push(
         Style::Reference,
-        (0..4)
-            .map(|i| {
-                Element::new(Geometry::Segment {
-                    a: corners[i],
-                    b: corners[(i + 1) % 4],
-                })
-            })
-            .collect(),
+        crate::shape::element::rectangle(glam::DVec2::ZERO, glam::DVec2::new(*width, *depth)),
     );
     let cuts = eval::builtins::making::cut_geometry(tp);
     let mut phases: Vec<u32> = cuts.iter().map(|(ph, _)| *ph).collect();
@@ -314,6 +336,137 @@ pub fn toolpath_picture(tp: &crate::toolpath::ir::Toolpath) -> Picture {
         p.push(Style::Highlight(k as u8), els);
     }
     p
+}
+
+/// The depths between a stone's levels, from the top down: where its sections show the
+/// boundaries the tools made.
+fn between_levels(stone: &crate::stone::Stone) -> Vec<f64> {
+    let levels = crate::stone::read::levels(stone);
+    let mut out: Vec<f64> = levels.windows(2).map(|w| (w[0].z + w[1].z) / 2.0).collect();
+    // A stone carved only by sloping cuts (a V-bit) has one level: its boundaries are those of
+    // the top face, just below it.
+    if out.is_empty() && stone.removed_volume() > 0.0 {
+        out.push(levels.first().map_or(0.0, |l| l.z) - 0.01);
+    }
+    out
+}
+
+/// A carved stone seen from above: its outline in grey and its sections between levels, one
+/// palette colour per level, from the top down.
+pub fn stone_picture(stone: &crate::stone::Stone) -> Picture {
+    let mut p = Picture::new();
+    let g = stone.grid;
+    let (lo, hi) = (
+        g.origin,
+        g.origin + glam::DVec2::new(g.nx as f64 * g.res, g.ny as f64 * g.res),
+    );
+    p.push(Style::Reference, crate::shape::element::rectangle(lo, hi));
+    for (k, z) in between_levels(stone).into_iter().enumerate() {
+        let section = crate::stone::read::section(stone, z);
+        p.push(Style::Highlight(k as u8), section.elements());
+    }
+    p
+}
+
+/// What a carved stone holds: its resolution, removed volume, levels, and the islands of each
+/// level with their congruence classes.
+pub fn stone_listing(stone: &crate::stone::Stone) -> String {
+    use crate::stone::read;
+    let g = stone.grid;
+    let mut out = format!(
+        "stock: {}\nresolution: {} mm ({} x {} columns)\nremoved volume: {:.1} mm^3\n",
+        stone.stock.describe(),
+        g.res,
+        g.nx,
+        g.ny,
+        stone.removed_volume()
+    );
+    let levels = read::levels(stone);
+    out.push_str("levels:\n");
+    for l in &levels {
+        out.push_str(&format!(
+            "  depth {:.3} mm: {:.1} mm^2\n",
+            (-l.z).max(0.0),
+            l.area
+        ));
+    }
+    for z in between_levels(stone) {
+        let islands = read::islands(stone, z);
+        let closed = islands.iter().filter(|i| !i.touches_border).count();
+        // Classes in order of first appearance: (class, count, at the edge, first island).
+        let mut classes: Vec<(usize, usize, usize, &read::Island)> = Vec::new();
+        for i in &islands {
+            match classes.iter_mut().find(|c| c.0 == i.class) {
+                Some(c) => {
+                    c.1 += 1;
+                    c.2 += usize::from(i.touches_border);
+                }
+                None => classes.push((i.class, 1, usize::from(i.touches_border), i)),
+            }
+        }
+        out.push_str(&format!(
+            "standing above depth {:.3} mm: {} islands ({} closed) in {} classes\n",
+            -z,
+            islands.len(),
+            closed,
+            classes.len()
+        ));
+        for (k, (_, count, edge, first)) in classes.iter().enumerate() {
+            out.push_str(&format!(
+                "  class {}: {} x area {:.1} mm^2, perimeter {:.1} mm, first at ({:.2}, {:.2}){}\n",
+                k + 1,
+                count,
+                first.area,
+                first.perimeter,
+                first.centroid.x,
+                first.centroid.y,
+                if *edge > 0 {
+                    format!(", {edge} at the edge")
+                } else {
+                    String::new()
+                }
+            ));
+        }
+    }
+    out
+}
+
+/// `NAME.png` (a hillshade render), `NAME.svg` (the sections between levels), `NAME.txt`, the
+/// mesh `NAME.stl`, and the height map `NAME.heightmap.npy` with its `NAME.heightmap.json`.
+pub fn write_stone(
+    stone: &crate::stone::Stone,
+    name: &str,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, Diagnostic> {
+    use crate::stone::export;
+    let picture = stone_picture(stone);
+    let files: Vec<(String, Vec<u8>)> = vec![
+        (
+            format!("{name}.png"),
+            export::hillshade_png(stone, &export::ShadeOptions::default())?,
+        ),
+        (
+            format!("{name}.svg"),
+            picture_to_svg(&picture, &SvgOptions::default()).into_bytes(),
+        ),
+        (format!("{name}.txt"), stone_listing(stone).into_bytes()),
+        (format!("{name}.stl"), export::stl(stone)),
+        (
+            format!("{name}.heightmap.npy"),
+            export::npy_height_map(stone),
+        ),
+        (
+            format!("{name}.heightmap.json"),
+            export::height_map_json(stone).into_bytes(),
+        ),
+    ];
+    let mut out = Vec::new();
+    for (file, bytes) in files {
+        let p = dir.join(file);
+        write(&p, &bytes)?;
+        out.push(p);
+    }
+    Ok(out)
 }
 
 /// A summary of a job: stock, tools, phases with their rules and move counts.

@@ -17,6 +17,15 @@ fn examples() -> Vec<PathBuf> {
     v
 }
 
+fn is_carved_stone(v: &mgr::eval::Value) -> bool {
+    matches!(v, mgr::eval::Value::Making(m) if matches!(m.as_ref(), mgr::making::Making::Carved(_)))
+}
+
+/// Files too large to keep in the repository: STL meshes and `.npy` height maps.
+fn is_bulky(p: &Path) -> bool {
+    p.extension().is_some_and(|e| e == "stl" || e == "npy")
+}
+
 #[test]
 fn every_example_runs_cleanly_and_its_outputs_are_current() {
     let fresh = std::env::temp_dir().join(format!("mgr-examples-{}", std::process::id()));
@@ -40,10 +49,21 @@ fn every_example_runs_cleanly_and_its_outputs_are_current() {
                     mgr::render::strip_to_svg(s, &mgr::render::SvgOptions::default())
                 }
             };
-            insta::assert_snapshot!(format!("{stem}__{}__svg", e.name), svg);
+            // A carved stone's SVG draws every section of it: examples/out holds it, compared
+            // byte for byte below, which is enough.
+            if !is_carved_stone(&e.value) {
+                insta::assert_snapshot!(format!("{stem}__{}__svg", e.name), svg);
+            }
         }
         let written = output::write_emits(&out.emits, &fresh).unwrap();
         for w in written {
+            if is_bulky(&w) {
+                // Meshes and height maps are made, not checked in (they run to megabytes):
+                // they must exist and be whole; the determinism test compares their bytes.
+                let len = std::fs::metadata(&w).map(|m| m.len()).unwrap_or(0);
+                assert!(len > 0, "{} is empty", w.display());
+                continue;
+            }
             let checked_in = Path::new("examples/out").join(w.file_name().unwrap());
             let same = std::fs::read(&checked_in).ok() == std::fs::read(&w).ok();
             if !same {

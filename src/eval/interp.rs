@@ -894,7 +894,16 @@ fn param_list(ps: &[ast::Param]) -> String {
 fn check_emittable(v: &Value, span: Span) -> R<()> {
     match v {
         Value::Shape(_) | Value::Point(_) | Value::Rule(_) | Value::Derivation(_) => Ok(()),
-        Value::Making(m) if matches!(m.as_ref(), crate::making::Making::Job(_)) => Ok(()),
+        Value::Making(m)
+            if matches!(
+                m.as_ref(),
+                crate::making::Making::Job(_)
+                    | crate::making::Making::Carved(_)
+                    | crate::making::Making::Diagram(_)
+            ) =>
+        {
+            Ok(())
+        }
         Value::List(items)
             if items
                 .iter()
@@ -909,7 +918,7 @@ fn check_emittable(v: &Value, span: Span) -> R<()> {
             "not a shape",
         )
         .with_help(
-            "emit a shape, a list of shapes (a strip), a rule (its diagram) or a derivation",
+            "emit a shape, a list of shapes (a strip), a rule (its diagram), a derivation, a carving job, a carved stone or a carving rule",
         )),
     }
 }

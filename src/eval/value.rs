@@ -163,9 +163,21 @@ impl fmt::Display for Value {
                 crate::making::Making::Tool(t) => write!(f, "tool: {}", t.describe()),
                 crate::making::Making::Stock(s) => write!(f, "stone: {}", s.describe()),
                 crate::making::Making::Operation(o) => write!(f, "operation: {}", o.cut.rule),
-                crate::making::Making::Phase { number, name, .. } => {
+                crate::making::Making::Phase { number, name, .. }
+                | crate::making::Making::LaterPhase { number, name, .. } => {
                     write!(f, "phase {number}: {name}")
                 }
+                crate::making::Making::Diagram(d) => {
+                    write!(f, "carving rule {}: {}", d.name, d.rule)
+                }
+                crate::making::Making::Carved(s) => write!(
+                    f,
+                    "carved stone: {}, {} × {} columns of {} mm",
+                    s.stock.describe(),
+                    s.grid.nx,
+                    s.grid.ny,
+                    s.grid.res
+                ),
                 crate::making::Making::Job(j) => write!(
                     f,
                     "carving job: {} blocks, {} moves",

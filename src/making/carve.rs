@@ -55,6 +55,9 @@ pub struct Cut {
     /// The lowest z of each path, when paths go to different depths (V-carving and surfacing
     /// by rings): a pass at z cuts a path at `max(z, floor)`. Empty: every path to each pass.
     pub floors: Vec<f64>,
+    /// When set, depths are measured down from this surface (the stone as earlier phases left
+    /// it) instead of from the top face: every cutting move follows it.
+    pub surface: Option<std::sync::Arc<crate::stone::Surface>>,
 }
 
 /// Depths of the passes down to `depth` (positive, below the surface `top`) taking at most
@@ -351,6 +354,56 @@ fn reversed(steps: &[(DVec2, f64)]) -> Vec<(DVec2, f64)> {
         .collect()
 }
 
+/// Moves made to follow a surface: every move below the top face is cut into pieces at most
+/// `step` long whose ends sit as far below the surface as the move was below z = 0. Arcs become
+/// straight pieces, since their z now varies.
+pub fn follow_surface(moves: &[Move], surface: &crate::stone::Surface, step: f64) -> Vec<Move> {
+    let mut out = Vec::with_capacity(moves.len() * 4);
+    let mut at: Option<DVec3> = None;
+    for &m in moves {
+        let end = m.end();
+        let from = at.unwrap_or(end);
+        at = Some(end);
+        let below = |p: DVec2, z: f64| DVec3::new(p.x, p.y, surface.z_at(p) + z);
+        match m {
+            Move::Rapid(_) => out.push(m),
+            Move::Linear(to) if to.z >= 0.0 && from.z >= 0.0 => out.push(m),
+            Move::Linear(to) => {
+                let (a, b) = (from.truncate(), to.truncate());
+                let n = ((b - a).length() / step).ceil().max(1.0) as usize;
+                for k in 1..=n {
+                    let t = k as f64 / n as f64;
+                    let z = from.z + (to.z - from.z) * t;
+                    let p = a.lerp(b, t);
+                    out.push(Move::Linear(if z < 0.0 {
+                        below(p, z)
+                    } else {
+                        DVec3::new(p.x, p.y, z)
+                    }));
+                }
+            }
+            Move::Arc { to, center, ccw } => {
+                let r = (from.truncate() - center).length();
+                let a0 = (from.truncate() - center).to_angle();
+                let mut sweep = (to.truncate() - center).to_angle() - a0;
+                if ccw && sweep <= 0.0 {
+                    sweep += std::f64::consts::TAU;
+                } else if !ccw && sweep >= 0.0 {
+                    sweep -= std::f64::consts::TAU;
+                }
+                let n = ((sweep.abs() * r) / step).ceil().max(1.0) as usize;
+                for k in 1..=n {
+                    let t = k as f64 / n as f64;
+                    let p = center + DVec2::from_angle(a0 + sweep * t) * r;
+                    let z = from.z + (to.z - from.z) * t;
+                    out.push(Move::Linear(below(p, z)));
+                }
+            }
+        }
+    }
+    out
+}
+
 /// A block of moves for one cut.
 pub fn block(
     cut: &Cut,
@@ -365,7 +418,14 @@ pub fn block(
         phase_name: phase_name.to_string(),
         rule: cut.rule.clone(),
         tool,
-        moves: moves(cut, safe_z, from),
+        moves: match &cut.surface {
+            Some(surface) => follow_surface(
+                &moves(cut, safe_z, from),
+                surface,
+                surface.grid.res.max(0.25),
+            ),
+            None => moves(cut, safe_z, from),
+        },
     }
 }
 

@@ -7,6 +7,7 @@
 pub mod carve;
 pub mod paths;
 
+use crate::stone::Stone;
 use crate::toolpath::ir::{Stock, Tool, Toolpath};
 
 /// A carving rule applied to a defined part, with the tool it needs.
@@ -29,7 +30,29 @@ pub enum Making {
         tool: Tool,
         ops: Vec<Operation>,
     },
+    /// A phase whose operations are made from the stone as the earlier phases left it (thesis
+    /// §5.1: "inside of the newly generated boundaries"). The evaluator keeps the function that
+    /// makes them; this module does not know the evaluator, hence the opaque [`Later`].
+    LaterPhase {
+        number: u32,
+        name: String,
+        body: Later,
+    },
     Job(Toolpath),
+    /// A stone as the simulation left it.
+    Carved(Stone),
+    /// A carving rule drawn before and after (thesis Figure 4.1).
+    Diagram(Box<crate::stone::diagram::CarvingDiagram>),
+}
+
+/// Something the evaluator keeps for later (a function value), opaque to the making module.
+#[derive(Clone)]
+pub struct Later(pub std::rc::Rc<dyn std::any::Any>);
+
+impl std::fmt::Debug for Later {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("<deferred>")
+    }
 }
 
 impl Making {
@@ -38,8 +61,10 @@ impl Making {
             Making::Tool(_) => "a tool",
             Making::Stock(_) => "a stone",
             Making::Operation(_) => "a carving operation",
-            Making::Phase { .. } => "a phase",
+            Making::Phase { .. } | Making::LaterPhase { .. } => "a phase",
             Making::Job(_) => "a carving job",
+            Making::Carved(_) => "a carved stone",
+            Making::Diagram(_) => "a carving rule",
         }
     }
 }

@@ -159,6 +159,14 @@ impl Geometry {
 }
 
 /// The angle `t` turned by whole turns to the first value at or after `from`.
+/// The four sides of the axis-aligned rectangle with corners `lo` and `hi`, counter-clockwise.
+pub fn rectangle(lo: DVec2, hi: DVec2) -> Vec<Element> {
+    let c = [lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)];
+    (0..4)
+        .map(|i| Element::segment(c[i], c[(i + 1) % 4]))
+        .collect()
+}
+
 pub fn angle_from(from: f64, t: f64) -> f64 {
     let tau = std::f64::consts::TAU;
     from + (t - from).rem_euclid(tau)

@@ -796,6 +796,12 @@ pub fn hillshade_png(stone: &Stone, opts: &ShadeOptions) -> Result<Vec<u8>, Diag
     let (w, ht) = (nx.div_ceil(k), ny.div_ceil(k));
     let mut sum = vec![[0.0f64; 4]; w * ht];
     let light = glam::DVec3::new(-1.0, 1.0, std::f64::consts::SQRT_2).normalize();
+    // Deeper is darker, in proportion to the deepest cut rather than to the stone's thickness:
+    // a 2 mm relief on an 18 mm block must still read as levels.
+    let deepest = tops
+        .iter()
+        .map(|t| t.map_or(thickness, |z| -(z as f64)))
+        .fold(0.0f64, f64::max);
     for j in 0..ny {
         for i in 0..nx {
             let colour = match tops[j * nx + i] {
@@ -809,12 +815,12 @@ pub fn hillshade_png(stone: &Stone, opts: &ShadeOptions) -> Result<Vec<u8>, Diag
                     let gy = if gy.is_finite() { gy } else { 0.0 };
                     let n = glam::DVec3::new(-gx, -gy, 1.0).normalize();
                     let lambert = n.dot(light).max(0.0);
-                    let depth = if thickness > 0.0 {
-                        (-(z as f64) / thickness).clamp(0.0, 1.0)
+                    let depth = if deepest > 0.0 {
+                        (-(z as f64) / deepest).clamp(0.0, 1.0)
                     } else {
                         0.0
                     };
-                    let v = (0.3 + 0.7 * lambert) * (1.0 - 0.4 * depth);
+                    let v = (0.25 + 0.75 * lambert) * (1.0 - 0.45 * depth);
                     STONE.map(|c| c * v)
                 }
             };

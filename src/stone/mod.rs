@@ -15,6 +15,7 @@
 //! - `export` — binary STL, `.npy` height maps, hillshade PNG.
 
 pub mod contour;
+pub mod diagram;
 pub mod export;
 pub mod fit;
 pub mod read;
@@ -297,6 +298,53 @@ impl Stone {
             .map(|v| 48 + v.len() as u64 * BYTES_PER_COLUMN)
             .sum();
         self.top.len() as u64 * BYTES_PER_COLUMN + lower
+    }
+}
+
+/// A snapshot of a stone's top surface, for cuts whose depth is measured from it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Surface {
+    pub grid: Grid,
+    /// Top z per column, row-major (the stock's bottom where a column is cut through).
+    pub top: Vec<f32>,
+}
+
+impl Surface {
+    /// The surface's z under a point: the column whose footprint holds it (the nearest column
+    /// for points off the stone, which is what a tool overhanging the edge meets).
+    pub fn z_at(&self, p: DVec2) -> f64 {
+        let g = &self.grid;
+        if g.is_empty() {
+            return 0.0;
+        }
+        let fx = ((p.x - g.origin.x) / g.res).floor();
+        let fy = ((p.y - g.origin.y) / g.res).floor();
+        let ix = if fx.is_finite() {
+            fx.clamp(0.0, (g.nx - 1) as f64) as usize
+        } else {
+            0
+        };
+        let iy = if fy.is_finite() {
+            fy.clamp(0.0, (g.ny - 1) as f64) as usize
+        } else {
+            0
+        };
+        self.top[g.index(ix, iy)] as f64
+    }
+}
+
+impl Stone {
+    /// The top surface as it is now.
+    pub fn surface(&self) -> Surface {
+        let bottom = -(self.stock.thickness() as f32);
+        Surface {
+            grid: self.grid,
+            top: self
+                .top
+                .iter()
+                .map(|r| if r.is_empty() { bottom } else { r.hi })
+                .collect(),
+        }
     }
 }
 

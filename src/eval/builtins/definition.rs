@@ -55,10 +55,7 @@ fn faces_fn(_: &mut Interp, a: &Args) -> R {
 }
 
 fn inside(p: DVec2, f: &Face) -> bool {
-    paths::chains(&f.boundary).iter().any(|c| {
-        c.is_closed()
-            && c.winding_number(cavalier_contours::core::math::Vector2::new(p.x, p.y)) != 0
-    })
+    holds(&f.boundary, p)
 }
 
 /// `face_at(shape, point)`: the smallest face of the arrangement that holds the point.
@@ -105,6 +102,39 @@ fn inset(_: &mut Interp, a: &Args) -> R {
     Ok(Value::shape(crate::shape::Shape::from_elements(elements)))
 }
 
+/// Whether a closed chain of the shape holds the point.
+fn holds(s: &crate::shape::Shape, p: DVec2) -> bool {
+    paths::chains(s).iter().any(|c| {
+        c.is_closed()
+            && c.winding_number(cavalier_contours::core::math::Vector2::new(p.x, p.y)) != 0
+    })
+}
+
+/// `enclosing(parts, points)`: the parts (closed boundaries) that hold at least one of the
+/// points, in their order — a definition rule by a point inside, for parts read from a layout
+/// or from a carved stone.
+fn enclosing(_: &mut Interp, a: &Args) -> R {
+    let parts = a.list(0)?;
+    let points: Vec<DVec2> = match a.value(1) {
+        Some(Value::List(_)) => a.points(1)?,
+        _ => a.shape(1)?.points().iter().map(|p| p.pos).collect(),
+    };
+    let mut out = Vec::new();
+    for (k, v) in parts.iter().enumerate() {
+        let Some(s) = super::to_shape(v) else {
+            return Err(a.error(
+                0,
+                super::TYPE,
+                format!("`parts` holds shapes, found {} at {}", v.type_name(), k),
+            ));
+        };
+        if points.iter().any(|&p| holds(&s, p)) {
+            out.push(v.clone());
+        }
+    }
+    Ok(Value::list(out))
+}
+
 /// `area(shape)`: the area enclosed by the closed chains of a shape.
 fn area(_: &mut Interp, a: &Args) -> R {
     let s = a.shape(0)?;
@@ -123,5 +153,6 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "faces", params: &[req("shape", Ty::Shape), opt("sides", Ty::Number), opt("min_area", Ty::Number), opt("max_area", Ty::Number)], variadic: false, ret: Ty::List, doc: "definition rule: the bounded regions of the shape's arrangement as closed boundaries, largest first; filter by sides or area (mm²)", run: faces_fn },
     Builtin { name: "face_at", params: &[req("shape", Ty::Shape), req("point", Ty::Point)], variadic: false, ret: Ty::Shape, doc: "definition rule: the smallest face of the arrangement holding the point", run: face_at },
     Builtin { name: "inset", params: &[req("shape", Ty::Shape), req("distance", Ty::Length)], variadic: false, ret: Ty::Shape, doc: "definition rule: the closed loops moved inward by a distance (negative: outward); vanished loops are dropped", run: inset },
+    Builtin { name: "enclosing", params: &[req("parts", Ty::List), req("points", Ty::Any)], variadic: false, ret: Ty::List, doc: "definition rule: the parts (closed boundaries) holding at least one of the points (a list, or a shape's points)", run: enclosing },
     Builtin { name: "area", params: &[req("shape", Ty::Shape)], variadic: false, ret: Ty::Number, doc: "the area enclosed by a shape's closed chains (mm²)", run: area },
 ];

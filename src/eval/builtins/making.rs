@@ -152,7 +152,7 @@ fn bull(_: &mut Interp, a: &Args) -> R {
     tool(a, ToolKind::Bull { corner }, d, 2)
 }
 
-fn tool_arg(a: &Args, i: usize) -> Result<Tool, Diagnostic> {
+pub(super) fn tool_arg(a: &Args, i: usize) -> Result<Tool, Diagnostic> {
     match a.value(i) {
         Some(Value::Making(m)) => match m.as_ref() {
             Making::Tool(t) => Ok(t.clone()),
@@ -165,7 +165,7 @@ fn tool_arg(a: &Args, i: usize) -> Result<Tool, Diagnostic> {
 }
 
 /// Depth of cut (positive, below the surface); a negative one would add material.
-fn depth_arg(a: &Args, i: usize, tool: &Tool) -> Result<f64, Diagnostic> {
+pub(super) fn depth_arg(a: &Args, i: usize, tool: &Tool) -> Result<f64, Diagnostic> {
     let d = a.length(i)?;
     if d < 0.0 {
         return Err(a
@@ -223,11 +223,12 @@ fn drill_at(_: &mut Interp, a: &Args) -> R {
         rule: format!("drill, depth {}", Number::length(depth)),
         one_way: false,
         floors: Vec::new(),
+        surface: None,
     };
     op(cut, tool, depth)
 }
 
-fn side_arg(a: &Args, i: usize) -> Result<Side, Diagnostic> {
+pub(super) fn side_arg(a: &Args, i: usize) -> Result<Side, Diagnostic> {
     if !a.has(i) {
         return Ok(Side::Both);
     }
@@ -275,8 +276,9 @@ fn engrave(_: &mut Interp, a: &Args) -> R {
         rule,
         one_way: false,
         floors: Vec::new(),
+        surface: None,
     };
-    op(cut, tool, depth)
+    relative(a, 6, cut, tool, depth)
 }
 
 /// `pocket(shape, tool, depth, stepover, stepover_ratio, stepdown)`: clear the inside of each
@@ -371,8 +373,68 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
         ),
         one_way: pattern == "linear",
         floors: Vec::new(),
+        surface: None,
     };
-    op(cut, tool, depth)
+    relative(a, 8, cut, tool, depth)
+}
+
+/// The operation, with its depth measured from the surface of the carved stone given as
+/// argument `i` (when it is): the deepest point is then the depth plus how far the surface under
+/// the paths lies below the top face.
+fn relative(a: &Args, i: usize, mut cut: Cut, tool: Tool, depth: f64) -> R {
+    let Some(v) = a.value(i) else {
+        return op(cut, tool, depth);
+    };
+    let stone = match v {
+        Value::Making(m) => match m.as_ref() {
+            Making::Carved(s) => s,
+            other => {
+                return Err(a.error(
+                    i,
+                    TYPE,
+                    format!(
+                        "`surface` must be a carved stone, found {}",
+                        other.type_name()
+                    ),
+                ))
+            }
+        },
+        other => {
+            return Err(a
+                .error(
+                    i,
+                    TYPE,
+                    format!(
+                        "`surface` must be a carved stone, found {}",
+                        other.type_name()
+                    ),
+                )
+                .with_help("the stone a phase function receives, or `simulate(job)`"))
+        }
+    };
+    let surface = stone.surface();
+    let lowest = cut
+        .paths
+        .iter()
+        .flat_map(paths::steps)
+        .map(|(p, _)| surface.z_at(p))
+        .fold(0.0f64, f64::min);
+    let deepest = depth - lowest;
+    if deepest > tool.flute_length {
+        return Err(a.error(
+            2,
+            "mgr::making::too-deep",
+            format!(
+                "{} below the carved surface reaches {} below the top face, beyond the tool's flute length {}",
+                Number::length(depth),
+                Number::length(deepest),
+                Number::length(tool.flute_length)
+            ),
+        ));
+    }
+    cut.rule.push_str(", from the carved surface");
+    cut.surface = Some(std::sync::Arc::new(surface));
+    op(cut, tool, deepest)
 }
 
 fn closed_loops(a: &Args, i: usize, what: &str) -> Result<Vec<paths::Path>, Diagnostic> {
@@ -409,6 +471,7 @@ fn ring_cut(
             rule: rule(deepest),
             one_way: false,
             floors,
+            surface: None,
         };
         (cut, deepest)
     })
@@ -537,33 +600,49 @@ fn surface(i: &mut Interp, a: &Args) -> R {
 }
 
 /// `phase(number, name, operations)`: operations with one tool, numbered as the thesis numbers
-/// the phases of a carving.
+/// the phases of a carving. `operations` may be a function of the stone as the earlier phases
+/// left it, returning the operations: definitions that read the carved stone.
 fn phase(_: &mut Interp, a: &Args) -> R {
     let number = a.int_in(0, 1, 1000)? as u32;
     let name = a.string(1)?.to_string();
+    if let Some(body @ (Value::Func(_) | Value::Builtin(_))) = a.value(2) {
+        return making(Making::LaterPhase {
+            number,
+            name,
+            body: crate::making::Later(Rc::new(body.clone())),
+        });
+    }
     let items = a.list(2)?;
+    let (tool, ops) = phase_ops(a, 2, number, &items)?;
+    making(Making::Phase {
+        number,
+        name,
+        tool,
+        ops,
+    })
+}
+
+/// The operations of phase `number`, checked: at least one, all with one tool.
+fn phase_ops(
+    a: &Args,
+    at: usize,
+    number: u32,
+    items: &[Value],
+) -> Result<(Tool, Vec<Operation>), Diagnostic> {
     let mut ops = Vec::new();
-    for v in items.iter() {
+    for v in items {
         match v {
-            Value::Making(m) => match m.as_ref() {
-                Making::Operation(o) => ops.push(o.clone()),
-                other => {
-                    return Err(a.error(
-                        2,
-                        TYPE,
-                        format!(
-                            "a phase holds carving operations, found {}",
-                            other.type_name()
-                        ),
-                    ))
+            Value::Making(m) if matches!(m.as_ref(), Making::Operation(_)) => {
+                if let Making::Operation(o) = m.as_ref() {
+                    ops.push(o.clone());
                 }
-            },
+            }
             other => {
                 return Err(a.error(
-                    2,
+                    at,
                     TYPE,
                     format!(
-                        "a phase holds carving operations, found {}",
+                        "phase {number} holds carving operations, found {}",
                         other.type_name()
                     ),
                 ))
@@ -571,13 +650,17 @@ fn phase(_: &mut Interp, a: &Args) -> R {
         }
     }
     let Some(first) = ops.first() else {
-        return Err(a.error(2, DEGENERATE, "a phase needs at least one operation"));
+        return Err(a.error(
+            at,
+            DEGENERATE,
+            format!("phase {number} needs at least one operation"),
+        ));
     };
     let tool = first.tool.clone();
     if let Some(o) = ops.iter().find(|o| o.tool != tool) {
         return Err(a
             .error(
-                2,
+                at,
                 "mgr::making::phase-tools",
                 format!(
                     "phase {number} uses two tools ({} and {}): each phase names one tool",
@@ -587,83 +670,109 @@ fn phase(_: &mut Interp, a: &Args) -> R {
             )
             .with_help("split it into two phases"));
     }
-    making(Making::Phase {
-        number,
-        name,
-        tool,
-        ops,
-    })
+    Ok((tool, ops))
 }
 
-/// `carve(stone, phases, safe)`: the phases in program order on the stone, as one job.
-fn carve_job(_: &mut Interp, a: &Args) -> R {
-    let stock = match a.value(0) {
-        Some(Value::Making(m)) => match m.as_ref() {
-            Making::Stock(s) => s.clone(),
-            other => {
-                return Err(a.error(
-                    0,
-                    TYPE,
-                    format!("`stone` must be a stone, found {}", other.type_name()),
-                ))
-            }
-        },
-        Some(v) => {
-            return Err(a
-                .error(
-                    0,
-                    TYPE,
-                    format!("`stone` must be a stone, found {}", v.type_name()),
-                )
-                .with_help("make one with `block(width, depth, thickness)`"))
-        }
-        None => return Err(a.error(0, TYPE, "a stone is needed")),
-    };
-    let safe = if a.has(2) {
-        positive(a, 2, "safe")?
-    } else {
-        5.0
-    };
+/// `carve(stone, phases, safe, resolution)`: the phases in program order on the stone, as one
+/// job. A phase given as a function is called with the stone as the phases before it carved it
+/// (simulated at `resolution`), and carves what it returns.
+fn carve_job(i: &mut Interp, a: &Args) -> R {
+    let stock = stock_arg(a, 0)?;
+    let safe = opt_positive(a, 2, "safe", 5.0)?;
+    let resolution = opt_positive(a, 3, "resolution", crate::stone::DEFAULT_RESOLUTION)?;
     let items = a.list(1)?;
     let mut tools: Vec<Tool> = Vec::new();
-    let mut blocks = Vec::new();
+    let mut blocks: Vec<crate::toolpath::ir::Block> = Vec::new();
     let mut last_number = 0u32;
     let mut at = DVec2::ZERO;
+    // The stone the later phases read, simulated up to `simulated` blocks.
+    let mut stone: Option<crate::stone::Stone> = None;
+    let mut simulated = 0usize;
+    let mut tool_at = glam::DVec3::new(0.0, 0.0, safe);
     for v in items.iter() {
-        let Value::Making(m) = v else {
-            return Err(a.error(
-                1,
-                TYPE,
-                format!("`phases` holds phases, found {}", v.type_name()),
-            ));
-        };
-        let Making::Phase {
-            number,
-            name,
-            tool,
-            ops,
-        } = m.as_ref()
-        else {
-            return Err(a
-                .error(
+        let m = match v {
+            Value::Making(m) => m,
+            _ => {
+                return Err(a.error(
                     1,
                     TYPE,
-                    format!("`phases` holds phases, found {}", m.type_name()),
-                )
-                .with_help("wrap operations in `phase(1, \"name\", [...])`"));
+                    format!("`phases` holds phases, found {}", v.type_name()),
+                ))
+            }
         };
-        if *number <= last_number {
+        let (number, name, tool, ops) = match m.as_ref() {
+            Making::Phase {
+                number,
+                name,
+                tool,
+                ops,
+            } => (*number, name.clone(), tool.clone(), ops.clone()),
+            Making::LaterPhase { number, name, body } => {
+                let carved = match stone.as_mut() {
+                    Some(s) => s,
+                    None => stone.insert(
+                        crate::stone::Stone::new(
+                            &stock,
+                            resolution,
+                            crate::stone::DEFAULT_MEMORY_LIMIT,
+                        )
+                        .map_err(|d| relabel(d, a, 3))?,
+                    ),
+                };
+                let opts = crate::stone::sim::SimOptions { progress: true };
+                let (_, end) = crate::stone::sim::simulate_blocks(
+                    carved,
+                    &tools,
+                    &blocks[simulated..],
+                    tool_at,
+                    &opts,
+                )
+                .map_err(|d| relabel(d, a, 1))?;
+                simulated = blocks.len();
+                tool_at = end;
+                let Some(f) = body.0.downcast_ref::<Value>() else {
+                    return Err(a.error(1, TYPE, "a phase's body must be a function"));
+                };
+                let arg = super::ArgVal {
+                    value: Value::Making(Rc::new(Making::Carved(carved.clone()))),
+                    span: a.span(1),
+                };
+                let made = i.call(f, vec![(None, arg)], a.span(1), a.span(1))?;
+                let Value::List(items) = made else {
+                    return Err(a.error(
+                        1,
+                        TYPE,
+                        format!(
+                            "phase {number}'s function must return a list of carving operations, returned {}",
+                            made.type_name()
+                        ),
+                    ));
+                };
+                let (tool, ops) = phase_ops(a, 1, *number, &items)?;
+                (*number, name.clone(), tool, ops)
+            }
+            other => {
+                return Err(a
+                    .error(
+                        1,
+                        TYPE,
+                        format!("`phases` holds phases, found {}", other.type_name()),
+                    )
+                    .with_help("wrap operations in `phase(1, \"name\", [...])`"))
+            }
+        };
+        if number <= last_number {
             return Err(a.error(1, "mgr::making::phase-order", format!("phase {number} comes after phase {last_number}: phases run in program order, numbered upwards")));
         }
-        last_number = *number;
-        let ti = match tools.iter().position(|t| t == tool) {
+        last_number = number;
+        let ti = match tools.iter().position(|t| *t == tool) {
             Some(i) => i,
             None => {
                 tools.push(tool.clone());
                 tools.len() - 1
             }
         };
-        for o in ops {
+        for o in &ops {
             if o.depth > stock.thickness() {
                 return Err(a.error(
                     1,
@@ -675,7 +784,7 @@ fn carve_job(_: &mut Interp, a: &Args) -> R {
                     ),
                 ));
             }
-            let b = carve::block(&o.cut, ti, *number, name, safe, at);
+            let b = carve::block(&o.cut, ti, number, &name, safe, at);
             if let Some(end) = b.moves.last() {
                 at = end.end().truncate();
             }
@@ -691,6 +800,37 @@ fn carve_job(_: &mut Interp, a: &Args) -> R {
         safe_z: safe,
         blocks,
     }))
+}
+
+/// A diagnostic from below the evaluator, pointed at argument `i`.
+fn relabel(d: Diagnostic, a: &Args, i: usize) -> Diagnostic {
+    if d.labels.is_empty() {
+        d.with_label(a.span(i), "here")
+    } else {
+        d
+    }
+}
+
+/// Argument `i` as a stone (a stock).
+fn stock_arg(a: &Args, i: usize) -> Result<Stock, Diagnostic> {
+    match a.value(i) {
+        Some(Value::Making(m)) => match m.as_ref() {
+            Making::Stock(s) => Ok(s.clone()),
+            other => Err(a.error(
+                i,
+                TYPE,
+                format!("`stone` must be a stone, found {}", other.type_name()),
+            )),
+        },
+        Some(v) => Err(a
+            .error(
+                i,
+                TYPE,
+                format!("`stone` must be a stone, found {}", v.type_name()),
+            )
+            .with_help("make one with `block(width, depth, thickness)`")),
+        None => Err(a.error(i, TYPE, "a stone is needed")),
+    }
 }
 
 /// The segments and arcs a job cuts, for pictures: `(phase, geometry)`.
@@ -745,10 +885,10 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "bull", params: &[req("diameter", Ty::Length), req("corner", Ty::Length), opt("flute", Ty::Length), opt("feed", Ty::Number), opt("plunge", Ty::Number), opt("spindle", Ty::Number)], variadic: false, ret: Ty::Any, doc: "a bull-nose mill with a corner radius", run: bull },
     Builtin { name: "drill", params: &[req("diameter", Ty::Length), opt("flute", Ty::Length), opt("feed", Ty::Number), opt("plunge", Ty::Number), opt("spindle", Ty::Number)], variadic: false, ret: Ty::Any, doc: "a drill", run: drill_tool },
     Builtin { name: "drill_at", params: &[req("points", Ty::Any), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: a hole at each point (a list, or a shape's points)", run: drill_at },
-    Builtin { name: "engrave", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("distance", Ty::Length), opt("side", Ty::Str), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: the tool on the lines (distance 0) or along them at a distance m: \"both\", \"left\", \"right\", \"inside\", \"outside\"", run: engrave },
-    Builtin { name: "pocket", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepover", Ty::Length), opt("stepover_ratio", Ty::Number), opt("stepdown", Ty::Length), opt("pattern", Ty::Str), opt("angle", Ty::Angle)], variadic: false, ret: Ty::Any, doc: "carving rule: clear the inside of each closed loop: \"offset\" rings (default), one \"spiral\" path through them, \"zigzag\" or \"linear\" passes at `angle`, then a finishing pass; stepover default 40 % of the diameter", run: pocket },
+    Builtin { name: "engrave", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("distance", Ty::Length), opt("side", Ty::Str), opt("stepdown", Ty::Length), opt("surface", Ty::Any)], variadic: false, ret: Ty::Any, doc: "carving rule: the tool on the lines (distance 0) or along them at a distance m: \"both\", \"left\", \"right\", \"inside\", \"outside\"; with `surface: STONE` the depth is below that carved stone's surface", run: engrave },
+    Builtin { name: "pocket", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepover", Ty::Length), opt("stepover_ratio", Ty::Number), opt("stepdown", Ty::Length), opt("pattern", Ty::Str), opt("angle", Ty::Angle), opt("surface", Ty::Any)], variadic: false, ret: Ty::Any, doc: "carving rule: clear the inside of each closed loop: \"offset\" rings (default), one \"spiral\" path through them, \"zigzag\" or \"linear\" passes at `angle`, then a finishing pass; stepover default 40 % of the diameter; with `surface: STONE` the depth is below that carved stone's surface", run: pocket },
     Builtin { name: "vcarve", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), opt("stepover", Ty::Length), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: V-carve the regions of closed loops, deepest on their medial axis (inscribed radius / tan(angle/2), clamped to the tool)", run: vcarve },
     Builtin { name: "surface", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("profile", Ty::Func), opt("stepover", Ty::Length), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: shape the regions of closed loops by a depth profile, a function of the distance from the boundary", run: surface },
-    Builtin { name: "phase", params: &[req("number", Ty::Number), req("name", Ty::Str), req("operations", Ty::List)], variadic: false, ret: Ty::Any, doc: "a phase of the cut order: operations with one tool", run: phase },
-    Builtin { name: "carve", params: &[req("stone", Ty::Any), req("phases", Ty::List), opt("safe", Ty::Length)], variadic: false, ret: Ty::Any, doc: "the phases in order on a stone: a job that `emit` writes as G-code (LinuxCNC and GRBL) and a toolpath picture", run: carve_job },
+    Builtin { name: "phase", params: &[req("number", Ty::Number), req("name", Ty::Str), req("operations", Ty::Any)], variadic: false, ret: Ty::Any, doc: "a phase of the cut order: operations with one tool, or a function of the stone as the earlier phases left it that returns them", run: phase },
+    Builtin { name: "carve", params: &[req("stone", Ty::Any), req("phases", Ty::List), opt("safe", Ty::Length), opt("resolution", Ty::Length)], variadic: false, ret: Ty::Any, doc: "the phases in order on a stone: a job that `emit` writes as G-code (LinuxCNC and GRBL) and a toolpath picture; phases that read the stone see it simulated at `resolution` (0.1 mm)", run: carve_job },
 ];

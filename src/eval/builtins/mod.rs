@@ -8,6 +8,7 @@ pub mod making;
 pub mod rules;
 pub mod schemas;
 mod shapes;
+mod stone;
 
 use std::collections::HashMap;
 use std::sync::{Arc, OnceLock};
@@ -144,6 +145,7 @@ fn all() -> Vec<&'static Builtin> {
     v.extend(schemas::BUILTINS.iter());
     v.extend(making::BUILTINS.iter());
     v.extend(definition::BUILTINS.iter());
+    v.extend(stone::BUILTINS.iter());
     v
 }
 
