@@ -310,7 +310,7 @@ fn sim_inner(req: &SimRequest) -> Result<(), Diagnostic> {
         );
     }
     if req.json {
-        println!("{}", read::summary(&stone).to_json());
+        println!("{}", output::stone_json(&stone));
     } else {
         let levels = read::levels(&stone);
         println!(

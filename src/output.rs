@@ -431,6 +431,48 @@ pub fn stone_listing(stone: &crate::stone::Stone) -> String {
     out
 }
 
+/// What `mgr sim --json` prints: the removed volume, the levels, and the islands standing
+/// between each pair of levels — counted, with how many are closed and how many kinds.
+pub fn stone_json(stone: &crate::stone::Stone) -> String {
+    use crate::shape::listing_num as num;
+    use crate::stone::read;
+    let levels: Vec<String> = read::levels(stone)
+        .iter()
+        .map(|l| {
+            format!(
+                "{{\"depth\": {}, \"area\": {}}}",
+                num((-l.z).max(0.0)),
+                num(l.area)
+            )
+        })
+        .collect();
+    let islands: Vec<String> = between_levels(stone)
+        .into_iter()
+        .map(|z| {
+            let all = read::islands(stone, z);
+            let mut classes: Vec<usize> = all.iter().map(|i| i.class).collect();
+            classes.sort_unstable();
+            classes.dedup();
+            format!(
+                "{{\"above_depth\": {}, \"count\": {}, \"closed\": {}, \"classes\": {}}}",
+                num(-z),
+                all.len(),
+                all.iter().filter(|i| !i.touches_border).count(),
+                classes.len()
+            )
+        })
+        .collect();
+    format!(
+        "{{\"removed_volume\": {}, \"resolution\": {}, \"columns\": [{}, {}], \"levels\": [{}], \"islands\": [{}]}}",
+        num(stone.removed_volume()),
+        num(stone.grid.res),
+        stone.grid.nx,
+        stone.grid.ny,
+        levels.join(", "),
+        islands.join(", ")
+    )
+}
+
 /// `NAME.png` (a hillshade render), `NAME.svg` (the sections between levels), `NAME.txt`, the
 /// mesh `NAME.stl`, and the height map `NAME.heightmap.npy` with its `NAME.heightmap.json`.
 pub fn write_stone(
