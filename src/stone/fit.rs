@@ -67,6 +67,8 @@ const BACK_TURN: f64 = 25.0 * PI / 180.0;
 const TANGENT_NOISE: f64 = 20.0 * PI / 180.0;
 /// Turns are measured over this many fit tolerances (4 × ¾ = 3 columns) each way.
 const TURN_SCALE: f64 = 4.0;
+/// Arcs of up to this many points get a geometric fit when their ends are chosen.
+const POLISH_POINTS: usize = 400;
 /// How many failing vertices a run may look past for a farther one that fits.
 const LOOKAHEAD: usize = 3;
 /// Directions within this (radians) may be one carrier, when their ends agree.
@@ -114,12 +116,41 @@ impl Moments {
     }
 
     fn add(&mut self, o: &Moments) {
-        self.w += o.w;
-        self.sx += o.sx;
-        self.sy += o.sy;
-        self.sxx += o.sxx;
-        self.sxy += o.sxy;
-        self.syy += o.syy;
+        self.add_scaled(o, 1.0);
+    }
+
+    fn add_scaled(&mut self, o: &Moments, k: f64) {
+        self.w += k * o.w;
+        self.sx += k * o.sx;
+        self.sy += k * o.sy;
+        self.sxx += k * o.sxx;
+        self.sxy += k * o.sxy;
+        self.syy += k * o.syy;
+    }
+
+    /// The same moments about an origin `o` lower (moments of `p` → moments of `p + o`).
+    fn shifted(&self, o: DVec2) -> Moments {
+        Moments {
+            w: self.w,
+            sx: self.sx + self.w * o.x,
+            sy: self.sy + self.w * o.y,
+            sxx: self.sxx + 2.0 * o.x * self.sx + self.w * o.x * o.x,
+            sxy: self.sxy + o.x * self.sy + o.y * self.sx + self.w * o.x * o.y,
+            syy: self.syy + 2.0 * o.y * self.sy + self.w * o.y * o.y,
+        }
+    }
+
+    /// The integral of the squared distance from the total-least-squares line.
+    fn line_residual(&self) -> f64 {
+        if !positive(self.w) {
+            return 0.0;
+        }
+        let m = DVec2::new(self.sx, self.sy) / self.w;
+        let a = self.sxx / self.w - m.x * m.x;
+        let b = self.sxy / self.w - m.x * m.y;
+        let c = self.syy / self.w - m.y * m.y;
+        let lmin = 0.5 * (a + c) - (0.25 * (a - c) * (a - c) + b * b).sqrt();
+        self.w * lmin.max(0.0)
     }
 
     /// The total-least-squares line.
@@ -203,6 +234,45 @@ fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
     x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
+/// Running sums for Kåsa's algebraic circle fit (unweighted), about a point near the data.
+#[derive(Clone)]
+struct Kasa {
+    o: DVec2,
+    m: [[f64; 3]; 3],
+    rhs: [f64; 3],
+}
+
+impl Kasa {
+    fn new(o: DVec2) -> Kasa {
+        Kasa {
+            o,
+            m: [[0.0; 3]; 3],
+            rhs: [0.0; 3],
+        }
+    }
+
+    fn add(&mut self, p: DVec2) {
+        let q = p - self.o;
+        let z = q.length_squared();
+        let v = [q.x, q.y, 1.0];
+        for (row, vi) in self.m.iter_mut().zip(v) {
+            for (x, vj) in row.iter_mut().zip(v) {
+                *x += vi * vj;
+            }
+        }
+        for (x, vi) in self.rhs.iter_mut().zip(v) {
+            *x -= vi * z;
+        }
+    }
+
+    fn solve(&self) -> Option<(DVec2, f64)> {
+        let [dd, ee, ff] = solve3(self.m, self.rhs)?;
+        let c = DVec2::new(-0.5 * dd, -0.5 * ee);
+        let r2 = c.length_squared() - ff;
+        positive(r2).then(|| (c + self.o, r2.sqrt()))
+    }
+}
+
 /// Least-squares circle through weighted points: Kåsa's algebraic fit, then Gauss–Newton on
 /// the geometric distances.
 fn fit_circle(samples: &[(DVec2, f64)]) -> Option<(DVec2, f64)> {
@@ -267,6 +337,11 @@ struct Loop {
     pts: Vec<DVec2>,
     /// Turns are measured between points this far (along the loop) before and after.
     scale: f64,
+    /// The turn at each vertex of the simplification.
+    turns: Vec<f64>,
+    /// `prefix[i]`: moments of the steps from point 0 to point i, about `origin`.
+    prefix: Vec<Moments>,
+    origin: DVec2,
     /// Point indices of the simplified vertices, ascending, the first 0.
     verts: Vec<usize>,
     runs: Vec<RunFit>,
@@ -308,13 +383,36 @@ impl Loop {
         }
     }
 
+    /// Moments of the steps from point `a` to point `b` (indices counting on round the loop),
+    /// about `origin`, from the prefix sums.
+    fn steps(&self, a: usize, b: usize) -> Moments {
+        let n = self.n();
+        let (qa, ra, qb, rb) = (a / n, a % n, b / n, b % n);
+        let mut m = self.prefix[rb];
+        m.add_scaled(&self.prefix[ra], -1.0);
+        m.add_scaled(&self.prefix[n], qb as f64 - qa as f64);
+        m
+    }
+
+    /// Moments of points `lo ..= hi` as a polyline, in the drawing's coordinates.
     fn line_moments(&self, lo: usize, hi: usize, trim: bool) -> Moments {
         let (a, b) = self.inner(lo, hi, trim);
-        let mut m = Moments::default();
-        for i in a..b {
-            m.add_segment(self.pt(i), self.pt(i + 1));
-        }
-        m
+        self.steps(a, b).shifted(self.origin)
+    }
+
+    /// The line through points `lo ..= hi` and the integral of the squared distance from it.
+    fn line_and_residual(&self, lo: usize, hi: usize) -> Option<(Curve, f64)> {
+        let m = self.steps(lo, hi);
+        let Curve::Line { p, d } = m.line()? else {
+            return None;
+        };
+        Some((
+            Curve::Line {
+                p: p + self.origin,
+                d,
+            },
+            m.line_residual(),
+        ))
     }
 
     fn circle_samples(&self, lo: usize, hi: usize, trim: bool) -> Vec<(DVec2, f64)> {
@@ -327,6 +425,10 @@ impl Loop {
                 (p, w.max(1e-12))
             })
             .collect()
+    }
+
+    fn max_distance(&self, curve: &Curve, lo: usize, hi: usize) -> f64 {
+        (lo..=hi).fold(0.0, |m, i| m.max(distance(curve, self.pt(i))))
     }
 
     fn within(&self, curve: &Curve, lo: usize, hi: usize, tol: f64) -> bool {
@@ -370,7 +472,7 @@ impl Loop {
 
     /// Signed turn at vertex `k` (from the step before it to the step after it).
     fn turn(&self, k: usize) -> f64 {
-        self.turn_at(self.vert(k))
+        self.turns[k % self.turns.len()]
     }
 
     /// Signed turn at point `i`, between the directions from the point `scale` before it (along
@@ -407,17 +509,26 @@ impl Loop {
         s
     }
 
-    /// A circle through vertices `k ..= j` of the simplification, if one fits (see the module
-    /// notes).
-    fn circle_over(&self, k: usize, j: usize, ft: &FitTol, rmax: f64) -> Option<Curve> {
+    /// Whether the circle `(c, r)` (fitted to them) is an arc through vertices `k ..= j` of the
+    /// simplification (see the module notes).
+    fn arc_over(&self, k: usize, j: usize, c: DVec2, r: f64, ft: &FitTol, rmax: f64) -> bool {
+        self.arc_checks(k, j, c, r, ft, rmax).is_some()
+    }
+
+    fn arc_checks(
+        &self,
+        k: usize,
+        j: usize,
+        c: DVec2,
+        r: f64,
+        ft: &FitTol,
+        rmax: f64,
+    ) -> Option<()> {
         if j < k + 2 {
             return None;
         }
         let (lo, hi) = (self.vert(k), self.vert(j));
-        let curve = self.fit_circle(lo, hi, false)?;
-        let Curve::Circle { c, r } = curve else {
-            return None;
-        };
+        let curve = Curve::Circle { c, r };
         if !(r >= ft.tol && r <= rmax) {
             return None;
         }
@@ -438,7 +549,7 @@ impl Loop {
                 return None;
             }
         }
-        Some(curve)
+        Some(())
     }
 }
 
@@ -553,6 +664,9 @@ fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
         pts,
         scale: (TURN_SCALE * ft.tol).min(0.25 * perimeter),
         verts,
+        turns: Vec::new(),
+        prefix: Vec::new(),
+        origin: DVec2::ZERO,
         runs: Vec::new(),
     };
     // Start where the longest step of the simplification starts (the first of equals): a
@@ -568,6 +682,15 @@ fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
     lp.pts.rotate_left(shift);
     lp.verts = lp.verts.iter().map(|&v| (v + n - shift) % n).collect();
     lp.verts.sort_unstable();
+    lp.turns = lp.verts.iter().map(|&v| lp.turn_at(v)).collect();
+    lp.origin = lp.pts[0];
+    lp.prefix = Vec::with_capacity(n + 1);
+    let mut acc = Moments::default();
+    lp.prefix.push(acc);
+    for i in 0..n {
+        acc.add_segment(lp.pt(i) - lp.origin, lp.pt(i + 1) - lp.origin);
+        lp.prefix.push(acc);
+    }
 
     // Where a line from each vertex can reach (two pointers: a line that fits from k to j
     // fits from k + 1 to j), looking past a vertex or two that fail (a staircase's jog can
@@ -586,25 +709,71 @@ fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
         *to = jl;
         reach = jl;
     }
-    let mut arc_to: Vec<Vec<(usize, f64)>> = vec![Vec::new(); m];
-    for (k, ends) in arc_to.iter_mut().enumerate() {
-        let mut last = k + 1;
-        let mut j = k + 2;
+    // The ends an arc from vertex k can reach, from `floor` on. Kåsa's sums grow with the arc:
+    // each candidate end costs a solve and a check.
+    let half = FitTol {
+        tol: 0.5 * ft.tol,
+        ..*ft
+    };
+    let arc_ends = |k: usize, floor: usize| -> Vec<(usize, f64)> {
+        let mut ends = Vec::new();
+        let first = floor.max(k + 2);
+        if first > m {
+            return ends;
+        }
+        let mut kasa = Kasa::new(lp.pt(lp.vert(k)));
+        for i in lp.vert(k)..lp.vert(first - 1) {
+            kasa.add(lp.pt(i));
+        }
+        let mut last = first - 1;
+        let mut j = first;
         while j <= m && j <= last + LOOKAHEAD {
-            if let Some(Curve::Circle { r, .. }) = lp.circle_over(k, j, ft, rmax) {
-                ends.push((j, r));
-                last = j;
+            for i in lp.vert(j - 1)..lp.vert(j) {
+                kasa.add(lp.pt(i));
+            }
+            let (lo, hi) = (lp.vert(k), lp.vert(j));
+            let mut with_end = kasa.clone();
+            with_end.add(lp.pt(hi));
+            let mut fit = with_end.solve();
+            // Kåsa's fit is biased on short arcs: polish it there, and where it misses
+            // narrowly.
+            if let Some((c, r)) = fit {
+                // Not for what is plainly a line (a huge circle, or one that hardly bends).
+                let bends = r <= 2.0 * rmax && {
+                    let (u, v) = (lp.pt(lo) - c, lp.pt(hi) - c);
+                    let chord = cross(u, v).atan2(u.dot(v)).abs();
+                    hi - lo > lp.n() / 2 || arc_enough(r, chord, &half)
+                };
+                let miss = lp.max_distance(&Curve::Circle { c, r }, lo, hi);
+                if bends && miss <= 2.0 * ft.tol && (miss > ft.tol || hi - lo <= POLISH_POINTS) {
+                    fit = match lp.fit_circle(lo, hi, false) {
+                        Some(Curve::Circle { c, r }) => Some((c, r)),
+                        _ => None,
+                    };
+                }
+            }
+            if let Some((c, r)) = fit {
+                if lp.arc_over(k, j, c, r, ft, rmax) {
+                    ends.push((j, r));
+                    last = j;
+                }
             }
             j += 1;
         }
-    }
+        ends
+    };
     // The fewest runs from vertex 0 round to vertex m. A line costs 1; an arc costs a little
     // more, so lines win a tie, unless it leaves and ends the way the loop runs on either side
     // (a tool's round corner, which at the tolerance two or three lines may cover as well) —
     // a blunted sharp corner is then a short step and a line, not an arc.
+    //
+    // An arc from a vertex inside an arc already found (from a start no dearer) lies on the same
+    // circle, so only its ends beyond that one's can help: `cover` skips the rest, which keeps
+    // a big circle from being fitted again from each of its vertices.
     const NONE: usize = usize::MAX;
     let mut best = vec![(f64::INFINITY, NONE, false); m + 1];
     best[0] = (0.0, NONE, false);
+    let mut cover: Option<(f64, usize)> = None;
     for k in 0..m {
         let here = best[k].0;
         if !here.is_finite() {
@@ -615,7 +784,17 @@ fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
                 *slot = (here + 1.0, k, false);
             }
         }
-        for &(j, r) in &arc_to[k] {
+        let floor = match cover {
+            Some((cost, end)) if cost <= here && end > k => end + 1,
+            _ => 0,
+        };
+        let ends = arc_ends(k, floor);
+        if let Some(&(far, _)) = ends.last() {
+            if cover.is_none_or(|(cost, end)| far > end || here < cost) {
+                cover = Some((here, far));
+            }
+        }
+        for (j, r) in ends {
             // Tangent: turning at its ends no more than the arc itself turns over the
             // measuring scale, give or take the staircase's noise.
             let limit = lp.scale / r + TANGENT_NOISE;
@@ -770,8 +949,8 @@ fn refine_runs(lp: &mut Loop, ft: &FitTol) {
                 for t in 0..=back + fwd {
                     let b = at - back + t;
                     let (Some((c1, e1)), Some((c2, e2))) = (
-                        lp.refit_cost(&prev.curve, prev.lo, b, f64::INFINITY),
-                        lp.refit_cost(&next.curve, b, at + l2, f64::INFINITY),
+                        lp.line_and_residual(prev.lo, b),
+                        lp.line_and_residual(b, at + l2),
                     ) else {
                         continue;
                     };
