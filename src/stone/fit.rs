@@ -1,33 +1,54 @@
 //! Fitting traced loops back to maximal lines and arcs.
 //!
-//! A loop traced from the columns is a polygon of many short steps. It is read back in five
-//! passes, all deterministic:
+//! A loop traced from the columns is a polygon of many short steps, a staircase within half a
+//! column of the true outline. It is read back in six passes, all deterministic. Tolerances
+//! (see [`FitTol::for_resolution`]) are in columns: a run lies within `tol` = ¾ column of its
+//! line or circle.
 //!
-//! 1. **Corners.** A closed Douglas–Peucker simplification at `dp` (≈ ⅓ of a column) keeps the
-//!    vertices a straight or gently curved run can break at.
-//! 2. **Runs.** Starting at the sharpest vertex, the loop is cut greedily into runs: from each
-//!    start, the farthest vertex up to which the points lie within `tol` of one least-squares
-//!    line, and the farthest up to which they lie within `tol` of one least-squares circle. The
-//!    line wins unless the circle reaches strictly farther (lines are preferred). A circle must
-//!    span at least two simplified steps, turn one way only, and turn at most 60° at any inner
-//!    vertex, so a small square is not read as a circle. The last and the first run are joined
-//!    when one curve fits both; a loop that is one circular run is a circle.
-//! 3. **Fits.** Lines are total-least-squares fits of the run as a polyline (exact segment
-//!    moments), circles a Kåsa fit polished by Gauss–Newton on the geometric distance; both
-//!    leave out the run's first and last step when it has enough others, since those are the
-//!    ones a corner cuts off.
+//! 1. **Break candidates.** Long steps are divided (so that fits see every stretch), the loop
+//!    is smoothed over five points (the staircase averaged out) and simplified by a closed
+//!    Douglas–Peucker at ⅓ column; its vertices are where runs may break. The loop is numbered
+//!    from the start of the longest simplified step — a corner or the end of a straight
+//!    stretch, not the middle of a round one. Turns at the vertices are measured on the raw
+//!    points over 3 columns each way, so a corner shows and the staircase does not.
+//! 2. **Runs: the fewest.** For every vertex, how far a least-squares line from it stays within
+//!    `tol` of the points, and which later vertices a least-squares circle from it reaches
+//!    within `tol` (a circle must turn one way only, at most 65° at an inner vertex, stray from
+//!    its chord by more than `tol`, and span at least two simplified steps — so a small square
+//!    is not a circle). Both look past up to three failing vertices, since a staircase's jog
+//!    can spoil one end. Then a shortest path from the first vertex round to itself picks the
+//!    fewest runs; an arc costs a little more than a line (lines are preferred), except an arc
+//!    the loop enters and leaves tangentially (turning at its ends no more than the arc does),
+//!    which costs a little less — a tool's round corner, which at the tolerance two or three
+//!    lines may also cover, while a blunted sharp corner is a short step and a line. The last
+//!    and the first run are joined when one curve fits both; a loop that is one circular run is
+//!    a circle.
+//! 3. **Refinement.** A run of at most 32 steps whose points its two neighbours, refitted, take
+//!    within 1.5 `tol` is given to them (a staircase at a sharp corner reads as a tiny
+//!    chamfer). The break between two lines moves (up to 8 steps) to where the two lines fitted
+//!    on either side leave the least squared distance. Lines are then total-least-squares fits
+//!    of the run as a polyline (exact segment moments), circles a Kåsa fit polished by
+//!    Gauss–Newton on the geometric distance; both leave out the run's first and last step when
+//!    it has enough others, since those are the ones a corner cuts off.
 //! 4. **Merging.** Across all the loops of one reading, runs whose carriers agree within `tol`
 //!    (a line: the ends of each lie within `tol` of the other; a circle: centres and radii within
 //!    `tol`) get one common carrier fitted to all of them, so the pieces of a wall interrupted by
 //!    a crossing groove come out on one carrier and fuse in the shape. Neighbouring runs of a
 //!    loop on one carrier become one run.
-//! 5. **Ends.** Consecutive runs meet where their carriers cross, nearest the vertex between
-//!    them (within `junction`). A circle meeting a line almost tangentially (the distance of
-//!    the line from the centre within `tol` of the radius) meets it at the tangent point, and an
-//!    arc between two such lines is moved (keeping its radius) to touch both exactly — the round
-//!    corner a flat tool leaves. An arc whose ends are then off its circle is refitted through
-//!    them. Where carriers do not meet near the vertex, a short segment joins them. So every
-//!    loop stays closed and every line keeps its fitted carrier.
+//! 5. **Fillets.** An arc between two lines it nearly touches is refitted as the fillet that
+//!    touches both: only its radius is free, fitted to the points around the corner against
+//!    line, arc and line together (so it does not matter to which run the points near the
+//!    tangent points went).
+//! 6. **Ends.** Consecutive runs meet where their carriers cross, nearest the vertex between
+//!    them (within `junction`); a circle meeting a line tangentially meets it at the tangent
+//!    point. An arc whose ends are then off its circle is refitted through them. Where carriers
+//!    do not meet near the vertex, a short segment joins them. So every loop stays closed and
+//!    every line keeps its fitted carrier. A loop too small for two runs comes out as the
+//!    polygon of its simplified vertices, so no loop is lost.
+//!
+//! What the resolution allows: round corners of less than about six columns' radius read as
+//! chamfers or sharp corners; walls between column centres are read on the midline, so fillet
+//! radii are good to about a column and a half.
 
 use std::f64::consts::{PI, TAU};
 
