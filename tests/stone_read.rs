@@ -650,3 +650,71 @@ fn readings_are_deterministic() {
         .collect();
     assert_eq!(ia, ib);
 }
+
+#[test]
+fn the_walls_of_oblique_crossing_grooves_come_out_on_one_carrier_each() {
+    let (w, res) = (40.0, 0.1);
+    let mut s = stone(w, w, 10.0, res);
+    let c = v2(20.02, 19.97);
+    for angle in [0.5f64, 0.5 + FRAC_PI_2] {
+        let u = v2(angle.cos(), angle.sin());
+        groove(&mut s, c - u * 40.0, c + u * 40.0, 3.0, 1.0);
+    }
+    let sec = section(&s, -0.5);
+    // Four walls, each interrupted by the other groove: one carrier, two runs.
+    let walls: Vec<_> = sec
+        .lines()
+        .iter()
+        .filter(|l| l.dir.x.abs() > 1e-6 && l.dir.y.abs() > 1e-6)
+        .collect();
+    assert_eq!(walls.len(), 4, "{}", sec.listing());
+    for l in walls {
+        assert_eq!(l.runs.runs.len(), 2, "{}", sec.listing());
+        // 1.5 from the axis through c.
+        let off = (c - l.base).perp_dot(l.dir).abs();
+        assert!((off - 1.5).abs() <= res, "{off}");
+    }
+}
+
+#[test]
+fn a_grid_of_grooves_leaves_squares_of_three_classes() {
+    let (w, res) = (60.0, 0.25);
+    let mut s = stone(w, w, 5.0, res);
+    // Grooves 2 wide at x, y = 5, 15, …, 55: 8 × 8 squares inside, 4 × 8 along the edges,
+    // 4 × 4 in the corners.
+    let near = |t: f64| ((t - 5.0).rem_euclid(10.0) - 5.0).abs() > 4.0;
+    carve(&mut s, -1.0, |p| near(p.x) || near(p.y + 0.03));
+    let isl = islands(&s, 0.0);
+    assert_eq!(isl.len(), 49);
+    let count = |c: usize| isl.iter().filter(|i| i.class == c).count();
+    assert_eq!((count(0), count(1), count(2)), (4, 20, 25));
+    assert!(isl.iter().all(|i| i.class <= 2));
+    // The corner island comes first (row-major), then an edge piece.
+    assert_eq!((isl[0].class, isl[1].class), (0, 1));
+    for i in &isl {
+        assert_eq!(i.touches_border, i.class != 2);
+        assert_eq!(i.boundary.element_count(), 4, "{}", i.boundary.listing());
+    }
+}
+
+#[test]
+fn a_void_below_the_surface_shows_in_the_section_at_its_depth() {
+    let res = 0.1;
+    let mut s = stone(20.0, 20.0, 10.0, res);
+    let g = s.grid;
+    let c = v2(10.0, 10.0);
+    for iy in 0..g.ny {
+        for ix in 0..g.nx {
+            if (g.center(ix, iy) - c).length() < 4.0 {
+                s.remove(g.index(ix, iy), -6.0, -3.0);
+            }
+        }
+    }
+    let p = parts(&section(&s, -4.5));
+    assert_eq!((p.segments.len(), p.arcs.len(), p.circles.len()), (4, 0, 1));
+    assert!((p.circles[0].1 - 4.0).abs() <= res);
+    assert!(parts(&section(&s, -1.0)).circles.is_empty());
+    // The top is untouched: one level, one island.
+    assert_eq!(levels(&s).len(), 1);
+    assert_eq!(islands(&s, -4.5).len(), 1);
+}
