@@ -380,7 +380,8 @@ const SIGNATURE_LEN: usize = 32;
 
 /// The islands at height `z`: the connected components (4-connectivity) of columns whose top
 /// stands at least to `z` (within half of [`LEVEL_TOL`]), in row-major order of their first
-/// column (row 0 at y = 0).
+/// column (row 0 at y = 0). The top surface decides: a void below it does not split an island.
+/// Every island is reported, however small.
 ///
 /// Congruence: two islands are congruent when their areas agree within half a column along
 /// their perimeter, their perimeters within 5% + 4 columns, their principal second moments
