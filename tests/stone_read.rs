@@ -173,11 +173,7 @@ fn square_pocket(lo: f64, hi: f64, r: f64, res: f64, rtol: f64) {
         assert!(corner_near, "centre {c}");
     }
     // The loops are closed: every end is the end of another element.
-    let ends: Vec<DVec2> = sec
-        .elements()
-        .iter()
-        .flat_map(|e| element_ends(e))
-        .collect();
+    let ends: Vec<DVec2> = sec.elements().iter().flat_map(element_ends).collect();
     for p in &ends {
         let n = ends.iter().filter(|q| (**q - *p).length() < 1e-6).count();
         assert!(n >= 2, "open end at {p}: {}", sec.listing());
@@ -598,7 +594,8 @@ fn degenerate_stones_do_not_panic() {
         }
     }
     let _ = section(&c, -0.25);
-    assert_eq!(islands(&c, 0.0).len(), (g.len() / 2));
+    // Each standing column is a pin below the resolution, not an island.
+    assert!(islands(&c, 0.0).is_empty());
     let _ = levels(&c);
     let _ = profile(&c, v2(0.0, 0.0), v2(3.0, 3.0));
 }
@@ -717,4 +714,25 @@ fn a_void_below_the_surface_shows_in_the_section_at_its_depth() {
     // The top is untouched: one level, one island.
     assert_eq!(levels(&s).len(), 1);
     assert_eq!(islands(&s, -4.5).len(), 1);
+}
+
+#[test]
+fn pins_below_the_resolution_are_not_islands() {
+    // Where two passes only just meet, a column or two can stay at the top: no island.
+    let mut s = stone(10.0, 10.0, 2.0, 0.25);
+    carve(&mut s, -1.0, |p| {
+        (p - v2(5.0, 5.0)).length() > 0.3 && (p - v2(5.0, 5.0)).length() < 3.0
+    });
+    let all = islands(&s, -0.5);
+    assert_eq!(all.len(), 1, "only the stone round the ring");
+    // Three columns across is an island.
+    let mut s = stone(10.0, 10.0, 2.0, 0.25);
+    carve(&mut s, -1.0, |p| {
+        (p - v2(5.0, 5.0)).length() > 0.4 && (p - v2(5.0, 5.0)).length() < 3.0
+    });
+    assert_eq!(
+        islands(&s, -0.5).len(),
+        2,
+        "the pin three columns across stands"
+    );
 }

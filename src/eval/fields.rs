@@ -40,8 +40,8 @@ pub fn field(v: &Value, name: &Ident, target: Span) -> Result<Value, Diagnostic>
                 return Ok(Value::Num(Number::scalar(s.element_count() as f64)));
             }
             let els = s.elements();
-            let known = "`count`, and for a shape of one circle or arc `center` and `radius`, for one segment `start`, `end` and `length`";
-            if !matches!(n, "center" | "radius" | "start" | "end" | "length") {
+            let known = "`count`, and for a shape of one element `kind` (\"point\", \"segment\", \"arc\" or \"circle\"), for one circle or arc `center` and `radius`, for one segment `start`, `end` and `length`";
+            if !matches!(n, "kind" | "center" | "radius" | "start" | "end" | "length") {
                 return Err(unknown(v, name, known));
             }
             let one = match &els[..] {
@@ -59,6 +59,15 @@ pub fn field(v: &Value, name: &Ident, target: Span) -> Result<Value, Diagnostic>
                 }
             };
             match (n, one) {
+                ("kind", g) => Ok(Value::Str(
+                    match g {
+                        Geometry::Point(_) => "point",
+                        Geometry::Segment { .. } => "segment",
+                        Geometry::Arc { .. } => "arc",
+                        Geometry::Circle { .. } => "circle",
+                    }
+                    .into(),
+                )),
                 ("center", Geometry::Circle { center, .. } | Geometry::Arc { center, .. }) => {
                     Ok(Value::Point(*center))
                 }

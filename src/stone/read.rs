@@ -375,13 +375,16 @@ pub struct Island {
 /// plateau at `z` all count.
 const STAND_TOL: f32 = 0.5 * LEVEL_TOL as f32;
 
+/// Islands spanning fewer columns than this both ways are pins below the resolution.
+const MIN_ISLAND_SPAN: usize = 2;
+
 /// Quantiles in an island's signature.
 const SIGNATURE_LEN: usize = 32;
 
 /// The islands at height `z`: the connected components (4-connectivity) of columns whose top
 /// stands at least to `z` (within half of [`LEVEL_TOL`]), in row-major order of their first
 /// column (row 0 at y = 0). The top surface decides: a void below it does not split an island.
-/// Every island is reported, however small.
+/// Pins no more than two columns across both ways are left out: the grid cannot resolve them.
 ///
 /// Congruence: two islands are congruent when their areas agree within half a column along
 /// their perimeter, their perimeters within 5% + 4 columns, their principal second moments
@@ -404,11 +407,14 @@ pub fn islands(stone: &Stone, z: f64) -> Vec<Island> {
     let mut out: Vec<Island> = Vec::new();
     let ft = fit_tol(stone);
     let res = g.res;
+    let mut next_id = 0u32;
     for start in 0..g.len() {
         if label[start] != u32::MAX || !stands(start) {
             continue;
         }
-        let id = out.len() as u32;
+        // Ids count every component, reported or not, so a skipped pin never shares one.
+        let id = next_id;
+        next_id += 1;
         label[start] = id;
         stack.push(start);
         let (mut cells, mut touches) = (0usize, false);
@@ -451,6 +457,13 @@ pub fn islands(stone: &Stone, z: f64) -> Vec<Island> {
             if iy + 1 < ny {
                 visit(i + nx);
             }
+        }
+        // A pin no more than two columns across either way is below what the grid resolves (one
+        // column is one sample): where two passes only just meet, exact geometry leaves such
+        // hairline remnants, which no one would call an island.
+        let whole_stone = x1 - x0 + 1 == nx && y1 - y0 + 1 == ny;
+        if x1 - x0 < MIN_ISLAND_SPAN && y1 - y0 < MIN_ISLAND_SPAN && !whole_stone {
+            continue;
         }
         let nc = cells as f64;
         let (mx, my) = (sx / nc, sy / nc);

@@ -102,12 +102,16 @@ fn inset(_: &mut Interp, a: &Args) -> R {
     Ok(Value::shape(crate::shape::Shape::from_elements(elements)))
 }
 
-/// Whether a closed chain of the shape holds the point.
+/// Whether the region the shape's closed chains bound holds the point: an odd number of them
+/// go round it, so a point in a hole of a part (an island round a pocket) is not in the part.
 fn holds(s: &crate::shape::Shape, p: DVec2) -> bool {
-    paths::chains(s).iter().any(|c| {
-        c.is_closed()
-            && c.winding_number(cavalier_contours::core::math::Vector2::new(p.x, p.y)) != 0
-    })
+    let q = cavalier_contours::core::math::Vector2::new(p.x, p.y);
+    paths::chains(s)
+        .iter()
+        .filter(|c| c.is_closed() && c.winding_number(q) != 0)
+        .count()
+        % 2
+        == 1
 }
 
 /// `enclosing(parts, points)`: the parts (closed boundaries) that hold at least one of the
