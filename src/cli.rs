@@ -263,8 +263,7 @@ fn sim_inner(req: &SimRequest) -> Result<(), Diagnostic> {
         tools.push(gread::parse_tool_spec(t).map_err(|why| spec_error("tool", t, why))?);
     }
     let file = load(req.gcode)?;
-    let path =
-        gread::read_gcode(&file.text, &tools, stock.clone()).map_err(|d| d.in_file(&file))?;
+    let path = gread::read_gcode_named(&file.name, &file.text, &tools, stock.clone())?;
     let mut stone = Stone::new(
         &stock,
         req.resolution,

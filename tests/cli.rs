@@ -99,7 +99,7 @@ fn render_draws_an_svg_drawing_and_a_program() {
 
 #[test]
 fn every_command_has_help() {
-    for cmd in ["check", "run", "render", "match"] {
+    for cmd in ["check", "run", "render", "match", "sim", "repl", "builtins"] {
         let (code, out, _) = mgr(&[cmd, "--help"]);
         assert_eq!(code, 0);
         assert!(out.contains("Usage"), "{cmd}: {out}");
@@ -134,4 +134,109 @@ fn the_readme_tour_runs() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(out.trim(), "3", "two drawn squares and the emergent one");
+}
+
+#[test]
+fn sim_reads_other_cam_programs_g_code_and_measures_the_stone() {
+    let dir = std::env::temp_dir().join(format!("mgr-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let npy = dir.join("groove.npy");
+    let png = dir.join("groove.png");
+    let stl = dir.join("groove.stl");
+    let (code, out, err) = mgr(&[
+        "sim",
+        "tests/fixtures/gcode/groove.ngc",
+        "--stock",
+        "40x40x10",
+        "--tool",
+        "1=flat:2",
+        "--resolution",
+        "0.1",
+        "--heightmap",
+        npy.to_str().unwrap(),
+        "--png",
+        png.to_str().unwrap(),
+        "--stl",
+        stl.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    // A flat groove: w·d·L + π(w/2)²·d = 60 + 3.14 mm³, two levels, the stone in one piece.
+    let removed: f64 = out
+        .split("\"removed_volume\": ")
+        .nth(1)
+        .and_then(|r| r.split(',').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap();
+    assert!(
+        (removed - (60.0 + std::f64::consts::PI)).abs() < 1.0,
+        "{out}"
+    );
+    assert!(out.contains("{\"depth\": 1.0000"), "{out}");
+    assert!(out.contains("\"count\": 1, \"closed\": 0"), "{out}");
+    let header = std::fs::read(&npy).unwrap();
+    assert_eq!(&header[..6], b"\x93NUMPY");
+    assert!(dir.join("groove.json").exists());
+    assert!(std::fs::metadata(&png).unwrap().len() > 100);
+    assert!(std::fs::metadata(&stl).unwrap().len() > 84);
+}
+
+#[test]
+fn sim_names_the_line_and_word_it_cannot_read() {
+    let (code, _, err) = mgr(&[
+        "sim",
+        "tests/fixtures/gcode/canned-cycle.ngc",
+        "--stock",
+        "40x40x10",
+        "--tool",
+        "1=flat:2",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("mgr::gcode::unsupported"), "{err}");
+    assert!(err.contains("canned-cycle.ngc:5"), "{err}");
+    assert!(err.contains("G83"), "{err}");
+}
+
+#[test]
+fn sim_refuses_a_resolution_beyond_the_memory_limit_and_says_what_it_needs() {
+    let (code, _, err) = mgr(&[
+        "sim",
+        "tests/fixtures/gcode/groove.ngc",
+        "--stock",
+        "300x300x50",
+        "--tool",
+        "1=flat:2",
+        "--resolution",
+        "0.005",
+        "--memory-limit",
+        "1024",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("mgr::stone::memory"), "{err}");
+    assert!(err.contains("26.8 GiB"), "{err}");
+    assert!(err.contains("1.0 GiB"), "{err}");
+}
+
+#[test]
+fn sim_wants_every_tool_the_program_uses_and_good_specs() {
+    let (code, _, err) = mgr(&[
+        "sim",
+        "tests/fixtures/gcode/groove.ngc",
+        "--stock",
+        "40x40x10",
+        "--tool",
+        "2=flat:2",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("mgr::gcode::unknown-tool"), "{err}");
+    let (code, _, err) = mgr(&[
+        "sim",
+        "tests/fixtures/gcode/groove.ngc",
+        "--stock",
+        "40x40",
+        "--tool",
+        "1=cone:2",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("mgr::sim::spec"), "{err}");
 }

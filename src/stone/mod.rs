@@ -174,8 +174,11 @@ impl Stone {
             )
             .with_help(format!(
                 "use a coarser resolution (at {} mm it needs {}) or raise the limit",
-                res * 2.0,
-                human_bytes(Stone::memory_needed(stock, res * 2.0))
+                coarse_enough(stock, res, limit),
+                human_bytes(Stone::memory_needed(
+                    stock,
+                    coarse_enough(stock, res, limit)
+                ))
             )));
         }
         let (nx, ny) = grid_size(stock, res);
@@ -364,6 +367,29 @@ fn subtract_runs(runs: &[Run], lo: f32, hi: f32) -> Vec<Run> {
         }
     }
     out
+}
+
+/// The finest resolution of two significant digits at or above `res` that fits in `limit`.
+fn coarse_enough(stock: &Stock, res: f64, limit: u64) -> f64 {
+    let need = Stone::memory_needed(stock, res) as f64;
+    let guess = res * (need / limit.max(1) as f64).sqrt();
+    // Two significant digits as an integer over a power of ten, so the number prints cleanly.
+    let e = 1 - guess.log10().floor() as i32;
+    let p = 10f64.powi(e.abs());
+    let at = |m: f64| if e >= 0 { m / p } else { m * p };
+    let mut m = if e >= 0 {
+        (guess * p).ceil()
+    } else {
+        (guess / p).ceil()
+    };
+    // Rounding of the column count can leave it just over: step up until it fits.
+    for _ in 0..100 {
+        if Stone::memory_needed(stock, at(m)) <= limit {
+            break;
+        }
+        m += 1.0;
+    }
+    at(m)
 }
 
 fn grid_size(stock: &Stock, res: f64) -> (usize, usize) {
