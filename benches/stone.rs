@@ -181,6 +181,34 @@ fn main() {
         &stone,
         2.0,
     );
+    // Reading it back: a section, the islands (35 strips), levels; and the exports.
+    let timed = |name: &str, f: &mut dyn FnMut() -> String| {
+        let t = Instant::now();
+        let what = f();
+        println!(
+            "  {name}: {what}, {:.1} ms",
+            t.elapsed().as_secs_f64() * 1e3
+        );
+    };
+    timed("section at 0.5 mm", &mut || {
+        format!("{} elements", mgr::stone::read::section(&stone, -0.5).element_count())
+    });
+    timed("islands at 0.5 mm", &mut || {
+        format!("{} islands", mgr::stone::read::islands(&stone, -0.5).len())
+    });
+    timed("levels", &mut || {
+        format!("{} levels", mgr::stone::read::levels(&stone).len())
+    });
+    timed("binary STL", &mut || {
+        format!("{} bytes", mgr::stone::export::stl(&stone).len())
+    });
+    timed("height map .npy", &mut || {
+        format!("{} bytes", mgr::stone::export::npy_height_map(&stone).len())
+    });
+    timed("hillshade PNG", &mut || {
+        let png = mgr::stone::export::hillshade_png(&stone, &Default::default());
+        format!("{} bytes", png.map(|p| p.len()).unwrap_or(0))
+    });
     drop(stone);
 
     // 10 m as short strokes of 0.5 mm segments in every direction (as a drawing is made):
