@@ -191,7 +191,10 @@ fn main() {
         );
     };
     timed("section at 0.5 mm", &mut || {
-        format!("{} elements", mgr::stone::read::section(&stone, -0.5).element_count())
+        format!(
+            "{} elements",
+            mgr::stone::read::section(&stone, -0.5).element_count()
+        )
     });
     timed("islands at 0.5 mm", &mut || {
         format!("{} islands", mgr::stone::read::islands(&stone, -0.5).len())

@@ -120,20 +120,31 @@ fn the_language_reference_lists_every_builtin() {
 #[test]
 fn the_readme_tour_runs() {
     let readme = std::fs::read_to_string("README.md").unwrap();
-    let start = readme.find("```mgr").expect("a tour") + "```mgr".len();
-    let end = start + readme[start..].find("```").unwrap();
+    let blocks: Vec<&str> = readme
+        .split("```mgr")
+        .skip(1)
+        .filter_map(|b| b.split("```").next())
+        .collect();
+    // What each block prints.
+    let expected = [
+        "3",                                   // two drawn squares and the emergent one
+        "4 kinds of closed shapes at the top", // the V-carved grid's islands
+    ];
+    assert_eq!(blocks.len(), expected.len());
     let dir = std::env::temp_dir().join(format!("mgr-tour-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("tour.mgr");
-    std::fs::write(&file, &readme[start..end]).unwrap();
-    let (code, out, err) = mgr(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        dir.join("out").to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "{err}");
-    assert_eq!(out.trim(), "3", "two drawn squares and the emergent one");
+    for (k, (block, want)) in blocks.iter().zip(expected).enumerate() {
+        let file = dir.join(format!("tour-{k}.mgr"));
+        std::fs::write(&file, block).unwrap();
+        let (code, out, err) = mgr(&[
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "block {k}: {err}");
+        assert_eq!(out.trim(), want, "block {k}");
+    }
 }
 
 #[test]
