@@ -236,6 +236,8 @@ pub struct SimRequest<'a> {
     pub memory_limit_mib: u64,
     pub heightmap: Option<&'a Path>,
     pub png: Option<&'a Path>,
+    /// Contour lines on the render every so many mm.
+    pub contours: Option<f64>,
     pub stl: Option<&'a Path>,
     pub json: bool,
 }
@@ -291,7 +293,13 @@ fn sim_inner(req: &SimRequest) -> Result<(), Diagnostic> {
     if let Some(p) = req.png {
         write(
             p,
-            &export::hillshade_png(&stone, &export::ShadeOptions::default())?,
+            &export::hillshade_png(
+                &stone,
+                &export::ShadeOptions {
+                    contour_interval: req.contours,
+                    ..Default::default()
+                },
+            )?,
         )?;
     }
     if let Some(p) = req.stl {

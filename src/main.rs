@@ -97,6 +97,9 @@ enum Command {
         /// Write a shaded render here.
         #[arg(long)]
         png: Option<PathBuf>,
+        /// Draw contour lines on the render every so many mm of depth.
+        #[arg(long)]
+        contours: Option<f64>,
         /// Write a binary STL mesh of the carved stone here.
         #[arg(long)]
         stl: Option<PathBuf>,
@@ -167,6 +170,7 @@ fn main() -> ExitCode {
                 memory_limit,
                 heightmap,
                 png,
+                contours,
                 stl,
                 json,
             } => cli::sim(
@@ -178,6 +182,7 @@ fn main() -> ExitCode {
                     memory_limit_mib: memory_limit,
                     heightmap: heightmap.as_deref(),
                     png: png.as_deref(),
+                    contours,
                     stl: stl.as_deref(),
                     json,
                 },
