@@ -52,7 +52,7 @@ pub fn push_num(out: &mut String, x: f64) {
 }
 
 /// Comments may not contain parentheses; keep them plain.
-fn comment(out: &mut String, text: &str) {
+pub(crate) fn comment(out: &mut String, text: &str) {
     let clean: String = text
         .chars()
         .flat_map(|c| match c {
