@@ -4,7 +4,8 @@
 //! `MGR_REQUIRE_RS274` is set (CI sets it), when a missing `rs274` fails.
 
 use std::path::PathBuf;
-use std::process::Command;
+
+mod common;
 
 use glam::DVec3;
 use mgr::diag::SourceFile;
@@ -183,40 +184,16 @@ fn expected_moves(tp: &Toolpath, tools: Option<usize>) -> Vec<DVec3> {
     out
 }
 
-fn rs274() -> Option<PathBuf> {
-    // Looked up on PATH without running it: every run of rs274 shares a tool file in $HOME,
-    // so runs must not overlap (see `RS274`).
-    let found = std::env::var_os("PATH").and_then(|paths| {
-        std::env::split_paths(&paths)
-            .map(|d| d.join("rs274"))
-            .find(|p| p.is_file())
-    });
-    if let Some(p) = found {
-        return Some(p);
-    }
-    if std::env::var_os("MGR_REQUIRE_RS274").is_some() {
-        panic!(
-            "MGR_REQUIRE_RS274 is set but rs274 (Debian package linuxcnc-uspace) is not installed"
-        );
-    }
-    eprintln!("SKIPPED: rs274 is not installed (apt-get install linuxcnc-uspace): LinuxCNC's check of the G-code did not run");
-    None
-}
-
-/// rs274 runs one at a time: it keeps its tool table in a file under $HOME, and parallel runs
-/// were seen to lose their tools.
-static RS274: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
 fn check_with_rs274(tp: &Toolpath, name: &str) {
-    let Some(rs) = rs274() else { return };
-    let _one_at_a_time = RS274.lock().unwrap_or_else(|e| e.into_inner());
+    let Some(rs) = common::rs274::find() else {
+        return;
+    };
     let dir = std::env::temp_dir().join(format!("mgr-rs274-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let tbl = dir.join("tools.tbl");
     std::fs::write(&tbl, gcode::tool_table(tp)).unwrap();
     // GRBL's stricter arc check: radii at both ends must agree within 0.005 mm.
-    let ini = dir.join("grbl.ini");
-    std::fs::write(&ini, "[RS274NGC]\nCENTER_ARC_RADIUS_TOLERANCE_MM = 0.005\n").unwrap();
+    let ini = common::rs274::strict_ini(&dir);
     let mut files: Vec<(PathBuf, Option<usize>, bool)> = Vec::new();
     for (suffix, text) in gcode::write(tp, Dialect::LinuxCnc) {
         let p = dir.join(format!("{name}{suffix}.ngc"));
@@ -238,31 +215,8 @@ fn check_with_rs274(tp: &Toolpath, name: &str) {
         files.push((p, several.then(|| used[k]), true));
     }
     for (file, tool, strict) in files {
-        let canon = dir.join("out.canon");
-        let mut cmd = Command::new(&rs);
-        // rs274 keeps a parameter file in its working folder and a memory-mapped tool table
-        // in $HOME: both per run, so no run sees another's tools.
-        cmd.current_dir(&dir).env("HOME", &dir);
-        cmd.arg("-g");
-        if strict {
-            cmd.arg("-i").arg(&ini);
-        }
-        let out = cmd
-            .arg("-t")
-            .arg(&tbl)
-            .arg(&file)
-            .arg(&canon)
-            .stdin(std::process::Stdio::null())
-            .output()
-            .expect("rs274 runs");
-        assert!(
-            out.status.success(),
-            "rs274 rejected {}: {}{}",
-            file.display(),
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let got = canon_moves(&std::fs::read_to_string(&canon).unwrap());
+        let canon = common::rs274::run(&rs, &dir, &tbl, strict.then_some(ini.as_path()), &file);
+        let got = canon_moves(&canon);
         let want = expected_moves(tp, tool);
         assert_eq!(got.len(), want.len(), "{}: move count", file.display());
         for (g, w) in got.iter().zip(&want) {
