@@ -204,8 +204,12 @@ impl RotaryToolpath {
             (Some(x), Some(y)) => Some(x.max(y)),
             (x, y) => x.or(y),
         };
-        self.safe_z = self.safe_z.max(other.safe_z);
-        for mut block in other.blocks {
+        let safe_z = self.safe_z.max(other.safe_z);
+        raise(&mut self.blocks, self.safe_z, safe_z);
+        self.safe_z = safe_z;
+        let mut blocks = other.blocks;
+        raise(&mut blocks, other.safe_z, safe_z);
+        for mut block in blocks {
             let tool = &other.tools[block.tool];
             block.tool = match self.tools.iter().position(|t| t == tool) {
                 Some(i) => i,
@@ -214,17 +218,22 @@ impl RotaryToolpath {
                     self.tools.len() - 1
                 }
             };
-            // Rapids of the later job rise to the common safe radius.
-            for m in &mut block.moves {
-                if let RotaryMove::Rapid(p) = m {
-                    if p.z >= other.safe_z - 1e-12 {
-                        p.z = self.safe_z;
-                    }
-                }
-            }
             self.blocks.push(block);
         }
         Ok(())
+    }
+}
+
+/// Rapids at the safe radius `from` moved out to `to`.
+fn raise(blocks: &mut [RotaryBlock], from: f64, to: f64) {
+    for b in blocks {
+        for m in &mut b.moves {
+            if let RotaryMove::Rapid(p) = m {
+                if p.z == from {
+                    p.z = to;
+                }
+            }
+        }
     }
 }
 
@@ -1004,6 +1013,37 @@ mod tests {
         let mut w = Wrap::new(10.0, vbit(), 1.0);
         w.stepdown = Some(-0.5);
         assert_eq!(code(w), "mgr::rotary::bad-parameter");
+    }
+
+    #[test]
+    fn jobs_on_one_column_join_with_their_tools() {
+        let s =
+            Shape::from_elements([Element::segment(DVec2::new(0.0, 0.0), DVec2::new(3.0, 1.0))]);
+        let mut tp = wrap(&s, &Wrap::new(10.0, vbit(), 1.0)).unwrap();
+        let flat = Tool {
+            kind: ToolKind::Flat,
+            diameter: 2.0,
+            ..vbit()
+        };
+        let mut w = Wrap::new(10.0, flat, 0.5);
+        w.safe = 8.0;
+        tp.append(wrap(&s, &w).unwrap()).unwrap();
+        assert_eq!((tp.tools.len(), tp.blocks.len(), tp.safe_z), (2, 2, 18.0));
+        for b in &tp.blocks {
+            for m in &b.moves {
+                if let RotaryMove::Rapid(p) = m {
+                    assert_eq!(p.z, 18.0, "every rapid at the common safe radius");
+                }
+            }
+        }
+        let text = &write(&tp, Dialect::LinuxCnc).unwrap()[0].1;
+        let (t1, t2) = (text.find("T1 M6").unwrap(), text.find("T2 M6").unwrap());
+        assert!(t1 < t2 && text[t1..t2].contains("M5\n"), "{text}");
+        let other = wrap(&s, &Wrap::new(12.0, vbit(), 1.0)).unwrap();
+        assert_eq!(
+            tp.append(other).unwrap_err().code,
+            "mgr::rotary::other-column"
+        );
     }
 
     #[test]
