@@ -16,9 +16,13 @@
 //! - A = θ in degrees = y / R · 180/π,
 //! - Z = R − d (radially: depths are measured along the normal, towards the axis).
 //!
-//! With A turning the stock right-handedly about +X (positive A carries +Y towards +Z) the
-//! layout reads the right way round seen from outside the column; on a machine whose A turns
-//! the other way it comes out mirrored — mirror the layout in `y` for it. The layouts of
+//! Which way A turns decides whether the carving reads the right way round. When positive A
+//! turns the *stock* counter-clockwise seen from the +X end (right-handedly about +X, carrying
+//! +Y towards +Z), the layout reads the right way round seen from outside the column. RS274NGC
+//! words its convention for the tool: positive A is counter-clockwise seen from +X for the tool
+//! relative to the work, so a stock that turns for it turns the other way, and there the
+//! carving comes out mirrored: for such a machine mirror the layout in its x axis (y → −y)
+//! first. The G-code's header says which way it assumes. The layouts of
 //! [`crate::place`] on a [`Cylinder`] have their axes the other way round (x round, y up);
 //! [`from_column_layout`] turns one into a development without mirroring it.
 //!
@@ -678,6 +682,10 @@ fn header(out: &mut String, tp: &RotaryToolpath) {
     comment(
         out,
         "origin on the rotary axis at the column's end: X = x along the axis, Y = 0, Z = R - depth radially",
+    );
+    comment(
+        out,
+        "the layout reads unmirrored when positive A turns the stock counter-clockwise seen from +X",
     );
     for (i, t) in tp.tools.iter().enumerate() {
         comment(out, &format!("tool {}: {}", i + 1, t.describe()));
