@@ -113,6 +113,10 @@ pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
             crate::making::Making::Carved(stone) => {
                 Ok((Drawing::Picture(stone_picture(stone)), stone_listing(stone)))
             }
+            crate::making::Making::Placed(p) => Ok((
+                Drawing::Picture(placed_picture(p, over.as_deref())),
+                placed_listing(p),
+            )),
             other => Err(Diagnostic::error(
                 "mgr::eval::type-mismatch",
                 format!(
@@ -205,6 +209,13 @@ pub fn write_emits(emits: &[Emit], dir: &Path) -> Result<Vec<PathBuf>, Diagnosti
         if let Value::Making(m) = &e.value {
             if let crate::making::Making::Carved(stone) = m.as_ref() {
                 written.extend(write_stone(stone, &e.name, dir)?);
+                continue;
+            }
+            if let crate::making::Making::Placed(p) = m.as_ref() {
+                let over = e.over.as_ref().and_then(shape_of);
+                let placed = write_placed(p, over.as_deref(), &e.name, dir)
+                    .map_err(|d| d.with_label(e.span, "emitted here").in_file(&e.file))?;
+                written.extend(placed);
                 continue;
             }
         }
@@ -556,5 +567,103 @@ pub fn write_gcode(
     let tbl = dir.join(format!("{name}.tbl"));
     write(&tbl, gcode::tool_table(tp).as_bytes())?;
     out.push(tbl);
+    Ok(out)
+}
+
+/// A placed layout's unfolded state: the layout in black over the stone's unfolded outline
+/// (and the squinch's fold) in grey, or over the `over` shape when one is given.
+pub fn placed_picture(p: &crate::place::Placed, over: Option<&Shape>) -> Picture {
+    let s = &p.placement.surface;
+    let mut p2 = Picture::new();
+    let reference = match over {
+        Some(o) => o.elements(),
+        None => s.outline().into_iter().chain(s.folds()).collect(),
+    };
+    p2.push(Style::Reference, reference);
+    p2.push(Style::New, p.layout.elements());
+    p2
+}
+
+/// Six decimals, never `-0.000000`.
+fn fixed6(x: f64) -> String {
+    let s = format!("{x:.6}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
+        _ => s,
+    }
+}
+
+/// What a placed layout holds: the stone, the tool, what was placed, the paper's distortion or
+/// the rope's (or compass's) deviation from paper, and the layout's listing.
+pub fn placed_listing(p: &crate::place::Placed) -> String {
+    let pl = &p.placement;
+    let samples: usize = pl.curves.iter().map(|c| c.points.len()).sum();
+    let mut out = format!(
+        "surface: {}\ntool: {}\nlayout: {}\nplaced: {} curves, {} points, {} samples (chord error at most {} of the layout's size)\n",
+        pl.surface.describe(),
+        pl.tool.name(),
+        p.layout.summary(),
+        pl.curves.len(),
+        pl.points.len(),
+        samples,
+        p.sampling.rel
+    );
+    if let Some(d) = pl.distortion {
+        out.push_str(&format!(
+            "distortion: length error at most {} ({} mm), mean {}; angle error at most {} deg, mean {} deg\n",
+            fixed6(d.max_length),
+            fixed6(d.max_length_mm),
+            fixed6(d.mean_length),
+            fixed6(d.max_angle.to_degrees()),
+            fixed6(d.mean_angle.to_degrees())
+        ));
+    }
+    if let Some(d) = pl.deviation {
+        out.push_str(&format!(
+            "deviation from paper's circles: at most {} mm, mean {} mm",
+            fixed6(d.max_mm),
+            fixed6(d.mean_mm)
+        ));
+        if d.max_mm > 1e-6 {
+            out.push_str(&format!(
+                ", largest on element {} at ({}, {}, {})",
+                d.worst_element,
+                fixed6(d.worst_point.x),
+                fixed6(d.worst_point.y),
+                fixed6(d.worst_point.z)
+            ));
+        }
+        out.push('\n');
+    }
+    out.push_str("-- layout\n");
+    out.push_str(&p.layout.listing());
+    out
+}
+
+/// `NAME.png` (the placed curves on the stone, seen from the front and above), `NAME.svg` (the
+/// unfolded layout), `NAME.obj` (the placed curves as polylines in space, mm) and `NAME.txt`.
+pub fn write_placed(
+    p: &crate::place::Placed,
+    over: Option<&Shape>,
+    name: &str,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, Diagnostic> {
+    use crate::place::view;
+    let v = view::View::for_surface(&p.placement.surface, 800);
+    let files: Vec<(String, Vec<u8>)> = vec![
+        (format!("{name}.png"), view::png(&p.placement, &v)?),
+        (
+            format!("{name}.svg"),
+            picture_to_svg(&placed_picture(p, over), &SvgOptions::default()).into_bytes(),
+        ),
+        (format!("{name}.obj"), view::obj(&p.placement).into_bytes()),
+        (format!("{name}.txt"), placed_listing(p).into_bytes()),
+    ];
+    let mut out = Vec::new();
+    for (file, bytes) in files {
+        let path = dir.join(file);
+        write(&path, &bytes)?;
+        out.push(path);
+    }
     Ok(out)
 }

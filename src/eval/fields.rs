@@ -119,10 +119,65 @@ pub fn field(v: &Value, name: &Ident, target: Span) -> Result<Value, Diagnostic>
             "name" => Ok(Value::Str(r.name.as_str().into())),
             _ => Err(unknown(v, name, "`lhs`, `rhs` and `name`")),
         },
+        Value::Making(m) => match m.as_ref() {
+            crate::making::Making::Surface(s) => surface_field(v, s, name),
+            crate::making::Making::Placed(p) => match n {
+                "layout" => Ok(Value::shape(p.layout.clone())),
+                "surface" => Ok(Value::Making(std::rc::Rc::new(
+                    crate::making::Making::Surface(p.placement.surface.clone()),
+                ))),
+                "tool" => Ok(Value::Str(p.placement.tool.name().into())),
+                "count" => Ok(Value::Num(Number::scalar(
+                    (p.placement.curves.len() + p.placement.points.len()) as f64,
+                ))),
+                _ => Err(unknown(v, name, "`layout`, `surface`, `tool` and `count`")),
+            },
+            _ => Err(unknown(
+                v,
+                name,
+                "none: of the making values only stone surfaces and placed layouts have fields",
+            )),
+        },
         _ => Err(unknown(
             v,
             name,
-            "none: only points, vectors, lists, shapes, rules and derivations have fields",
+            "none: only points, vectors, lists, shapes, rules, derivations, stone surfaces and placed layouts have fields",
         )),
+    }
+}
+
+/// The fields of a stone surface: `kind` and `outline` (its unfolded boundary) for every stone,
+/// and its dimensions.
+fn surface_field(v: &Value, s: &crate::place::Surface, name: &Ident) -> Result<Value, Diagnostic> {
+    use crate::place::Surface;
+    let len = |x: f64| Ok(Value::Num(Number::length(x)));
+    match (name.name.as_str(), s) {
+        ("kind", _) => Ok(Value::Str(s.name().into())),
+        ("outline", _) => Ok(Value::shape(crate::shape::Shape::from_elements(
+            s.outline(),
+        ))),
+        ("radius", Surface::Cylinder(c)) => len(c.radius),
+        ("height", Surface::Cylinder(c)) => len(c.height),
+        ("proud", Surface::Cylinder(c)) => Ok(Value::Num(Number::scalar(c.proud))),
+        ("circumference", Surface::Cylinder(c)) => len(std::f64::consts::TAU * c.radius),
+        ("width", Surface::Squinch(q)) => len(q.width),
+        ("flat", Surface::Squinch(q)) => len(q.flat),
+        ("curve", Surface::Squinch(q)) => len(q.curve),
+        ("profile", Surface::Squinch(q)) => len(q.profile_length()),
+        ("radius", Surface::Hemisphere(h)) => len(h.radius),
+        ("rim", Surface::Hemisphere(h)) => len(std::f64::consts::FRAC_PI_2 * h.radius),
+        _ => {
+            let own = match s {
+                Surface::Cylinder(_) => ", `radius`, `height`, `proud` and `circumference`",
+                Surface::Squinch(_) => {
+                    ", `width`, `flat`, `curve` and `profile` (the profile's length)"
+                }
+                Surface::Hemisphere(_) => {
+                    ", `radius` and `rim` (the distance from the top to the rim along the surface)"
+                }
+                Surface::Archstone(_) => "",
+            };
+            Err(unknown(v, name, &format!("`kind`, `outline`{own}")))
+        }
     }
 }

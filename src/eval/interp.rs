@@ -141,6 +141,21 @@ impl Interp {
         self.calls.last()
     }
 
+    /// When a builtin runs inside a standard-library module: the innermost call in the
+    /// program's own code that led there (name, span, the caller's file), so that a library
+    /// function's failure is blamed on the user's call rather than on the library's text.
+    pub fn library_caller(&self) -> Option<(String, Span, Arc<SourceFile>)> {
+        let in_lib = |f: &SourceFile| f.name.starts_with("stdlib/");
+        if !in_lib(&self.file()) {
+            return None;
+        }
+        self.calls
+            .iter()
+            .rev()
+            .find(|(_, _, f)| !in_lib(f))
+            .cloned()
+    }
+
     /// Start the next input of a session (the REPL) with a fresh budget: the step count and
     /// call depth are per input, not per session, and nothing is left of an earlier run that
     /// stopped half-way.
@@ -900,6 +915,7 @@ fn check_emittable(v: &Value, span: Span) -> R<()> {
                 crate::making::Making::Job(_)
                     | crate::making::Making::Carved(_)
                     | crate::making::Making::Diagram(_)
+                    | crate::making::Making::Placed(_)
             ) =>
         {
             Ok(())
@@ -911,6 +927,15 @@ fn check_emittable(v: &Value, span: Span) -> R<()> {
         {
             Ok(())
         }
+        Value::Making(m) if matches!(m.as_ref(), crate::making::Making::Surface(_)) => Err(err(
+            CODE_TYPE,
+            "`emit` draws shapes, found a stone surface".to_string(),
+            span,
+            "not a shape",
+        )
+        .with_help(
+            "a stone is drawn with what is placed on it: emit `place(layout, surface, tool)`",
+        )),
         other => Err(err(
             CODE_TYPE,
             format!("`emit` draws shapes, found {}", other.type_name()),
@@ -918,7 +943,7 @@ fn check_emittable(v: &Value, span: Span) -> R<()> {
             "not a shape",
         )
         .with_help(
-            "emit a shape, a list of shapes (a strip), a rule (its diagram), a derivation, a carving job, a carved stone or a carving rule",
+            "emit a shape, a list of shapes (a strip), a rule (its diagram), a derivation, a carving job, a carved stone, a carving rule or a placed layout",
         )),
     }
 }

@@ -178,6 +178,15 @@ impl fmt::Display for Value {
                     s.grid.ny,
                     s.grid.res
                 ),
+                crate::making::Making::Surface(s) => write!(f, "surface: {}", s.describe()),
+                crate::making::Making::Placed(p) => write!(
+                    f,
+                    "placed layout: {} curves and {} points on a {} by {}",
+                    p.placement.curves.len(),
+                    p.placement.points.len(),
+                    p.placement.surface.name(),
+                    p.placement.tool.name()
+                ),
                 crate::making::Making::Job(j) => write!(
                     f,
                     "carving job: {} blocks, {} moves",

@@ -43,6 +43,11 @@ pub enum Making {
     Carved(Stone),
     /// A carving rule drawn before and after (thesis Figure 4.1).
     Diagram(Box<crate::stone::diagram::CarvingDiagram>),
+    /// A stone's surface a layout is placed on (thesis §4.1): a column, a squinch, a
+    /// hemisphere or an archstone.
+    Surface(crate::place::Surface),
+    /// A layout placed on a stone with paper, rope or compass (thesis §4.1).
+    Placed(Box<crate::place::Placed>),
 }
 
 /// Something the evaluator keeps for later (a function value), opaque to the making module.
@@ -65,6 +70,8 @@ impl Making {
             Making::Job(_) => "a carving job",
             Making::Carved(_) => "a carved stone",
             Making::Diagram(_) => "a carving rule",
+            Making::Surface(_) => "a stone surface",
+            Making::Placed(_) => "a placed layout",
         }
     }
 }

@@ -333,6 +333,74 @@ impl Surface {
         Ok(())
     }
 
+    /// A one-line description with fixed decimals (listings, `print`).
+    pub fn describe(&self) -> String {
+        use crate::shape::listing_num as num;
+        match self {
+            Surface::Cylinder(c) => format!(
+                "column of radius {} mm, {} mm tall, {} of its circumference proud of the wall",
+                num(c.radius),
+                num(c.height),
+                num(c.proud)
+            ),
+            Surface::Squinch(s) => format!(
+                "squinch {} mm wide, flat for {} mm, then curved on a radius of {} mm",
+                num(s.width),
+                num(s.flat),
+                num(s.curve)
+            ),
+            Surface::Hemisphere(h) => format!("hemisphere of radius {} mm", num(h.radius)),
+            Surface::Archstone(a) => {
+                let corners: Vec<String> = a
+                    .outline
+                    .iter()
+                    .map(|p| format!("({}, {})", num(p.x), num(p.y)))
+                    .collect();
+                format!("archstone with corners {}", corners.join(", "))
+            }
+        }
+    }
+
+    /// The stone's boundary in layout coordinates (its unfolded outline): the development's
+    /// rectangle on the column (the part standing proud) and the squinch, the rim on the
+    /// hemisphere (a circle of radius πR/2 in the azimuthal map), the face's polygon on an
+    /// archstone.
+    pub fn outline(&self) -> Vec<crate::shape::Element> {
+        use crate::shape::element::rectangle;
+        use crate::shape::Element;
+        match self {
+            Surface::Cylinder(c) => {
+                let half = PI * c.radius * c.proud;
+                rectangle(DVec2::new(-half, 0.0), DVec2::new(half, c.height))
+            }
+            Surface::Squinch(s) => {
+                let half = 0.5 * s.width;
+                rectangle(DVec2::new(-half, 0.0), DVec2::new(half, s.profile_length()))
+            }
+            Surface::Hemisphere(h) => vec![Element::circle(DVec2::ZERO, FRAC_PI_2 * h.radius)],
+            Surface::Archstone(a) => a
+                .edges()
+                .into_iter()
+                .map(|(p, q)| Element::segment(p, q))
+                .collect(),
+        }
+    }
+
+    /// Lines of the unfolded outline where the surface changes (the squinch's fold, where the
+    /// flat part turns into the curved one); none on the other stones.
+    pub fn folds(&self) -> Vec<crate::shape::Element> {
+        match self {
+            Surface::Squinch(s) if s.flat > 0.0 => {
+                let half = 0.5 * s.width;
+                vec![crate::shape::Element::segment(
+                    DVec2::new(-half, s.flat),
+                    DVec2::new(half, s.flat),
+                )]
+            }
+            _ => Vec::new(),
+        }
+    }
+
     /// Whether paper lies on the surface without stretching.
     pub fn is_developable(&self) -> bool {
         !matches!(self, Surface::Hemisphere(_))

@@ -231,8 +231,8 @@ pub struct Distortion {
     pub mean_angle: f64,
 }
 
-/// How far rope circles are from the paper circles of the same layout, measured along the
-/// surface on the development's rays from each centre (mm).
+/// How far rope (or compass) circles are from the paper circles of the same layout, measured
+/// along the surface on the development's rays from each centre (mm).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Deviation {
     pub max_mm: f64,
@@ -251,7 +251,8 @@ pub struct Placement {
     pub points: Vec<PlacedPoint>,
     /// Paper placements: how far from isometric (zero up to rounding on developable stones).
     pub distortion: Option<Distortion>,
-    /// Rope placements on developable stones: how far the rope's circles are from paper's.
+    /// Rope and compass placements on developable stones: how far their circles are from
+    /// paper's.
     pub deviation: Option<Deviation>,
 }
 
@@ -445,7 +446,7 @@ pub fn place(
         return Err(d);
     }
     let distortion = matches!(tool, Tool::Paper { .. }).then(|| distortion(surface, &elements));
-    let deviation = (tool == Tool::Rope && surface.is_developable())
+    let deviation = (matches!(tool, Tool::Rope | Tool::Compass) && surface.is_developable())
         .then(|| deviation(surface, &elements, reach));
     Ok(Placement {
         surface: surface.clone(),
@@ -876,8 +877,8 @@ pub fn distortion(surface: &Surface, elements: &[Element]) -> Distortion {
     d
 }
 
-/// Rope circles against paper circles on a developable stone, 720 rays per turn.
-fn deviation(surface: &Surface, elements: &[Element], reach: Reach) -> Deviation {
+/// Rope or compass circles against paper circles on a developable stone, 720 rays per turn.
+pub fn deviation(surface: &Surface, elements: &[Element], reach: Reach) -> Deviation {
     let mut dev = Deviation::default();
     let (mut n, mut sum) = (0usize, 0.0);
     for (i, e) in elements.iter().enumerate() {

@@ -5,6 +5,7 @@ mod constructions;
 mod core;
 mod definition;
 pub mod making;
+mod place;
 pub mod rules;
 pub mod schemas;
 mod shapes;
@@ -146,6 +147,7 @@ fn all() -> Vec<&'static Builtin> {
     v.extend(making::BUILTINS.iter());
     v.extend(definition::BUILTINS.iter());
     v.extend(stone::BUILTINS.iter());
+    v.extend(place::BUILTINS.iter());
     v
 }
 
