@@ -16,6 +16,7 @@ pub const STDLIB: &[(&str, &str)] = &[
     ),
     ("curving", include_str!("../../stdlib/curving.mgr")),
     ("extrusion", include_str!("../../stdlib/extrusion.mgr")),
+    ("placement", include_str!("../../stdlib/placement.mgr")),
     ("rotation", include_str!("../../stdlib/rotation.mgr")),
     ("subtraction", include_str!("../../stdlib/subtraction.mgr")),
     (

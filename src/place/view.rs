@@ -2,7 +2,8 @@
 //! `render::png` draws) and OBJ polylines.
 //!
 //! The view is an orthographic projection along a fixed direction per kind of stone (from the
-//! front and above; a squinch is looked up into from below). The stone is drawn as a light mesh
+//! front and above; a squinch is looked up into from below, a hemisphere down on from nearly
+//! over its top). The stone is drawn as a light mesh
 //! of its parameter lines. A sample is on the far side when the surface's normal there faces
 //! away from the viewer; far-side curves and mesh lines are drawn dimmed. Same input, same
 //! bytes: no randomness, no dates, a fixed drawing order.
@@ -30,6 +31,9 @@ impl View {
         let toward = match s {
             // Looked up into: the curved part overhangs.
             Surface::Squinch(_) => DVec3::new(-0.45, -1.0, -0.35),
+            // Looked down on, nearly along its axis, as the boss stands out of a portal: a
+            // pattern drawn about the top is seen whole.
+            Surface::Hemisphere(_) => DVec3::new(-0.3, -0.55, 1.0),
             _ => DVec3::new(-0.45, -1.0, 0.6),
         }
         .normalize();

@@ -505,12 +505,16 @@ fn seam_gap(_: &mut Interp, a: &Args) -> R {
             )
             .with_help("wrap the strip round a whole column, `column(radius, height)`, to see whether it closes"));
     }
-    let b = p.layout.bounds();
-    let (lo, hi) = if b.is_empty() {
-        (0.0, 0.0)
-    } else {
-        (b.lo.x, b.hi.x)
-    };
+    // The drawn extent (arcs as drawn, not their whole circles).
+    let (lo, hi) = p
+        .layout
+        .elements()
+        .iter()
+        .map(|e| e.bounds())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (a, b)| {
+            (lo.min(a.x), hi.max(b.x))
+        });
+    let (lo, hi) = if lo <= hi { (lo, hi) } else { (0.0, 0.0) };
     if ((hi - lo) - turn).abs() > 1e-9 * turn {
         return Err(a
             .error(
