@@ -599,13 +599,13 @@ pub fn placed_listing(p: &crate::place::Placed) -> String {
     let pl = &p.placement;
     let samples: usize = pl.curves.iter().map(|c| c.points.len()).sum();
     let mut out = format!(
-        "surface: {}\ntool: {}\nlayout: {}\nplaced: {} curves, {} points, {} samples (chord error at most {} of the layout's size)\n",
+        "surface: {}\ntool: {}\nlayout: {}\nplaced: {}, {}, {} (chord error at most {} of the layout's size)\n",
         pl.surface.describe(),
         pl.tool.name(),
         p.layout.summary(),
-        pl.curves.len(),
-        pl.points.len(),
-        samples,
+        eval::value::counted(pl.curves.len(), "curve"),
+        eval::value::counted(pl.points.len(), "point"),
+        eval::value::counted(samples, "sample"),
         p.sampling.rel
     );
     if let Some(d) = pl.distortion {

@@ -181,9 +181,9 @@ impl fmt::Display for Value {
                 crate::making::Making::Surface(s) => write!(f, "surface: {}", s.describe()),
                 crate::making::Making::Placed(p) => write!(
                     f,
-                    "placed layout: {} curves and {} points on a {} by {}",
-                    p.placement.curves.len(),
-                    p.placement.points.len(),
+                    "placed layout: {} and {} on a {} by {}",
+                    counted(p.placement.curves.len(), "curve"),
+                    counted(p.placement.points.len(), "point"),
                     p.placement.surface.name(),
                     p.placement.tool.name()
                 ),
@@ -201,5 +201,14 @@ impl fmt::Display for Value {
 impl fmt::Debug for Value {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         fmt::Display::fmt(self, f)
+    }
+}
+
+/// "1 curve", "2 curves".
+pub fn counted(n: usize, what: &str) -> String {
+    if n == 1 {
+        format!("1 {what}")
+    } else {
+        format!("{n} {what}s")
     }
 }

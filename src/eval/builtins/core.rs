@@ -241,16 +241,20 @@ fn assert(_: &mut Interp, a: &Args) -> R {
 
 /// `require(condition, message)`: a parameter check for library functions. When it fails, the
 /// diagnostic points at the call of the enclosing function in the caller's code — the place
-/// the wrong value came from — not at the library's text.
+/// the wrong value came from — not at the library's text (from a standard-library helper, at
+/// the program's call that led to it).
 fn require(i: &mut Interp, a: &Args) -> R {
     if a.bool(0)? {
         return Ok(Value::None);
     }
     let msg = a.string(1)?.to_string();
-    match i.current_call() {
+    // Inside the standard library, the call in the program's own code (a library function may
+    // call its own helpers); elsewhere the enclosing function's call.
+    let call = i.library_caller().or_else(|| i.current_call().cloned());
+    match call {
         Some((name, span, file)) => Err(Diagnostic::error("mgr::eval::parameter", msg)
-            .with_label(*span, format!("in this call of `{name}`"))
-            .in_file(file)),
+            .with_label(span, format!("in this call of `{name}`"))
+            .in_file(&file)),
         None => {
             Err(Diagnostic::error("mgr::eval::parameter", msg)
                 .with_label(a.span(0), "this is false"))

@@ -13,7 +13,7 @@ use glam::DVec2;
 use super::{opt, req, Args, Builtin, Ty, RANGE, TYPE};
 use crate::diag::Diagnostic;
 use crate::eval::interp::Interp;
-use crate::eval::value::{Number, Value};
+use crate::eval::value::{counted, Number, Value};
 use crate::making::Making;
 use crate::place::measure::{self, Measure};
 use crate::place::{
@@ -465,11 +465,11 @@ fn gap(_: &mut Interp, a: &Args) -> R {
                 1,
                 MISMATCH,
                 format!(
-                    "the placements do not match curve for curve: {} curves and {} points against {} and {}",
-                    p.placement.curves.len(),
-                    p.placement.points.len(),
-                    q.placement.curves.len(),
-                    q.placement.points.len()
+                    "the placements do not match curve for curve: {} and {} against {} and {}",
+                    counted(p.placement.curves.len(), "curve"),
+                    counted(p.placement.points.len(), "point"),
+                    counted(q.placement.curves.len(), "curve"),
+                    counted(q.placement.points.len(), "point")
                 ),
             )
             .with_help("compare two placements of the same layout")
