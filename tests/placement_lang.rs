@@ -325,6 +325,10 @@ fn each_diagnostic_from_a_program() {
             "let c = column(100mm, 300mm)\nlet g = gap(place(circle((0, 100), 40mm), c, \"paper\"), place(grid((0, 150), 40mm, 6), c, \"paper\"))",
         ),
         (
+            "gap-too-fine",
+            "let c = column(100mm, 300mm)\nlet g = gap(place(circle((0, 100), 40mm), c, \"paper\", sampling: 1e-10), place(circle((0, 100), 40mm), c, \"rope\", sampling: 1e-10))",
+        ),
+        (
             "radius-of-lines",
             "let r = radius_on(place(segment((0, 10), (50, 60)), column(100mm, 300mm), \"paper\"))",
         ),

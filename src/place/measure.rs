@@ -154,9 +154,27 @@ fn to_polyline(x: DVec3, line: &[DVec3]) -> f64 {
     }
 }
 
+/// The most sample-to-piece distances [`gap`] computes (it compares every sample of a curve with
+/// every piece of its partner).
+pub const GAP_BUDGET: usize = 200_000_000;
+
+/// How many sample-to-piece distances [`gap`] would compute for two placements.
+pub fn gap_work(a: &Placement, b: &Placement) -> usize {
+    a.curves
+        .iter()
+        .zip(&b.curves)
+        .map(|(p, q)| {
+            2usize
+                .saturating_mul(p.points.len())
+                .saturating_mul(q.points.len())
+        })
+        .fold(0usize, usize::saturating_add)
+}
+
 /// How far apart two placements are in space: curve by curve in order (and point by point),
 /// the largest distance from a sample of one to the other's curve, both ways. 0 when they draw
-/// the same curves; `None` when they do not have as many curves and points.
+/// the same curves; `None` when they do not have as many curves and points. The caller checks
+/// [`gap_work`] against [`GAP_BUDGET`] first.
 pub fn gap(a: &Placement, b: &Placement) -> Option<f64> {
     if a.curves.len() != b.curves.len() || a.points.len() != b.points.len() {
         return None;

@@ -458,6 +458,19 @@ fn radius_on(_: &mut Interp, a: &Args) -> R {
 /// `gap(a, b)`: the largest distance in space between two placements' curves, curve by curve.
 fn gap(_: &mut Interp, a: &Args) -> R {
     let (p, q) = (placed_arg(a, 0)?, placed_arg(a, 1)?);
+    let work = measure::gap_work(&p.placement, &q.placement);
+    if work > measure::GAP_BUDGET {
+        return Err(a
+            .error(
+                1,
+                "mgr::place::sampling",
+                format!(
+                    "comparing these placements would take {work} distance computations, more than {}",
+                    measure::GAP_BUDGET
+                ),
+            )
+            .with_help("place the layouts with a coarser `sampling` to compare them"));
+    }
     measure::gap(&p.placement, &q.placement)
         .map(length)
         .ok_or_else(|| {
@@ -556,7 +569,7 @@ fn meet(i: &mut Interp, a: &Args) -> R {
 /// the stone into equal angles at its centre.
 fn divide_on(i: &mut Interp, a: &Args) -> R {
     let (c, r) = circle_arg(a, 0)?;
-    let n = a.int_in(1, 1, 100_000)? as usize;
+    let n = a.int_in(1, 1, 10_000)? as usize;
     let surface = surface_arg(a, 2)?;
     let tool = tool_arg(a, 3, false)?;
     let start = if a.has(4) { a.angle(4)? } else { 0.0 };
