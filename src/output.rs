@@ -117,6 +117,9 @@ pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
                 Drawing::Picture(placed_picture(p, over.as_deref())),
                 placed_listing(p),
             )),
+            crate::making::Making::RotaryJob(tp) => {
+                Ok((Drawing::Picture(rotary_picture(tp)), rotary_listing(tp)))
+            }
             other => Err(Diagnostic::error(
                 "mgr::eval::type-mismatch",
                 format!(
@@ -236,6 +239,9 @@ pub fn write_emits(emits: &[Emit], dir: &Path) -> Result<Vec<PathBuf>, Diagnosti
         if let Value::Making(m) = &e.value {
             if let crate::making::Making::Job(tp) = m.as_ref() {
                 written.extend(write_gcode(tp, &e.name, dir)?);
+            }
+            if let crate::making::Making::RotaryJob(tp) = m.as_ref() {
+                written.extend(write_rotary(tp, &e.name, dir)?);
             }
         }
         if let Value::Derivation(d) = &e.value {
@@ -519,6 +525,90 @@ pub fn write_stone(
         write(&p, &bytes)?;
         out.push(p);
     }
+    Ok(out)
+}
+
+/// A rotary job unrolled: the column's development (x round it, y along it, as `place`
+/// draws it) with its proud part's outline in grey and the cutting moves in colour.
+pub fn rotary_picture(tp: &crate::toolpath::rotary::RotaryToolpath) -> Picture {
+    use crate::toolpath::rotary::RotaryMove;
+    let r = tp.column.radius;
+    let round = |a: f64| a.to_radians() * r;
+    let mut p = Picture::new();
+    let half = std::f64::consts::PI * r * tp.column.proud;
+    let length = tp.column.length.unwrap_or_else(|| {
+        tp.blocks
+            .iter()
+            .flat_map(|b| b.moves.iter().map(|m| m.end().x))
+            .fold(0.0f64, f64::max)
+    });
+    p.push(
+        Style::Reference,
+        crate::shape::element::rectangle(
+            glam::DVec2::new(-half, 0.0),
+            glam::DVec2::new(half, length.max(1e-3)),
+        ),
+    );
+    for (k, b) in tp.blocks.iter().enumerate() {
+        let mut els = Vec::new();
+        let mut at: Option<crate::toolpath::rotary::Axes> = None;
+        for m in &b.moves {
+            let end = m.end();
+            if let (RotaryMove::Feed(_), Some(from)) = (m, at) {
+                // Only what cuts: the tool below the column's surface at both ends.
+                if from.z < r && end.z < r {
+                    let a = glam::DVec2::new(round(from.a), from.x);
+                    let q = glam::DVec2::new(round(end.a), end.x);
+                    if (q - a).length() > 1e-9 {
+                        els.push(crate::shape::Element::segment(a, q));
+                    }
+                }
+            }
+            at = Some(end);
+        }
+        p.push(Style::Highlight(k as u8), els);
+    }
+    p
+}
+
+/// A summary of a rotary job: the column, the tools, the blocks.
+pub fn rotary_listing(tp: &crate::toolpath::rotary::RotaryToolpath) -> String {
+    let mut out = format!(
+        "column: {}\nA axis: turns about X; A = y/R in degrees\nsafe radius: {} mm\n",
+        tp.column.describe(),
+        tp.safe_z
+    );
+    for (i, t) in tp.tools.iter().enumerate() {
+        out.push_str(&format!("tool {}: {}\n", i + 1, t.describe()));
+    }
+    for b in &tp.blocks {
+        out.push_str(&format!(
+            "tool {}: {} — {} moves\n",
+            b.tool + 1,
+            b.rule,
+            b.moves.len()
+        ));
+    }
+    out.push_str("GRBL: not written (GRBL 1.1 has no A axis)\n");
+    out
+}
+
+/// `NAME.ngc` (LinuxCNC, four axes) and `NAME.tbl` for a rotary job.
+pub fn write_rotary(
+    tp: &crate::toolpath::rotary::RotaryToolpath,
+    name: &str,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, Diagnostic> {
+    use crate::toolpath::{gcode::Dialect, rotary};
+    let mut out = Vec::new();
+    for (suffix, text) in rotary::write(tp, Dialect::LinuxCnc)? {
+        let p = dir.join(format!("{name}{suffix}.ngc"));
+        write(&p, text.as_bytes())?;
+        out.push(p);
+    }
+    let tbl = dir.join(format!("{name}.tbl"));
+    write(&tbl, rotary::tool_table(tp).as_bytes())?;
+    out.push(tbl);
     Ok(out)
 }
 

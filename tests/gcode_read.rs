@@ -175,17 +175,16 @@ fn every_example_file_reads_back_as_the_ir_that_wrote_it() {
             }
         }
     }
-    // Every G-code file in examples/out was checked.
+    // Every 3-axis G-code file in examples/out was checked (rotary jobs, with their A axis,
+    // are checked by rs274 in tests/rotary.rs).
     let on_disk = std::fs::read_dir("examples/out")
         .unwrap()
         .filter(|e| {
-            let n = e
-                .as_ref()
-                .unwrap()
-                .file_name()
-                .to_string_lossy()
-                .to_string();
-            n.ends_with(".ngc") || n.ends_with(".grbl.nc")
+            let p = e.as_ref().unwrap().path();
+            let n = p.file_name().unwrap().to_string_lossy().to_string();
+            let rotary =
+                std::fs::read_to_string(&p).is_ok_and(|t| t.starts_with("(mgr rotary toolpath"));
+            (n.ends_with(".ngc") || n.ends_with(".grbl.nc")) && !rotary
         })
         .count();
     assert_eq!(files, on_disk);

@@ -264,3 +264,37 @@ fn the_g_code_of_a_tiny_rotary_job_is_snapshotted() {
     insta::assert_snapshot!("tiny-rotary.tbl", rotary::tool_table(&tp));
     check_with_rs274(&tp, "tiny");
 }
+
+#[test]
+fn every_rotary_job_of_the_examples_passes_linuxcnc() {
+    use mgr::diag::SourceFile;
+    use mgr::eval::{run_source, Loader, Value};
+    use mgr::making::Making;
+    let mut found = 0;
+    for entry in std::fs::read_dir("examples").unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "mgr") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        if !text.contains("carve_column") {
+            continue;
+        }
+        let file = SourceFile::new(path.display().to_string(), text);
+        let out = run_source(&file, Loader::default());
+        assert!(!out.has_errors(), "{}", path.display());
+        for e in &out.emits {
+            if let Value::Making(m) = &e.value {
+                if let Making::RotaryJob(tp) = m.as_ref() {
+                    check_with_rs274(tp, &e.name);
+                    // And the checked-in file is this job's G-code.
+                    let on_disk =
+                        std::fs::read_to_string(format!("examples/out/{}.ngc", e.name)).unwrap();
+                    assert_eq!(on_disk, rotary::write(tp, Dialect::LinuxCnc).unwrap()[0].1);
+                    found += 1;
+                }
+            }
+        }
+    }
+    assert!(found > 0, "the column example carves round its column");
+}

@@ -916,6 +916,7 @@ fn check_emittable(v: &Value, span: Span) -> R<()> {
                     | crate::making::Making::Carved(_)
                     | crate::making::Making::Diagram(_)
                     | crate::making::Making::Placed(_)
+                    | crate::making::Making::RotaryJob(_)
             ) =>
         {
             Ok(())

@@ -187,6 +187,13 @@ impl fmt::Display for Value {
                     p.placement.surface.name(),
                     p.placement.tool.name()
                 ),
+                crate::making::Making::RotaryJob(j) => write!(
+                    f,
+                    "rotary carving job on a column of radius {} mm: {} blocks, {} moves",
+                    j.column.radius,
+                    j.blocks.len(),
+                    j.move_count()
+                ),
                 crate::making::Making::Job(j) => write!(
                     f,
                     "carving job: {} blocks, {} moves",

@@ -48,6 +48,8 @@ pub enum Making {
     Surface(crate::place::Surface),
     /// A layout placed on a stone with paper, rope or compass (thesis §4.1).
     Placed(Box<crate::place::Placed>),
+    /// A layout carved round a column on a rotary A axis.
+    RotaryJob(Box<crate::toolpath::rotary::RotaryToolpath>),
 }
 
 /// Something the evaluator keeps for later (a function value), opaque to the making module.
@@ -72,6 +74,7 @@ impl Making {
             Making::Diagram(_) => "a carving rule",
             Making::Surface(_) => "a stone surface",
             Making::Placed(_) => "a placed layout",
+            Making::RotaryJob(_) => "a rotary carving job",
         }
     }
 }

@@ -6,6 +6,7 @@ mod core;
 mod definition;
 pub mod making;
 mod place;
+mod rotary;
 pub mod rules;
 pub mod schemas;
 mod shapes;
@@ -147,6 +148,7 @@ fn all() -> Vec<&'static Builtin> {
     v.extend(making::BUILTINS.iter());
     v.extend(definition::BUILTINS.iter());
     v.extend(stone::BUILTINS.iter());
+    v.extend(rotary::BUILTINS.iter());
     v.extend(place::BUILTINS.iter());
     v
 }
