@@ -390,7 +390,7 @@ const SIGNATURE_LEN: usize = 32;
 /// their perimeter, their perimeters within 5% + 4 columns, their principal second moments
 /// within what moving the outline by half a column can change (½ res × perimeter × r²max), and
 /// the distances of their fitted outlines from their centroids — sampled every half column
-/// along the outline, as 32 quantiles — within 1.5 columns each. All of these are invariant
+/// along the outline, as 32 quantiles — within 1.5 columns and 1 % of the island's size each. All of these are invariant
 /// under rotation, reflection and translation and insensitive to how the grid falls on the
 /// island. Each island joins the class of the first earlier class representative it is
 /// congruent to, or starts a new class.
@@ -598,8 +598,12 @@ fn congruent(a: &Island, b: &Island, res: f64) -> bool {
     a.signature
         .iter()
         .zip(&b.signature)
-        .all(|(x, y)| (x - y).abs() <= 1.5 * res)
+        .all(|(x, y)| (x - y).abs() <= 1.5 * res + SIGNATURE_REL * rmax)
 }
+
+/// Relative part of the signature tolerance: the fitted outlines of two large congruent
+/// islands differ by a little more than a column where their arcs fall differently on the grid.
+const SIGNATURE_REL: f64 = 0.01;
 
 /// Number the congruence classes in order of first appearance.
 fn classify(islands: &mut [Island], res: f64) {

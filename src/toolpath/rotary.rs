@@ -779,6 +779,60 @@ pub fn tool_table(tp: &RotaryToolpath) -> String {
     out
 }
 
+/// Depth of the shell of the column the development models (mm): deep enough for any cut a
+/// tool's flutes allow, shallow enough that the curvature across it stays small.
+pub fn development_shell(column: &Column) -> f64 {
+    (column.radius / 2.0).min(50.0)
+}
+
+/// The job as 3-axis moves on the column's development, for the voxel stone: x round the column
+/// (arc length R·A at the surface, 0 at A = 0), y along it (X), z the height above the surface
+/// (Z − R). A straight move in (X, A) is straight in the development, so the moves map one to
+/// one. The tool is taken as cutting a plane: exact along the column, and across it off by the
+/// surface's sagitta over the tool's half width, R − √(R² − (D/2)²) — 0.0075 mm for a 3 mm
+/// tool on a 150 mm column, below any resolution worth simulating.
+pub fn development(tp: &RotaryToolpath) -> super::ir::Toolpath {
+    use super::ir::{Block, Move, Stock, Toolpath};
+    use glam::DVec3;
+    let r = tp.column.radius;
+    let at = |a: &Axes| DVec3::new(a.a.to_radians() * r, a.x, a.z - r);
+    let length = tp.column.length.unwrap_or_else(|| {
+        tp.blocks
+            .iter()
+            .flat_map(|b| b.moves.iter().map(|m| m.end().x))
+            .fold(0.0f64, f64::max)
+    });
+    Toolpath {
+        stock: Stock::Block {
+            width: std::f64::consts::TAU * r * tp.column.proud,
+            depth: length.max(1e-3),
+            thickness: development_shell(&tp.column),
+            material: format!("the development of a {}", tp.column.describe()),
+        },
+        tools: tp.tools.clone(),
+        safe_z: tp.safe_z - r,
+        blocks: tp
+            .blocks
+            .iter()
+            .enumerate()
+            .map(|(k, b)| Block {
+                phase: k as u32 + 1,
+                phase_name: b.rule.clone(),
+                rule: b.rule.clone(),
+                tool: b.tool,
+                moves: b
+                    .moves
+                    .iter()
+                    .map(|m| match m {
+                        RotaryMove::Rapid(a) => Move::Rapid(at(a)),
+                        RotaryMove::Feed(a) => Move::Linear(at(a)),
+                    })
+                    .collect(),
+            })
+            .collect(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -55,9 +55,14 @@ fn depth_z(a: &Args, i: usize) -> Result<f64, Diagnostic> {
 
 /// `simulate(job, resolution)`: the stone after every move of the job.
 fn simulate(_: &mut Interp, a: &Args) -> R {
+    let developed;
     let tp = match a.value(0) {
         Some(Value::Making(m)) => match m.as_ref() {
             Making::Job(tp) => tp,
+            Making::RotaryJob(rt) => {
+                developed = crate::toolpath::rotary::development(rt);
+                &developed
+            }
             other => {
                 return Err(a.error(
                     0,
@@ -88,6 +93,12 @@ fn simulate(_: &mut Interp, a: &Args) -> R {
     };
     let mut stone = Stone::new(&tp.stock, res, crate::stone::DEFAULT_MEMORY_LIMIT)
         .map_err(|d| d.with_label(a.span(1), "at this resolution"))?;
+    if let Some(Value::Making(m)) = a.value(0) {
+        if let Making::RotaryJob(rt) = m.as_ref() {
+            // The development is centred on A = 0, as the column's proud part is.
+            stone.grid.origin.x = -std::f64::consts::PI * rt.column.radius * rt.column.proud;
+        }
+    }
     sim::simulate(&mut stone, tp, &sim::SimOptions { progress: true })
         .map_err(|d| d.with_label(a.span(0), "simulating this job"))?;
     Ok(Value::Making(Rc::new(Making::Carved(stone))))
@@ -222,7 +233,7 @@ fn carving_rule(_: &mut Interp, a: &Args) -> R {
 
 #[rustfmt::skip]
 pub static BUILTINS: &[Builtin] = &[
-    Builtin { name: "simulate", params: &[req("job", Ty::Any), opt("resolution", Ty::Length)], variadic: false, ret: Ty::Any, doc: "the stone after every move of a carving job, as columns of `resolution` (0.1 mm)", run: simulate },
+    Builtin { name: "simulate", params: &[req("job", Ty::Any), opt("resolution", Ty::Length)], variadic: false, ret: Ty::Any, doc: "the stone after every move of a carving job, as columns of `resolution` (0.1 mm); for a job round a column, the column's development (x round it, y along it)", run: simulate },
     Builtin { name: "section", params: &[req("stone", Ty::Any), req("depth", Ty::Length)], variadic: false, ret: Ty::Shape, doc: "the boundary of a carved stone's solid at a depth below its top face, as maximal lines and arcs", run: section },
     Builtin { name: "profile", params: &[req("stone", Ty::Any), req("from", Ty::Point), req("to", Ty::Point)], variadic: false, ret: Ty::Shape, doc: "the vertical section of a carved stone along a line: distance along it as x, height as y (top face at 0)", run: profile },
     Builtin { name: "islands", params: &[req("stone", Ty::Any), req("depth", Ty::Length), opt("closed", Ty::Bool)], variadic: false, ret: Ty::List, doc: "the boundaries of the regions of a carved stone standing at least to a depth; `closed: true` keeps those that do not reach its edge", run: islands },
