@@ -201,8 +201,13 @@ pub fn write(tp: &Toolpath, dialect: Dialect) -> Vec<(String, String)> {
 
 /// A LinuxCNC tool table for the toolpath (diameters in inches, as `rs274` reads them).
 pub fn tool_table(tp: &Toolpath) -> String {
+    tool_table_of(&tp.tools)
+}
+
+/// A LinuxCNC tool table of tools numbered from 1 in order.
+pub fn tool_table_of(tools: &[super::ir::Tool]) -> String {
     let mut out = String::new();
-    for (i, t) in tp.tools.iter().enumerate() {
+    for (i, t) in tools.iter().enumerate() {
         let _ = writeln!(
             out,
             "T{n} P{n} D{:.6} ;{}",

@@ -766,17 +766,7 @@ fn linuxcnc(tp: &RotaryToolpath) -> String {
 
 /// A LinuxCNC tool table for the job (diameters in inches, as `rs274` reads them).
 pub fn tool_table(tp: &RotaryToolpath) -> String {
-    let mut out = String::new();
-    for (i, t) in tp.tools.iter().enumerate() {
-        let _ = writeln!(
-            out,
-            "T{n} P{n} D{:.6} ;{}",
-            t.diameter / 25.4,
-            t.describe(),
-            n = i + 1
-        );
-    }
-    out
+    super::gcode::tool_table_of(&tp.tools)
 }
 
 /// Depth of the shell of the column the development models (mm): deep enough for any cut a
