@@ -357,8 +357,7 @@ pub fn toolpath_picture(tp: &crate::toolpath::ir::Toolpath) -> Picture {
 
 /// The depths between a stone's levels, from the top down: where its sections show the
 /// boundaries the tools made.
-fn between_levels(stone: &crate::stone::Stone) -> Vec<f64> {
-    let levels = crate::stone::read::levels(stone);
+fn between_levels(stone: &crate::stone::Stone, levels: &[crate::stone::read::Level]) -> Vec<f64> {
     let mut out: Vec<f64> = levels.windows(2).map(|w| (w[0].z + w[1].z) / 2.0).collect();
     // A stone carved only by sloping cuts (a V-bit) has one level: its boundaries are those of
     // the top face, just below it.
@@ -378,7 +377,8 @@ pub fn stone_picture(stone: &crate::stone::Stone) -> Picture {
         g.origin + glam::DVec2::new(g.nx as f64 * g.res, g.ny as f64 * g.res),
     );
     p.push(Style::Reference, crate::shape::element::rectangle(lo, hi));
-    for (k, z) in between_levels(stone).into_iter().enumerate() {
+    let levels = crate::stone::read::levels(stone);
+    for (k, z) in between_levels(stone, &levels).into_iter().enumerate() {
         let section = crate::stone::read::section(stone, z);
         p.push(Style::Highlight(k as u8), section.elements());
     }
@@ -407,7 +407,7 @@ pub fn stone_listing(stone: &crate::stone::Stone) -> String {
             l.area
         ));
     }
-    for z in between_levels(stone) {
+    for z in between_levels(stone, &levels) {
         let islands = read::islands(stone, z);
         let closed = islands.iter().filter(|i| !i.touches_border).count();
         // Classes in order of first appearance: (class, count, at the edge, first island).
@@ -453,7 +453,8 @@ pub fn stone_listing(stone: &crate::stone::Stone) -> String {
 pub fn stone_json(stone: &crate::stone::Stone) -> String {
     use crate::shape::listing_num as num;
     use crate::stone::read;
-    let levels: Vec<String> = read::levels(stone)
+    let found = read::levels(stone);
+    let levels: Vec<String> = found
         .iter()
         .map(|l| {
             format!(
@@ -463,7 +464,7 @@ pub fn stone_json(stone: &crate::stone::Stone) -> String {
             )
         })
         .collect();
-    let islands: Vec<String> = between_levels(stone)
+    let islands: Vec<String> = between_levels(stone, &found)
         .into_iter()
         .map(|z| {
             let all = read::islands(stone, z);

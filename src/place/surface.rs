@@ -93,16 +93,8 @@ pub struct Archstone {
 impl Archstone {
     /// A square tile of side `width`, its bottom edge centred on the origin.
     pub fn square(width: f64) -> Archstone {
-        let h = 0.5 * width;
-        Archstone {
-            outline: vec![
-                DVec2::new(-h, 0.0),
-                DVec2::new(h, 0.0),
-                DVec2::new(h, width),
-                DVec2::new(-h, width),
-            ],
-            plane: Plane::default(),
-        }
+        // A trapezoid whose two widths and height are equal.
+        Archstone::crown(width, width, width)
     }
 
     /// The crown stone: a symmetric trapezoid, `bottom` wide at the intrados (its narrowest, where

@@ -1462,26 +1462,7 @@ fn fillet(
             .sum::<f64>()
     };
     // Golden-section search for the radius.
-    let (mut a, mut b) = (0.25 * r, 2.0 * r);
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut u, mut v) = (b - g * (b - a), a + g * (b - a));
-    let (mut fu, mut fv) = (cost(u), cost(v));
-    for _ in 0..60 {
-        if fu <= fv {
-            b = v;
-            v = u;
-            fv = fu;
-            u = b - g * (b - a);
-            fu = cost(u);
-        } else {
-            a = u;
-            u = v;
-            fu = fv;
-            v = a + g * (b - a);
-            fv = cost(v);
-        }
-    }
-    let rr = 0.5 * (a + b);
+    let rr = crate::geom::golden::golden_section(0.25 * r, 2.0 * r, 60, cost).mid();
     let (cc, t1, t2) = shape(rr);
     let fits = samples
         .iter()

@@ -396,37 +396,17 @@ fn ball_ramp(a: DVec3, dd: DVec3, r: f64, q: DVec2) -> f64 {
 /// The minimum of a convex function on [lo, hi] by golden-section search, until the bracket
 /// is about 1e-7 mm long (`len`: the interval's length in mm).
 fn golden_min(lo: f64, hi: f64, len: f64, f: impl Fn(f64) -> f64) -> f64 {
-    const G: f64 = 0.618_033_988_749_894_8;
-    let mut best = f(lo).min(f(hi));
+    use crate::geom::golden::{golden_section, INV_PHI};
+    let best = f(lo).min(f(hi));
     if hi.partial_cmp(&lo) != Some(Ordering::Greater)
         || len.partial_cmp(&1e-7) != Some(Ordering::Greater)
     {
         return best;
     }
-    let iters = ((len / 1e-7).ln() / (1.0 / G).ln())
+    let iters = ((len / 1e-7).ln() / (1.0 / INV_PHI).ln())
         .ceil()
         .clamp(1.0, 200.0) as usize;
-    let (mut a, mut b) = (lo, hi);
-    let mut x1 = b - G * (b - a);
-    let mut x2 = a + G * (b - a);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    for _ in 0..iters {
-        if f1 < f2 {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - G * (b - a);
-            f1 = f(x1);
-        } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + G * (b - a);
-            f2 = f(x2);
-        }
-    }
-    best = best.min(f1).min(f2);
-    best
+    best.min(golden_section(lo, hi, iters, f).min)
 }
 
 /// The x-range of the points of the line y = const within distance r of segment ab: the hull

@@ -349,6 +349,20 @@ impl<'a> Reader<'a> {
         .with_help(SUPPORTED)
     }
 
+    /// Two words of one modal group on one line: `w` contradicts `prev`.
+    fn contradiction(&self, line: &Line, w: &Word, prev: Word, label: &str) -> Diagnostic {
+        self.error(
+            "mgr::gcode::syntax",
+            line,
+            (w.start, w.end),
+            format!(
+                "`{{word}}` and `{}` on one line contradict each other",
+                line.text.get(prev.start..prev.end).unwrap_or("").trim()
+            ),
+            label,
+        )
+    }
+
     fn unsupported_code(&self, line: &Line, w: &Word, why: &str) -> Diagnostic {
         let msg = if why.is_empty() {
             "`{word}` is not supported".to_string()
@@ -394,16 +408,7 @@ impl<'a> Reader<'a> {
                         return Err(self.unsupported_code(line, w, ""));
                     }
                     let conflict = |this: &Reader, prev: Word| {
-                        Err(this.error(
-                            "mgr::gcode::syntax",
-                            line,
-                            (w.start, w.end),
-                            format!(
-                                "`{{word}}` and `{}` on one line contradict each other",
-                                line.text.get(prev.start..prev.end).unwrap_or("").trim()
-                            ),
-                            "second word of the same group",
-                        ))
+                        Err(this.contradiction(line, w, prev, "second word of the same group"))
                     };
                     match code as i64 {
                         0 | 10 | 20 | 30 => {
@@ -467,14 +472,10 @@ impl<'a> Reader<'a> {
                         2 | 30 => stop = true,
                         3..=5 => {
                             if let Some(prev) = spindle_word {
-                                return Err(self.error(
-                                    "mgr::gcode::syntax",
+                                return Err(self.contradiction(
                                     line,
-                                    (w.start, w.end),
-                                    format!(
-                                        "`{{word}}` and `{}` on one line contradict each other",
-                                        line.text.get(prev.start..prev.end).unwrap_or("").trim()
-                                    ),
+                                    w,
+                                    prev,
                                     "second spindle word",
                                 ));
                             }
