@@ -84,6 +84,14 @@ pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
             crate::making::Making::Job(tp) => {
                 Ok((Drawing::Picture(toolpath_picture(tp)), job_listing(tp)))
             }
+            crate::making::Making::SurfaceJob(j) => Ok((
+                Drawing::Picture(toolpath_picture(&j.toolpath)),
+                format!(
+                    "on {}, in its unfolded state; depths along its normal\n{}",
+                    j.surface.describe(),
+                    job_listing(&j.toolpath)
+                ),
+            )),
             crate::making::Making::Diagram(d) => {
                 let panel = |p: &crate::stone::diagram::Panel| {
                     let mut pic = Picture::new();
@@ -242,6 +250,9 @@ pub fn write_emits(emits: &[Emit], dir: &Path) -> Result<Vec<PathBuf>, Diagnosti
             }
             if let crate::making::Making::RotaryJob(tp) = m.as_ref() {
                 written.extend(write_rotary(tp, &e.name, dir)?);
+            }
+            if let crate::making::Making::SurfaceJob(j) = m.as_ref() {
+                written.extend(write_surface_job(j, &e.name, dir)?);
             }
         }
         if let Value::Derivation(d) = &e.value {
@@ -634,6 +645,27 @@ pub fn job_listing(tp: &crate::toolpath::ir::Toolpath) -> String {
         ));
     }
     out
+}
+
+/// A job on a stone surface: on a flat archstone, G-code for the tile lying face up with its
+/// outline's lower left corner at the origin; on a curved stone, 5-axis cutter locations
+/// (`NAME.cl`) for a post-processor.
+pub fn write_surface_job(
+    j: &crate::making::SurfaceJob,
+    name: &str,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, Diagnostic> {
+    use crate::stone::develop::Development;
+    if let crate::place::Surface::Archstone(_) = &j.surface {
+        let (lo, _) = j.surface.bounds();
+        return write_gcode(&j.toolpath.shifted(-lo), name, dir);
+    }
+    let p = dir.join(format!("{name}.cl"));
+    write(
+        &p,
+        crate::toolpath::cldata::write(&j.toolpath, &j.surface, name).as_bytes(),
+    )?;
+    Ok(vec![p])
 }
 
 /// `NAME.ngc` (LinuxCNC), `NAME.grbl.nc` (or one per tool), and `NAME.tbl` (a LinuxCNC tool

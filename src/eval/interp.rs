@@ -917,6 +917,7 @@ fn check_emittable(v: &Value, span: Span) -> R<()> {
                     | crate::making::Making::Diagram(_)
                     | crate::making::Making::Placed(_)
                     | crate::making::Making::RotaryJob(_)
+                    | crate::making::Making::SurfaceJob(_)
             ) =>
         {
             Ok(())

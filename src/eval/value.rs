@@ -194,6 +194,13 @@ impl fmt::Display for Value {
                     j.blocks.len(),
                     j.move_count()
                 ),
+                crate::making::Making::SurfaceJob(j) => write!(
+                    f,
+                    "carving job on {}: {} blocks, {} moves",
+                    j.surface.describe(),
+                    j.toolpath.blocks.len(),
+                    j.toolpath.move_count()
+                ),
                 crate::making::Making::Job(j) => write!(
                     f,
                     "carving job: {} blocks, {} moves",

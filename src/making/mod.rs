@@ -50,6 +50,18 @@ pub enum Making {
     Placed(Box<crate::place::Placed>),
     /// A layout carved round a column on a rotary A axis.
     RotaryJob(Box<crate::toolpath::rotary::RotaryToolpath>),
+    /// A job on a curved stone (or a flat archstone), the tool along its normal.
+    SurfaceJob(Box<SurfaceJob>),
+}
+
+/// A carving job on a stone surface of §4.1: the toolpath is written in the surface's
+/// development (x, y its layout coordinates, z the tool tip's height above the surface along
+/// the normal), which `crate::stone::posed` simulates and `crate::toolpath::cldata` writes as
+/// 5-axis cutter locations.
+#[derive(Debug, Clone)]
+pub struct SurfaceJob {
+    pub surface: crate::place::Surface,
+    pub toolpath: Toolpath,
 }
 
 /// Something the evaluator keeps for later (a function value), opaque to the making module.
@@ -75,6 +87,7 @@ impl Making {
             Making::Surface(_) => "a stone surface",
             Making::Placed(_) => "a placed layout",
             Making::RotaryJob(_) => "a rotary carving job",
+            Making::SurfaceJob(_) => "a carving job on a stone surface",
         }
     }
 }

@@ -13,6 +13,7 @@
 //! Lengths are millimetres, angles radians; world z is up and the viewer stands at −y.
 
 pub mod cases;
+pub mod develop;
 pub mod measure;
 pub mod surface;
 pub mod tools;

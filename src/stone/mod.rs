@@ -11,13 +11,17 @@
 //! cut where the tool's swept volume covers its centre line.
 //!
 //! - `sim` — subtracting the exact swept volume of each move (see there);
+//! - `develop` — curved stones as the development of their surface, columns along its normals;
+//! - `posed` — carving them with the tool along the normal;
 //! - `read` — height field, levels, sections as shapes, profiles, islands, volume;
 //! - `export` — binary STL, `.npy` height maps, hillshade PNG.
 
 pub mod contour;
+pub mod develop;
 pub mod diagram;
 pub mod export;
 pub mod fit;
+pub mod posed;
 pub mod read;
 pub mod sim;
 
@@ -138,10 +142,14 @@ pub struct Stone {
     pub(crate) top: Vec<Run>,
     /// Further runs below the top one, for the few columns that have them, highest first.
     pub(crate) lower: BTreeMap<usize, Vec<Run>>,
+    /// For a curved stone: the surface whose development the grid is (see [`develop`]).
+    pub development: Option<std::sync::Arc<dyn develop::Development>>,
+    /// A developed stone's volume before carving (its columns are not all alike).
+    pub(crate) stock_volume_cache: Option<f64>,
 }
 
 /// Bytes one column costs.
-const BYTES_PER_COLUMN: u64 = std::mem::size_of::<Run>() as u64;
+pub(crate) const BYTES_PER_COLUMN: u64 = std::mem::size_of::<Run>() as u64;
 
 impl Stone {
     /// The memory a stock at a resolution needs, in bytes (before any cut splits a column).
@@ -199,6 +207,8 @@ impl Stone {
             stock: stock.clone(),
             top: vec![full; grid.len()],
             lower: BTreeMap::new(),
+            development: None,
+            stock_volume_cache: None,
         })
     }
 
@@ -224,21 +234,7 @@ impl Stone {
 
     /// Remove `lo ≤ z ≤ hi` from column `i` (row-major index).
     pub fn remove(&mut self, i: usize, lo: f32, hi: f32) {
-        if lo.partial_cmp(&hi).is_none_or(Ordering::is_gt) {
-            return;
-        }
-        let top = self.top[i];
-        if top.is_empty() {
-            return;
-        }
-        // The common case: a cut from above into the only run.
-        if hi >= top.hi && !self.lower.contains_key(&i) {
-            self.top[i] = top.cut_from_above(lo);
-            return;
-        }
-        let mut runs: Vec<Run> = self.runs_at(i).collect();
-        runs = subtract_runs(&runs, lo, hi);
-        self.set_runs(i, runs);
+        remove_from(&mut self.top[i], &mut self.lower, i, lo, hi);
     }
 
     /// Lower column `i`'s solid to nothing above `z` (a cut from above: the tool and its shank).
@@ -246,25 +242,11 @@ impl Stone {
         self.remove(i, z, f32::INFINITY);
     }
 
-    fn runs_at(&self, i: usize) -> impl Iterator<Item = Run> + '_ {
-        std::iter::once(self.top[i])
-            .filter(|r| !r.is_empty())
-            .chain(self.lower.get(&i).into_iter().flatten().copied())
-    }
-
-    fn set_runs(&mut self, i: usize, runs: Vec<Run>) {
-        let mut it = runs.into_iter();
-        self.top[i] = it.next().unwrap_or(Run::EMPTY);
-        let rest: Vec<Run> = it.collect();
-        if rest.is_empty() {
-            self.lower.remove(&i);
-        } else {
-            self.lower.insert(i, rest);
-        }
-    }
-
     /// Volume of solid left (mm³).
     pub fn solid_volume(&self) -> f64 {
+        if let Some(d) = &self.development {
+            return develop::developed_volume(d.as_ref(), &self.grid, &self.top, &self.lower);
+        }
         let mut v = 0.0f64;
         for r in &self.top {
             if !r.is_empty() {
@@ -281,6 +263,9 @@ impl Stone {
 
     /// Volume of the stock before carving, at this resolution (mm³).
     pub fn stock_volume(&self) -> f64 {
+        if let Some(v) = self.stock_volume_cache {
+            return v;
+        }
         match &self.stock {
             Stock::Block { thickness, .. } => {
                 self.grid.len() as f64 * self.grid.cell_area() * thickness
@@ -351,8 +336,54 @@ impl Stone {
     }
 }
 
+/// Remove `lo ≤ z ≤ hi` from column `i`, whose top run is `top` and whose further runs (if
+/// any) are `lower[i]`; whether more than rounding was removed. Shared by [`Stone::remove`] and
+/// simulations that own a band of the columns.
+pub(crate) fn remove_from(
+    top: &mut Run,
+    lower: &mut BTreeMap<usize, Vec<Run>>,
+    i: usize,
+    lo: f32,
+    hi: f32,
+) -> bool {
+    if lo.partial_cmp(&hi).is_none_or(Ordering::is_gt) || top.is_empty() {
+        return false;
+    }
+    // The common case: a cut from above into the only run.
+    if hi >= top.hi && !lower.contains_key(&i) {
+        let before = *top;
+        *top = before.cut_from_above(lo);
+        return length(before) - length(*top) > REMOVAL_EPS;
+    }
+    let runs: Vec<Run> = std::iter::once(*top)
+        .chain(lower.get(&i).into_iter().flatten().copied())
+        .collect();
+    let before: f32 = runs.iter().map(|r| length(*r)).sum();
+    let mut it = subtract_runs(&runs, lo, hi).into_iter();
+    *top = it.next().unwrap_or(Run::EMPTY);
+    let rest: Vec<Run> = it.collect();
+    let after = length(*top) + rest.iter().map(|r| length(*r)).sum::<f32>();
+    if rest.is_empty() {
+        lower.remove(&i);
+    } else {
+        lower.insert(i, rest);
+    }
+    before - after > REMOVAL_EPS
+}
+
+/// Less than this (mm) taken off a column does not count as cutting (f32 rounding).
+const REMOVAL_EPS: f32 = 1e-4;
+
+fn length(r: Run) -> f32 {
+    if r.is_empty() {
+        0.0
+    } else {
+        r.hi - r.lo
+    }
+}
+
 /// Runs (highest first) minus `[lo, hi]`, highest first.
-fn subtract_runs(runs: &[Run], lo: f32, hi: f32) -> Vec<Run> {
+pub(crate) fn subtract_runs(runs: &[Run], lo: f32, hi: f32) -> Vec<Run> {
     let mut out = Vec::with_capacity(runs.len() + 1);
     for &r in runs {
         if r.hi < lo || r.lo > hi {

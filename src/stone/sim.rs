@@ -203,6 +203,30 @@ impl Profile {
         }
     }
 
+    /// The radius of the tool's section at height `h` above its tip: the largest ρ with
+    /// h(ρ) ≤ h (R from where the profile ends).
+    pub fn radius_at(&self, h: f64) -> f64 {
+        let h = h.max(0.0);
+        match *self {
+            Profile::Flat { r } => r,
+            Profile::Ball { r } => {
+                if h >= r {
+                    r
+                } else {
+                    (r * r - (r - h) * (r - h)).max(0.0).sqrt()
+                }
+            }
+            Profile::Cone { r, a, k } => (a + h / k).min(r),
+            Profile::Bull { r, flat, c } => {
+                if h >= c {
+                    r
+                } else {
+                    (flat + (c * c - (c - h) * (c - h)).max(0.0).sqrt()).min(r)
+                }
+            }
+        }
+    }
+
     /// h(ρ) for 0 ≤ ρ ≤ R (ρ is clamped into that range).
     pub fn h(&self, rho: f64) -> f64 {
         let rho = rho.max(0.0);
@@ -877,14 +901,14 @@ impl Chunk {
 }
 
 /// A progress bar that stays hidden for the first second, and is never made off a terminal.
-struct Progress {
+pub(crate) struct Progress {
     bar: Option<indicatif::ProgressBar>,
     shown: bool,
     start: Instant,
 }
 
 impl Progress {
-    fn new(enabled: bool, total: usize) -> Progress {
+    pub(crate) fn new(enabled: bool, total: usize) -> Progress {
         let bar = (enabled && std::io::stderr().is_terminal()).then(|| {
             let bar = indicatif::ProgressBar::with_draw_target(
                 Some(total as u64),
@@ -904,7 +928,7 @@ impl Progress {
         }
     }
 
-    fn inc(&mut self, n: usize) {
+    pub(crate) fn inc(&mut self, n: usize) {
         if let Some(bar) = &self.bar {
             bar.inc(n as u64);
             if !self.shown && self.start.elapsed() > Duration::from_secs(1) {
@@ -914,23 +938,18 @@ impl Progress {
         }
     }
 
-    fn finish(&self) {
+    pub(crate) fn finish(&self) {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
         }
     }
 }
 
-fn run(
-    stone: &mut Stone,
+/// Every block's tool as a profile, checked before anything is cut.
+pub(crate) fn profiles(
     tools: &[Tool],
     blocks: &[Block],
-    start: DVec3,
-    opts: &SimOptions,
-    parallel: bool,
-) -> Result<(SimReport, DVec3), Diagnostic> {
-    let t0 = Instant::now();
-    // Check every block's tool before cutting anything.
+) -> Result<Vec<Option<Profile>>, Diagnostic> {
     let mut profiles: Vec<Option<Profile>> = vec![None; tools.len()];
     for (bi, b) in blocks.iter().enumerate() {
         let Some(tool) = tools.get(b.tool) else {
@@ -962,6 +981,23 @@ fn run(
             profiles[b.tool] = Some(p);
         }
     }
+    Ok(profiles)
+}
+
+fn run(
+    stone: &mut Stone,
+    tools: &[Tool],
+    blocks: &[Block],
+    start: DVec3,
+    opts: &SimOptions,
+    parallel: bool,
+) -> Result<(SimReport, DVec3), Diagnostic> {
+    if stone.is_developed() {
+        // A curved stone: the tool stands on its normals.
+        return super::posed::run(stone, tools, blocks, start, opts, parallel);
+    }
+    let t0 = Instant::now();
+    let profiles = profiles(tools, blocks)?;
     let before = stone.solid_volume();
     let total: usize = blocks.iter().map(|b| b.moves.len()).sum();
     let mut progress = Progress::new(opts.progress, total);

@@ -153,6 +153,33 @@ pub struct Toolpath {
 }
 
 impl Toolpath {
+    /// The same job moved by `by` in x and y.
+    pub fn shifted(&self, by: DVec2) -> Toolpath {
+        let d = by.extend(0.0);
+        let mut out = self.clone();
+        for b in &mut out.blocks {
+            for m in &mut b.moves {
+                *m = match *m {
+                    Move::Rapid(p) => Move::Rapid(p + d),
+                    Move::Linear(p) => Move::Linear(p + d),
+                    Move::Arc { to, center, ccw } => Move::Arc {
+                        to: to + d,
+                        center: center + by,
+                        ccw,
+                    },
+                };
+            }
+        }
+        out
+    }
+
+    /// The stock's extent along y.
+    pub fn stock_depth(&self) -> f64 {
+        match &self.stock {
+            Stock::Block { depth, .. } => *depth,
+        }
+    }
+
     /// Number of moves in all blocks.
     pub fn move_count(&self) -> usize {
         self.blocks.iter().map(|b| b.moves.len()).sum()

@@ -1,6 +1,7 @@
 //! The toolpath IR, the G-code written from it, and G-code read back into it; rotary (A axis)
 //! toolpaths for carving round a column.
 
+pub mod cldata;
 pub mod gcode;
 pub mod ir;
 pub mod read;

@@ -677,7 +677,7 @@ fn phase_ops(
 /// job. A phase given as a function is called with the stone as the phases before it carved it
 /// (simulated at `resolution`), and carves what it returns.
 fn carve_job(i: &mut Interp, a: &Args) -> R {
-    let stock = stock_arg(a, 0)?;
+    let (stock, surface) = carved_stone_arg(a, 0, 4)?;
     let safe = opt_positive(a, 2, "safe", 5.0)?;
     let resolution = opt_positive(a, 3, "resolution", crate::stone::DEFAULT_RESOLUTION)?;
     let items = a.list(1)?;
@@ -711,12 +711,8 @@ fn carve_job(i: &mut Interp, a: &Args) -> R {
                 let carved = match stone.as_mut() {
                     Some(s) => s,
                     None => stone.insert(
-                        crate::stone::Stone::new(
-                            &stock,
-                            resolution,
-                            crate::stone::DEFAULT_MEMORY_LIMIT,
-                        )
-                        .map_err(|d| relabel(d, a, 3))?,
+                        fresh_stone(&stock, surface.as_ref(), resolution)
+                            .map_err(|d| relabel(d, a, 3))?,
                     ),
                 };
                 let opts = crate::stone::sim::SimOptions { progress: true };
@@ -794,12 +790,90 @@ fn carve_job(i: &mut Interp, a: &Args) -> R {
     if blocks.is_empty() {
         return Err(a.error(1, DEGENERATE, "a carving needs at least one phase"));
     }
-    making(Making::Job(Toolpath {
+    let toolpath = Toolpath {
         stock,
         tools,
         safe_z: safe,
         blocks,
-    }))
+    };
+    match surface {
+        Some(surface) => making(Making::SurfaceJob(Box::new(crate::making::SurfaceJob {
+            surface,
+            toolpath,
+        }))),
+        None => making(Making::Job(toolpath)),
+    }
+}
+
+/// How thick a curved stone is behind its surface when a program does not say.
+const SURFACE_THICKNESS: f64 = 20.0;
+
+/// Argument `i` as what `carve` works on: a block, or a stone surface of §4.1 (whose voxel
+/// stock is `thickness` — argument `t` — deep behind it).
+fn carved_stone_arg(
+    a: &Args,
+    i: usize,
+    t: usize,
+) -> Result<(Stock, Option<crate::place::Surface>), Diagnostic> {
+    if let Some(Value::Making(m)) = a.value(i) {
+        if let Making::Surface(s) = m.as_ref() {
+            use crate::stone::develop::Development;
+            let thickness = opt_positive(
+                a,
+                t,
+                "thickness",
+                SURFACE_THICKNESS.min(0.5 * s.max_thickness()),
+            )?;
+            if thickness >= s.max_thickness() {
+                return Err(a.error(
+                    t,
+                    RANGE,
+                    format!(
+                        "{} cannot be {} thick: its normals meet {} behind the surface",
+                        s.describe(),
+                        Number::length(thickness),
+                        Number::length(s.max_thickness())
+                    ),
+                ));
+            }
+            let (lo, hi) = s.bounds();
+            let stock = Stock::Block {
+                width: hi.x - lo.x,
+                depth: hi.y - lo.y,
+                thickness,
+                material: s.describe(),
+            };
+            return Ok((stock, Some(s.clone())));
+        }
+    }
+    if a.has(t) {
+        return Err(a
+            .error(
+                t,
+                RANGE,
+                "`thickness` is for a stone surface; a block has its own",
+            )
+            .with_help("give the block's thickness to `block(width, depth, thickness)`"));
+    }
+    Ok((stock_arg(a, i)?, None))
+}
+
+/// A fresh voxel stone of a stock, or of a surface's development.
+pub(super) fn fresh_stone(
+    stock: &Stock,
+    surface: Option<&crate::place::Surface>,
+    res: f64,
+) -> Result<crate::stone::Stone, Diagnostic> {
+    let limit = crate::stone::DEFAULT_MEMORY_LIMIT;
+    match surface {
+        Some(s) => crate::stone::Stone::developed(
+            std::sync::Arc::new(s.clone()),
+            stock.thickness(),
+            res,
+            limit,
+        ),
+        None => crate::stone::Stone::new(stock, res, limit),
+    }
 }
 
 /// A diagnostic from below the evaluator, pointed at argument `i`.
@@ -890,5 +964,5 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "vcarve", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), opt("stepover", Ty::Length), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: V-carve the regions of closed loops, deepest on their medial axis (inscribed radius / tan(angle/2), clamped to the tool)", run: vcarve },
     Builtin { name: "surface", params: &[req("shape", Ty::Shape), req("tool", Ty::Any), req("profile", Ty::Func), opt("stepover", Ty::Length), opt("stepdown", Ty::Length)], variadic: false, ret: Ty::Any, doc: "carving rule: shape the regions of closed loops by a depth profile, a function of the distance from the boundary", run: surface },
     Builtin { name: "phase", params: &[req("number", Ty::Number), req("name", Ty::Str), req("operations", Ty::Any)], variadic: false, ret: Ty::Any, doc: "a phase of the cut order: operations with one tool, or a function of the stone as the earlier phases left it that returns them", run: phase },
-    Builtin { name: "carve", params: &[req("stone", Ty::Any), req("phases", Ty::List), opt("safe", Ty::Length), opt("resolution", Ty::Length)], variadic: false, ret: Ty::Any, doc: "the phases in order on a stone: a job that `emit` writes as G-code (LinuxCNC and GRBL) and a toolpath picture; phases that read the stone see it simulated at `resolution` (0.1 mm)", run: carve_job },
+    Builtin { name: "carve", params: &[req("stone", Ty::Any), req("phases", Ty::List), opt("safe", Ty::Length), opt("resolution", Ty::Length), opt("thickness", Ty::Length)], variadic: false, ret: Ty::Any, doc: "the phases in order on a stone: a job that `emit` writes as G-code (LinuxCNC and GRBL) and a toolpath picture; phases that read the stone see it simulated at `resolution` (0.1 mm). On a stone surface (`squinch`, `hemisphere`, `archstone`, `column`) the layout is its unfolded state, the tool stands on its normal and depths are measured along it; the stone is `thickness` (20 mm) deep behind the surface", run: carve_job },
 ];

@@ -55,32 +55,13 @@ fn depth_z(a: &Args, i: usize) -> Result<f64, Diagnostic> {
 
 /// `simulate(job, resolution)`: the stone after every move of the job.
 fn simulate(_: &mut Interp, a: &Args) -> R {
-    let developed;
-    let tp = match a.value(0) {
-        Some(Value::Making(m)) => match m.as_ref() {
-            Making::Job(tp) => tp,
-            Making::RotaryJob(rt) => {
-                developed = crate::toolpath::rotary::development(rt);
-                &developed
-            }
-            other => {
-                return Err(a.error(
-                    0,
-                    TYPE,
-                    format!("`job` must be a carving job, found {}", other.type_name()),
-                ))
-            }
-        },
-        Some(v) => {
-            return Err(a
-                .error(
-                    0,
-                    TYPE,
-                    format!("`job` must be a carving job, found {}", v.type_name()),
-                )
-                .with_help("make one with `carve(stone, phases)`"))
-        }
-        None => return Err(a.error(0, TYPE, "a carving job is needed")),
+    let not_a_job = |found: &str| {
+        a.error(
+            0,
+            TYPE,
+            format!("`job` must be a carving job, found {found}"),
+        )
+        .with_help("make one with `carve(stone, phases)`")
     };
     let res = if a.has(1) {
         let r = a.length(1)?;
@@ -91,14 +72,30 @@ fn simulate(_: &mut Interp, a: &Args) -> R {
     } else {
         crate::stone::DEFAULT_RESOLUTION
     };
-    let mut stone = Stone::new(&tp.stock, res, crate::stone::DEFAULT_MEMORY_LIMIT)
-        .map_err(|d| d.with_label(a.span(1), "at this resolution"))?;
-    if let Some(Value::Making(m)) = a.value(0) {
-        if let Making::RotaryJob(rt) = m.as_ref() {
-            // The development is centred on A = 0, as the column's proud part is.
-            stone.grid.origin.x = -std::f64::consts::PI * rt.column.radius * rt.column.proud;
+    let m = match a.value(0) {
+        Some(Value::Making(m)) => m,
+        Some(v) => return Err(not_a_job(&v.type_name())),
+        None => return Err(a.error(0, TYPE, "a carving job is needed")),
+    };
+    // The toolpath, and the surface it is carved on (none for a block).
+    let developed;
+    let (tp, surface) = match m.as_ref() {
+        Making::Job(tp) => (tp, None),
+        Making::SurfaceJob(j) => (&j.toolpath, Some(j.surface.clone())),
+        Making::RotaryJob(rt) => {
+            // Round the column: its development, the tool on the column's normals.
+            developed = crate::toolpath::rotary::development(rt);
+            let column = crate::place::Cylinder {
+                radius: rt.column.radius,
+                height: developed.stock_depth(),
+                proud: rt.column.proud,
+            };
+            (&developed, Some(crate::place::Surface::Cylinder(column)))
         }
-    }
+        other => return Err(not_a_job(other.type_name())),
+    };
+    let mut stone = super::making::fresh_stone(&tp.stock, surface.as_ref(), res)
+        .map_err(|d| d.with_label(a.span(1), "at this resolution"))?;
     sim::simulate(&mut stone, tp, &sim::SimOptions { progress: true })
         .map_err(|d| d.with_label(a.span(0), "simulating this job"))?;
     Ok(Value::Making(Rc::new(Making::Carved(stone))))

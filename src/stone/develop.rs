@@ -1,0 +1,169 @@
+//! Stones that are curved (thesis §4.1: the column, the squinch, the dome, the archstones) as
+//! voxel stones in their *development*: a grid over the surface's layout coordinates — the
+//! unfolded state the pattern is drawn in — whose columns are the surface's normals.
+//!
+//! Column (ix, iy) is the segment of the inward normal at the layout point `q` at the column's
+//! centre, `P(q) + z·N(q)` for `−thickness ≤ z ≤ 0`: z is the offset along the normal, 0 on the
+//! surface, negative inside the stone. Its runs are the solid along that segment, exactly as a
+//! flat stone's columns are the solid along a vertical line. So a carving's depth *is* z, the
+//! readers of [`super::read`] (sections at a depth, islands, levels) read a curved stone as they
+//! read a flat one — a section at 1 mm is the curve on the stone 1 mm below its surface,
+//! unfolded — and the mesh of the development mapped through `P + z·N` is the carved stone in
+//! space. Columns whose centre lies off the stone start empty.
+//!
+//! The stone module does not know the surfaces (they live in `crate::place`); a [`Development`]
+//! is what it needs of one.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use glam::{DVec2, DVec3};
+
+use super::{human_bytes, Grid, Run, Stone, BYTES_PER_COLUMN};
+use crate::diag::Diagnostic;
+use crate::toolpath::ir::Stock;
+
+/// A stone surface as the development of a voxel stone needs it.
+pub trait Development: Send + Sync + std::fmt::Debug {
+    /// What the stone is, for listings and messages ("a hemisphere of radius 150 mm").
+    fn describe(&self) -> String;
+    /// The surface point at layout coordinates `p`.
+    fn point(&self, p: DVec2) -> DVec3;
+    /// The unit normal at `p`, on the free side (out of the stone).
+    fn normal(&self, p: DVec2) -> DVec3;
+    /// Whether `p` lies on the stone.
+    fn on_stone(&self, p: DVec2) -> bool;
+    /// The layout coordinates' bounding box of the stone: (low corner, high corner).
+    fn bounds(&self) -> (DVec2, DVec2);
+    /// An upper bound on the layout distance from `p` of any point of the stone (within
+    /// `depth` of its surface) that lies within `d` of the surface point at `p` in space.
+    fn reach(&self, p: DVec2, d: f64, depth: f64) -> f64;
+    /// An upper bound on how far apart in space two points at offset `z` are, per unit of
+    /// layout distance between them.
+    fn stretch(&self, z: f64) -> f64;
+    /// The ratio of the volume element at `(p, z)` to `dx dy dz` in layout coordinates.
+    fn volume_element(&self, p: DVec2, z: f64) -> f64;
+    /// The smallest radius of curvature of the free side where it is concave (where a tool
+    /// whose tip is above the surface can still reach the stone beside it); `f64::INFINITY`
+    /// for a convex or flat surface.
+    fn concave_radius(&self) -> f64;
+    /// The deepest the stone can be before its normals meet (the smallest radius of curvature
+    /// of the side the stone is on); `f64::INFINITY` when they never do.
+    fn max_thickness(&self) -> f64;
+}
+
+impl Stone {
+    /// The voxel stone of a curved stone `thickness` deep behind its surface, at `res` (mm).
+    pub fn developed(
+        dev: Arc<dyn Development>,
+        thickness: f64,
+        res: f64,
+        limit: u64,
+    ) -> Result<Stone, Diagnostic> {
+        if !(thickness.is_finite() && thickness > 0.0) {
+            return Err(Diagnostic::error(
+                "mgr::stone::thickness",
+                format!("a stone's thickness must be a positive length, not {thickness} mm"),
+            ));
+        }
+        let most = dev.max_thickness();
+        if thickness >= most {
+            return Err(Diagnostic::error(
+                "mgr::stone::thickness",
+                format!(
+                    "{} cannot be {thickness} mm thick: its normals meet {most} mm behind the surface",
+                    dev.describe()
+                ),
+            )
+            .with_help(format!("make it thinner than {most} mm")));
+        }
+        let (lo, hi) = dev.bounds();
+        let size = hi - lo;
+        let stock = Stock::Block {
+            width: size.x,
+            depth: size.y,
+            thickness,
+            material: dev.describe(),
+        };
+        // The same checks, messages and grid size as a flat stock of the bounding box.
+        let mut stone = Stone::new(&stock, res, limit)?;
+        stone.grid.origin = lo;
+        let full = Run {
+            lo: -thickness as f32,
+            hi: 0.0,
+        };
+        let g = stone.grid;
+        for iy in 0..g.ny {
+            for ix in 0..g.nx {
+                let i = g.index(ix, iy);
+                stone.top[i] = if dev.on_stone(g.center(ix, iy)) {
+                    full
+                } else {
+                    Run::EMPTY
+                };
+            }
+        }
+        let mut stone = Stone {
+            development: Some(dev),
+            stock_volume_cache: None,
+            ..stone
+        };
+        stone.stock_volume_cache = Some(stone.solid_volume());
+        Ok(stone)
+    }
+
+    /// The memory the development of a stone at `res` needs, for messages.
+    pub fn developed_memory(dev: &dyn Development, res: f64) -> String {
+        let (lo, hi) = dev.bounds();
+        let n = ((hi - lo) / res).ceil();
+        human_bytes((n.x.max(1.0) * n.y.max(1.0)) as u64 * BYTES_PER_COLUMN)
+    }
+
+    /// Whether this stone's grid is a curved stone's development.
+    pub fn is_developed(&self) -> bool {
+        self.development.is_some()
+    }
+
+    /// The point in space of development point `(x, y, z)` (the point itself on a flat stone).
+    pub fn to_space(&self, p: DVec3) -> DVec3 {
+        match &self.development {
+            Some(d) => {
+                let q = p.truncate();
+                d.point(q) + p.z * d.normal(q)
+            }
+            None => p,
+        }
+    }
+}
+
+/// Volume of a developed stone's runs (mm³): each run integrated along its normal with the
+/// volume element (Simpson's rule, exact for the quadratic elements of cylinders, spheres and
+/// swept profiles).
+pub(super) fn developed_volume(
+    dev: &dyn Development,
+    grid: &Grid,
+    top: &[Run],
+    lower: &BTreeMap<usize, Vec<Run>>,
+) -> f64 {
+    let run_volume = |p: DVec2, r: Run| -> f64 {
+        if r.is_empty() {
+            return 0.0;
+        }
+        let (a, b) = (r.lo as f64, r.hi as f64);
+        let m = 0.5 * (a + b);
+        (b - a) / 6.0
+            * (dev.volume_element(p, a) + 4.0 * dev.volume_element(p, m) + dev.volume_element(p, b))
+    };
+    let mut v = 0.0;
+    for iy in 0..grid.ny {
+        for ix in 0..grid.nx {
+            let i = grid.index(ix, iy);
+            let p = grid.center(ix, iy);
+            v += run_volume(p, top[i]);
+            if let Some(rest) = lower.get(&i) {
+                v += rest.iter().map(|r| run_volume(p, *r)).sum::<f64>();
+            }
+        }
+    }
+    v * grid.cell_area()
+}

@@ -1,0 +1,675 @@
+//! Carving a curved stone with the tool along its normal (thesis §4.1: the carving rules follow
+//! the surface; §5: the tool stands on the surface normal, depths are measured along it).
+//!
+//! **The job.** A toolpath on a developed stone (see [`super::develop`]) is written in the
+//! development: x, y the layout coordinates, z the height of the tool's tip above the surface
+//! along the normal (negative: into the stone) — the same IR as a flat job, so every carving
+//! rule makes one unchanged. The tool at development point `(p, z)` stands with its tip at
+//! `P(p) + z·N(p)` and its axis along `N(p)`; between the ends of a move it follows the
+//! surface at the interpolated height (a 5-axis machine interpolating in the surface's
+//! coordinates).
+//!
+//! **The cut.** Each move is sampled at tool positions (poses) close enough that what lies
+//! between them is within a bound of the exact swept volume, and each pose subtracts the posed
+//! tool exactly from every column it meets: a column is a segment of a normal, the tool a convex
+//! solid of revolution, so the intersection is one interval along the segment, found in closed
+//! form (flat: a cylinder and a plane; ball: with a sphere; V and drill: a cone, a quadric) or,
+//! for the bull nose's torus, by minimising the convex distance to its core and bisecting the
+//! two ends. The tool goes on for ever along its axis, as on a flat stone.
+//!
+//! **Between poses.** Poses are at most res/2 apart in space, and closer for pointed tools: a
+//! column beside the path a distance δ from the tip's line, halfway between two tip positions
+//! s apart, is cut k·(√(δ² + s²/4) − δ) less deep than the exact sweep (k = 1/tan(angle/2)),
+//! most at the tip's edge δ = tip/2, so s is chosen to keep that under res/20. The sides of a groove
+//! between poses stand at most ρ − √(ρ² − s²/4) inside the exact sweep for a footprint of radius
+//! ρ: under 0.01 mm for a 3 mm tool at res 0.5 mm. Flat and ball bottoms are exact up to s²/8R.
+//! On a ramp the poses are also at most s/10 apart in z, which puts the bottom between them
+//! within s/20 ≤ res/40 of the exact one. All told, a column is within res/20 of the exact
+//! swept volume.
+//!
+//! **Order.** A pose only removes solid, and removal commutes, so the result does not depend on
+//! the order in which columns see the poses: rows are split into bands run in parallel, and a
+//! parallel run gives the same bytes as a sequential one.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use glam::{DVec2, DVec3};
+use rayon::prelude::*;
+
+use super::develop::Development;
+use super::sim::{profiles, Profile, SimOptions, SimReport};
+use super::{remove_from, Run, Stone};
+use crate::diag::Diagnostic;
+use crate::toolpath::ir::{Block, Move, Tool};
+
+/// Poses per chunk (bounds the memory a long job takes).
+const CHUNK_POSES: usize = 1 << 16;
+/// Poses of one move, at most (a longer move is sampled more coarsely, and said so nowhere
+/// else: at res 0.1 mm that is a move of 3 m).
+const MAX_POSES_PER_MOVE: usize = 1 << 16;
+/// Rows per band.
+const BAND_ROWS: usize = 32;
+/// Columns' rays are computed when a pose first needs them, a tile of TILE × TILE at a time,
+/// and kept: a job touches only the columns near its paths.
+const TILE: usize = 8;
+
+/// A band's tiles of rays, row of tiles by row of tiles.
+type Tiles = Vec<Option<Box<[Ray]>>>;
+
+/// One position of the tool.
+#[derive(Debug, Clone, Copy)]
+struct Pose {
+    tip: DVec3,
+    axis: DVec3,
+    profile: Profile,
+    /// The layout box of the columns it can reach.
+    lo: DVec2,
+    hi: DVec2,
+    /// Index into the chunk's move table.
+    tag: u32,
+}
+
+/// A column's segment of the normal: `origin + s·dir` for `0 ≤ s ≤ thickness` is the point at
+/// z = −s.
+#[derive(Debug, Clone, Copy)]
+struct Ray {
+    origin: DVec3,
+    dir: DVec3,
+}
+
+/// Simulate blocks on a developed stone from `start` (development coordinates); the report and
+/// where the tool ended.
+pub(crate) fn run(
+    stone: &mut Stone,
+    tools: &[Tool],
+    blocks: &[Block],
+    start: DVec3,
+    opts: &SimOptions,
+    parallel: bool,
+) -> Result<(SimReport, DVec3), Diagnostic> {
+    let Some(dev) = stone.development.clone() else {
+        return Err(Diagnostic::error(
+            "mgr::stone::not-developed",
+            "this stone is flat: it is carved from above",
+        ));
+    };
+    let t0 = Instant::now();
+    let profiles = profiles(tools, blocks)?;
+    let before = stone.solid_volume();
+    let total: usize = blocks.iter().map(|b| b.moves.len()).sum();
+    let mut report = SimReport {
+        moves: total,
+        ..SimReport::default()
+    };
+    let mut progress = super::sim::Progress::new(opts.progress, total);
+    let thickness = stone.stock.thickness();
+    let tiles_per_band = stone.grid.nx.div_ceil(TILE) * BAND_ROWS.div_ceil(TILE);
+    let mut rays: Vec<Tiles> = vec![vec![None; tiles_per_band]; stone.grid.ny.div_ceil(BAND_ROWS)];
+    let mut poses: Vec<Pose> = Vec::new();
+    let mut moves: Vec<(usize, usize, bool)> = Vec::new();
+    let mut pos = start;
+    let flush = |poses: &mut Vec<Pose>,
+                 moves: &mut Vec<(usize, usize, bool)>,
+                 stone: &mut Stone,
+                 rays: &mut Vec<Tiles>,
+                 report: &mut SimReport| {
+        let cut = apply(stone, dev.as_ref(), rays, poses, moves.len(), parallel);
+        for (&(bi, mi, rapid), &c) in moves.iter().zip(&cut) {
+            if c {
+                report.cutting_moves += 1;
+                if rapid {
+                    report.rapid_cuts.push((bi, mi));
+                }
+            }
+        }
+        poses.clear();
+        moves.clear();
+    };
+    for (bi, b) in blocks.iter().enumerate() {
+        let Some(profile) = profiles.get(b.tool).copied().flatten() else {
+            continue;
+        };
+        for (mi, m) in b.moves.iter().enumerate() {
+            let end = m.end();
+            let finite = end.is_finite()
+                && match m {
+                    Move::Arc { center, .. } => center.is_finite(),
+                    _ => true,
+                };
+            if !finite {
+                continue;
+            }
+            if !pos.is_finite() {
+                pos = end;
+                continue;
+            }
+            let tag = moves.len() as u32;
+            moves.push((bi, mi, matches!(m, Move::Rapid(_))));
+            let res = stone.grid.res;
+            for p in samples(pos, m, step(&profile, res, dev.stretch(pos.z.max(end.z)))) {
+                if let Some(pose) = pose_at(dev.as_ref(), p, profile, thickness, res, tag) {
+                    poses.push(pose);
+                }
+            }
+            pos = end;
+            if poses.len() >= CHUNK_POSES {
+                flush(&mut poses, &mut moves, stone, &mut rays, &mut report);
+                progress.inc(mi + 1);
+            }
+        }
+    }
+    flush(&mut poses, &mut moves, stone, &mut rays, &mut report);
+    progress.finish();
+    report.removed_volume = before - stone.solid_volume();
+    report.seconds = t0.elapsed().as_secs_f64();
+    Ok((report, pos))
+}
+
+/// The largest distance between poses for a tool (see the module docs).
+fn step(p: &Profile, res: f64, stretch: f64) -> f64 {
+    let s = match *p {
+        // The cone's surface nearest the tip (ρ = a) rises most between two poses.
+        Profile::Cone { a, k, .. } => {
+            let e = res / 20.0;
+            (2.0 * ((a + e / k).powi(2) - a * a).sqrt()).min(0.5 * res)
+        }
+        _ => 0.5 * res,
+    };
+    s / stretch.max(1.0)
+}
+
+/// Development points along a move from `from`, both ends included, at most `step` apart in
+/// the layout, and `step / 10` in z (a ramp's bottom between two poses stands half a z step
+/// above the exact one).
+fn samples(from: DVec3, m: &Move, step: f64) -> Vec<DVec3> {
+    let dz = (m.end().z - from.z).abs();
+    let count = |len: f64| {
+        ((len / step).max(10.0 * dz / step).ceil() as usize).clamp(1, MAX_POSES_PER_MOVE)
+    };
+    match *m {
+        Move::Rapid(to) | Move::Linear(to) => {
+            let n = count((to - from).length());
+            (0..=n)
+                .map(|k| from.lerp(to, k as f64 / n as f64))
+                .collect()
+        }
+        Move::Arc { to, center, ccw } => {
+            let (v0, v1) = (from.truncate() - center, to.truncate() - center);
+            let rho = v0.length();
+            let tau = std::f64::consts::TAU;
+            let (th0, th1) = (v0.y.atan2(v0.x), v1.y.atan2(v1.x));
+            let mut sweep = if ccw { th1 - th0 } else { th0 - th1 }.rem_euclid(tau);
+            if sweep < 1e-12 {
+                sweep = tau;
+            }
+            let dir = if ccw { 1.0 } else { -1.0 };
+            let n = count((rho * sweep).hypot(to.z - from.z));
+            (0..=n)
+                .map(|k| {
+                    let f = k as f64 / n as f64;
+                    if k == n {
+                        return to;
+                    }
+                    let th = th0 + dir * sweep * f;
+                    let xy = center + rho * DVec2::new(th.cos(), th.sin());
+                    DVec3::new(xy.x, xy.y, from.z + (to.z - from.z) * f)
+                })
+                .collect()
+        }
+    }
+}
+
+/// The tool at development point `p`, or `None` when it cannot reach the stone.
+///
+/// Which columns it can reach: stone inside the tool lies below the tangent plane at `P(p)`,
+/// or above it by at most the sag `σ` of a concave surface under the tool. So it is no higher
+/// above the tip than `hmax = −z + σ`, within the tool's section there (`radius_at(hmax)`) of
+/// the axis, which passes through `P(p)`; a tip higher above the surface than `σ` meets
+/// nothing.
+fn pose_at(
+    dev: &dyn Development,
+    p: DVec3,
+    profile: Profile,
+    thickness: f64,
+    res: f64,
+    tag: u32,
+) -> Option<Pose> {
+    let r = profile.radius();
+    let rc = dev.concave_radius();
+    let sag = if rc.is_finite() {
+        rc - (rc * rc - r * r).max(0.0).sqrt()
+    } else {
+        0.0
+    };
+    if p.z > sag {
+        return None;
+    }
+    let hmax = -p.z + sag;
+    let q = p.truncate();
+    let n = dev.normal(q);
+    let d = profile.radius_at(hmax + res).hypot(p.z.abs() + sag) + res;
+    let reach = dev.reach(q, d, thickness) + res;
+    Some(Pose {
+        tip: dev.point(q) + p.z * n,
+        axis: n,
+        profile,
+        lo: q - DVec2::splat(reach),
+        hi: q + DVec2::splat(reach),
+        tag,
+    })
+}
+
+/// Apply a chunk of poses; which of the chunk's `moves` removed stone.
+fn apply(
+    stone: &mut Stone,
+    dev: &dyn Development,
+    rays: &mut [Tiles],
+    poses: &[Pose],
+    moves: usize,
+    parallel: bool,
+) -> Vec<bool> {
+    let grid = stone.grid;
+    let thickness = stone.stock.thickness();
+    let bands = grid.ny.div_ceil(BAND_ROWS);
+    // The poses each band can see.
+    let mut lists: Vec<Vec<u32>> = vec![Vec::new(); bands];
+    for (k, p) in poses.iter().enumerate() {
+        let rows = grid.rows_between_y(p.lo.y, p.hi.y);
+        if rows.is_empty() || grid.columns_between_x(p.lo.x, p.hi.x).is_empty() {
+            continue;
+        }
+        for list in &mut lists[rows.start / BAND_ROWS..rows.end.div_ceil(BAND_ROWS)] {
+            list.push(k as u32);
+        }
+    }
+    // Each band owns its rows' top runs and its share of the lower runs.
+    let mut lowers: Vec<BTreeMap<usize, Vec<Run>>> = Vec::with_capacity(bands);
+    let mut rest = std::mem::take(&mut stone.lower);
+    for b in 0..bands {
+        let tail = rest.split_off(&((b + 1) * BAND_ROWS * grid.nx));
+        lowers.push(std::mem::replace(&mut rest, tail));
+    }
+    let work = |b: usize,
+                top: &mut [Run],
+                lower: &mut BTreeMap<usize, Vec<Run>>,
+                tiles: &mut Tiles,
+                list: &[u32]|
+     -> Vec<u32> {
+        let mut tags = Vec::new();
+        if list.is_empty() {
+            return tags;
+        }
+        let row0 = b * BAND_ROWS;
+        let row1 = (row0 + BAND_ROWS).min(grid.ny);
+        let tiles_x = grid.nx.div_ceil(TILE);
+        let mut ray_at = |ix: usize, iy: usize| -> Ray {
+            let (tx, ty) = (ix / TILE, (iy - row0) / TILE);
+            let tile = tiles[ty * tiles_x + tx].get_or_insert_with(|| {
+                (0..TILE * TILE)
+                    .map(|k| {
+                        let q = grid.center(tx * TILE + k % TILE, row0 + ty * TILE + k / TILE);
+                        Ray {
+                            origin: dev.point(q),
+                            dir: -dev.normal(q),
+                        }
+                    })
+                    .collect()
+            });
+            tile[(iy - row0) % TILE * TILE + ix % TILE]
+        };
+        let base = row0 * grid.nx;
+        for &k in list {
+            let p = &poses[k as usize];
+            let rows = grid.rows_between_y(p.lo.y, p.hi.y);
+            let cols = grid.columns_between_x(p.lo.x, p.hi.x);
+            let mut cut = false;
+            for iy in rows.start.max(row0)..rows.end.min(row1) {
+                for ix in cols.clone() {
+                    let i = grid.index(ix, iy);
+                    if top[i - base].is_empty() {
+                        continue;
+                    }
+                    let ray = ray_at(ix, iy);
+                    if let Some((s0, s1)) = interval(p, ray, thickness) {
+                        cut |= remove_from(&mut top[i - base], lower, i, -s1 as f32, -s0 as f32);
+                    }
+                }
+            }
+            if cut {
+                tags.push(p.tag);
+            }
+        }
+        tags
+    };
+    let band_len = BAND_ROWS * grid.nx;
+    let tags: Vec<Vec<u32>> = if parallel && rayon::current_num_threads() > 1 {
+        stone
+            .top
+            .par_chunks_mut(band_len)
+            .zip(lowers.par_iter_mut())
+            .zip(rays.par_iter_mut())
+            .zip(lists.par_iter())
+            .enumerate()
+            .map(|(b, (((top, lower), rays), list))| work(b, top, lower, rays, list))
+            .collect()
+    } else {
+        stone
+            .top
+            .chunks_mut(band_len)
+            .zip(lowers.iter_mut())
+            .zip(rays.iter_mut())
+            .zip(lists.iter())
+            .enumerate()
+            .map(|(b, (((top, lower), rays), list))| work(b, top, lower, rays, list))
+            .collect()
+    };
+    for l in lowers {
+        stone.lower.extend(l);
+    }
+    let mut cut = vec![false; moves];
+    for t in tags.into_iter().flatten() {
+        cut[t as usize] = true;
+    }
+    cut
+}
+
+// ---------------------------------------------------------------------------------------------
+// A line against a posed tool
+
+/// An interval of the line parameter; empty when `lo > hi`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Span {
+    lo: f64,
+    hi: f64,
+}
+
+impl Span {
+    const ALL: Span = Span {
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+    };
+    const NONE: Span = Span {
+        lo: f64::INFINITY,
+        hi: f64::NEG_INFINITY,
+    };
+
+    fn is_empty(self) -> bool {
+        self.lo
+            .partial_cmp(&self.hi)
+            .is_none_or(std::cmp::Ordering::is_gt)
+    }
+
+    fn and(self, o: Span) -> Span {
+        Span {
+            lo: self.lo.max(o.lo),
+            hi: self.hi.min(o.hi),
+        }
+    }
+
+    /// The smallest span holding both (the union, where both pieces are of one convex set).
+    fn hull(self, o: Span) -> Span {
+        match (self.is_empty(), o.is_empty()) {
+            (true, _) => o,
+            (_, true) => self,
+            _ => Span {
+                lo: self.lo.min(o.lo),
+                hi: self.hi.max(o.hi),
+            },
+        }
+    }
+}
+
+/// `{s : k·s + m ≥ 0}`.
+fn at_least(k: f64, m: f64) -> Span {
+    if k.abs() < 1e-14 {
+        if m >= 0.0 {
+            Span::ALL
+        } else {
+            Span::NONE
+        }
+    } else if k > 0.0 {
+        Span {
+            lo: -m / k,
+            hi: f64::INFINITY,
+        }
+    } else {
+        Span {
+            lo: f64::NEG_INFINITY,
+            hi: -m / k,
+        }
+    }
+}
+
+/// `{s : a·s² + 2b·s + c ≤ 0}`: at most two spans.
+fn quadratic(a: f64, b: f64, c: f64) -> [Span; 2] {
+    if a.abs() < 1e-14 {
+        // Linear: 2b s + c ≤ 0.
+        return [at_least(-2.0 * b, -c), Span::NONE];
+    }
+    let disc = b * b - a * c;
+    if disc < 0.0 {
+        return if a > 0.0 {
+            [Span::NONE; 2]
+        } else {
+            [Span::ALL, Span::NONE]
+        };
+    }
+    // Roots without cancellation.
+    let q = -(b + b.signum() * disc.sqrt());
+    let (mut r1, mut r2) = if q == 0.0 { (0.0, 0.0) } else { (q / a, c / q) };
+    if r1 > r2 {
+        std::mem::swap(&mut r1, &mut r2);
+    }
+    if a > 0.0 {
+        [Span { lo: r1, hi: r2 }, Span::NONE]
+    } else {
+        [
+            Span {
+                lo: f64::NEG_INFINITY,
+                hi: r1,
+            },
+            Span {
+                lo: r2,
+                hi: f64::INFINITY,
+            },
+        ]
+    }
+}
+
+/// The part of a column's segment (`s` from 0 to `len`) inside the posed tool, if any.
+fn interval(pose: &Pose, ray: Ray, len: f64) -> Option<(f64, f64)> {
+    let a = pose.axis;
+    let w = ray.origin - pose.tip;
+    let u = ray.dir;
+    // Height above the tip along the axis: h0 + hd·s. Squared distance from the axis:
+    // A s² + 2B s + C.
+    let (h0, hd) = (w.dot(a), u.dot(a));
+    let (wp, up) = (w - h0 * a, u - hd * a);
+    let (qa, qb, qc) = (up.dot(up), wp.dot(up), wp.dot(wp));
+    let seg = Span { lo: 0.0, hi: len };
+    let r = pose.profile.radius();
+    let [cyl, _] = quadratic(qa, qb, qc - r * r);
+    let base = cyl.and(seg);
+    if base.is_empty() {
+        return None;
+    }
+    let span = match pose.profile {
+        Profile::Flat { .. } => base.and(at_least(hd, h0)),
+        Profile::Ball { r } => {
+            let above = base.and(at_least(hd, h0 - r));
+            let v = w - r * a;
+            let [ball, _] = quadratic(u.dot(u), v.dot(u), v.dot(v) - r * r);
+            above.hull(ball.and(seg))
+        }
+        Profile::Cone { a: a0, k, .. } => {
+            // ρ ≤ a0 + h/k = g0 + gd·s, with g ≥ 0 and h ≥ 0.
+            let (g0, gd) = (a0 + h0 / k, hd / k);
+            let ok = base.and(at_least(hd, h0)).and(at_least(gd, g0));
+            let [p1, p2] = quadratic(qa - gd * gd, qb - g0 * gd, qc - g0 * g0);
+            p1.and(ok).hull(p2.and(ok))
+        }
+        Profile::Bull { flat, c, .. } => bull(base.and(at_least(hd, h0)), flat, c, |s| {
+            let rho = (qa * s * s + 2.0 * qb * s + qc).max(0.0).sqrt();
+            (rho, h0 + hd * s)
+        }),
+    };
+    (!span.is_empty()).then_some((span.lo, span.hi))
+}
+
+/// The bull nose: within `c` of its core `{ρ ≤ flat, h ≥ c}`. The squared excess distance is
+/// convex along a line: its minimum by golden section, then each end by bisection.
+fn bull(within: Span, flat: f64, c: f64, at: impl Fn(f64) -> (f64, f64)) -> Span {
+    if within.is_empty() {
+        return Span::NONE;
+    }
+    let g = |s: f64| {
+        let (rho, h) = at(s);
+        let e = (rho - flat).max(0.0);
+        let f = (c - h).max(0.0);
+        e * e + f * f - c * c
+    };
+    let m = crate::geom::golden::golden_section(within.lo, within.hi, 80, g);
+    let s_min = m.mid();
+    if g(s_min) > 0.0 {
+        return Span::NONE;
+    }
+    let edge = |mut inside: f64, mut outside: f64| {
+        if g(outside) <= 0.0 {
+            return outside;
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (inside + outside);
+            if g(mid) <= 0.0 {
+                inside = mid;
+            } else {
+                outside = mid;
+            }
+        }
+        inside
+    };
+    Span {
+        lo: edge(s_min, within.lo),
+        hi: edge(s_min, within.hi),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pose(profile: Profile) -> Pose {
+        Pose {
+            tip: DVec3::ZERO,
+            axis: DVec3::Z,
+            profile,
+            lo: DVec2::ZERO,
+            hi: DVec2::ZERO,
+            tag: 0,
+        }
+    }
+
+    /// A vertical column at (x, 0) from z = 0 down: s is the depth.
+    fn down(x: f64, top: f64) -> Ray {
+        Ray {
+            origin: DVec3::new(x, 0.0, top),
+            dir: -DVec3::Z,
+        }
+    }
+
+    #[test]
+    fn a_vertical_tool_cuts_a_vertical_column_to_its_profile() {
+        // Tip 1 mm below the column's top: the column is cut from its top to 1 − h(x).
+        let profiles = [
+            Profile::Flat { r: 1.0 },
+            Profile::Ball { r: 1.0 },
+            Profile::Cone {
+                r: 1.0,
+                a: 0.1,
+                k: 3f64.sqrt(),
+            },
+            Profile::Bull {
+                r: 1.0,
+                flat: 0.6,
+                c: 0.4,
+            },
+        ];
+        for p in profiles {
+            for x in [0.0, 0.05, 0.3, 0.7, 0.95] {
+                if p.h(x) >= 1.0 {
+                    // The tool is no lower than the column's top there.
+                    assert!(interval(&pose(p), down(x, 1.0), 10.0).is_none());
+                    continue;
+                }
+                let Some((s0, s1)) = interval(&pose(p), down(x, 1.0), 10.0) else {
+                    panic!("{p:?} at {x}: no cut");
+                };
+                assert!(s0.abs() < 1e-12, "{p:?} at {x}: {s0}");
+                let want = 1.0 - p.h(x);
+                assert!((s1 - want).abs() < 1e-9, "{p:?} at {x}: {s1} vs {want}");
+            }
+            assert!(interval(&pose(p), down(1.01, 1.0), 10.0).is_none());
+        }
+    }
+
+    #[test]
+    fn a_tilted_column_meets_the_tool_where_dense_sampling_says() {
+        let profiles = [
+            Profile::Flat { r: 1.5 },
+            Profile::Ball { r: 1.5 },
+            Profile::Cone {
+                r: 1.5,
+                a: 0.0,
+                k: 1.0 / 59f64.to_radians().tan(),
+            },
+            Profile::Bull {
+                r: 1.5,
+                flat: 1.0,
+                c: 0.5,
+            },
+        ];
+        let axis = DVec3::new(0.3, -0.2, 1.0).normalize();
+        for p in profiles {
+            let pose = Pose { axis, ..pose(p) };
+            for k in 0..40 {
+                let t = k as f64 * 0.37;
+                let ray = Ray {
+                    origin: DVec3::new(1.2 * t.cos(), 1.2 * t.sin(), 2.0),
+                    dir: DVec3::new(0.1 * t.sin(), -0.2, -1.0).normalize(),
+                };
+                let inside = |s: f64| {
+                    let q = ray.origin + s * ray.dir - pose.tip;
+                    let h = q.dot(axis);
+                    let rho = (q - h * axis).length();
+                    rho <= p.radius() && h >= p.h(rho)
+                };
+                let n = 20000;
+                let hits: Vec<f64> = (0..=n)
+                    .map(|i| 5.0 * i as f64 / n as f64)
+                    .filter(|&s| inside(s))
+                    .collect();
+                match interval(&pose, ray, 5.0) {
+                    None => assert!(hits.is_empty(), "{p:?} ray {k}: missed {hits:?}"),
+                    Some((s0, s1)) => {
+                        let (a, b) = (hits[0], hits[hits.len() - 1]);
+                        assert!(
+                            (s0 - a).abs() < 5e-4 && (s1 - b).abs() < 5e-4,
+                            "{p:?} ray {k}: {s0}..{s1} vs {a}..{b}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn quadratics_give_their_spans() {
+        let [s, t] = quadratic(1.0, 0.0, -4.0);
+        assert_eq!((s.lo, s.hi), (-2.0, 2.0));
+        assert!(t.is_empty());
+        let [s, t] = quadratic(-1.0, 0.0, 4.0);
+        assert_eq!((s.hi, t.lo), (-2.0, 2.0));
+        assert!(quadratic(1.0, 0.0, 1.0)[0].is_empty());
+        assert_eq!(quadratic(0.0, 1.0, -2.0)[0].hi, 1.0);
+    }
+}
