@@ -534,7 +534,8 @@ pub fn write_stone(
 pub fn rotary_picture(tp: &crate::toolpath::rotary::RotaryToolpath) -> Picture {
     use crate::toolpath::rotary::RotaryMove;
     let r = tp.column.radius;
-    let round = |a: f64| a.to_radians() * r;
+    // The layout's arc length round the column, whichever way the machine's A turns.
+    let round = |a: f64| tp.a_sense.y_of(a, r);
     let mut p = Picture::new();
     let half = std::f64::consts::PI * r * tp.column.proud;
     let length = tp.column.length.unwrap_or_else(|| {
@@ -575,8 +576,13 @@ pub fn rotary_picture(tp: &crate::toolpath::rotary::RotaryToolpath) -> Picture {
 /// A summary of a rotary job: the column, the tools, the blocks.
 pub fn rotary_listing(tp: &crate::toolpath::rotary::RotaryToolpath) -> String {
     let mut out = format!(
-        "column: {}\nA axis: turns about X; A = y/R in degrees\nsafe radius: {} mm\n",
+        "column: {}\nA axis: turns about X; A = {}y/R in degrees\nsafe radius: {} mm\n",
         tp.column.describe(),
+        if tp.a_sense == crate::toolpath::rotary::ASense::StockCw {
+            "-"
+        } else {
+            ""
+        },
         tp.safe_z
     );
     for (i, t) in tp.tools.iter().enumerate() {

@@ -13,18 +13,31 @@
 //! radius R, so `y = R·θ`. A point at depth `d` below the surface is cut at
 //!
 //! - X = x,
-//! - A = θ in degrees = y / R · 180/π,
+//! - A = ±θ in degrees = ±y / R · 180/π (the sign is the machine's: below),
 //! - Z = R − d (radially: depths are measured along the normal, towards the axis).
 //!
-//! Which way A turns decides whether the carving reads the right way round. When positive A
-//! turns the *stock* counter-clockwise seen from the +X end (right-handedly about +X, carrying
-//! +Y towards +Z), the layout reads the right way round seen from outside the column. RS274NGC
-//! words its convention for the tool: positive A is counter-clockwise seen from +X for the tool
-//! relative to the work, so a stock that turns for it turns the other way, and there the
-//! carving comes out mirrored: for such a machine mirror the layout in its x axis (y → −y)
-//! first. The G-code's header says which way it assumes. The layouts of
-//! [`crate::place`] on a [`Cylinder`] have their axes the other way round (x round, y up);
-//! [`from_column_layout`] turns one into a development without mirroring it.
+//! Which way A turns decides whether the carving reads the right way round, and machines differ,
+//! so the job is written for one of two senses ([`ASense`], [`Wrap::a_sense`]):
+//!
+//! - [`ASense::StockCcw`] (the default): positive A turns the *stock* counter-clockwise seen
+//!   from the +X end (right-handedly about +X, carrying +Y towards +Z): A = +y / R.
+//! - [`ASense::StockCw`]: positive A turns the stock clockwise seen from +X: A = −y / R.
+//!   RS274NGC words its convention for the tool: positive A is counter-clockwise seen from +X
+//!   for the tool relative to the work, so a machine that keeps to it by turning the stock
+//!   turns the stock clockwise, and is of this sense.
+//!
+//! Which one a machine is, jogging A a little in the positive direction shows (`carve_column`'s
+//! `a_axis:` names them "stock-ccw" and "stock-cw").
+//!
+//! Either way the same point of the stone comes under the tool for a point of the layout, so
+//! the layout reads the right way round seen from outside the column on the machine it was
+//! written for, and mirrored on a machine of the other sense. Only the sign of A differs
+//! between the two jobs: X, Z, the inverse-time feeds (which depend on |ΔA|), the fit to the
+//! column (the proud part is centred on A = 0) and the [`development`] (the layout again) are
+//! the same; the `does-not-fit` message names the side of the wall by the sign of A the job
+//! uses. The G-code's header says which sense it assumes. The layouts of [`crate::place`] on a
+//! [`Cylinder`] have their axes the other way round (x round, y up); [`from_column_layout`]
+//! turns one into a development without mirroring it.
 //!
 //! # Lines and arcs
 //!
@@ -67,6 +80,8 @@
 //! - `mgr::rotary::bad-parameter`: a radius, length, depth, step, clearance, proud fraction or
 //!   feed that is not a positive number, or a layout whose coordinates are not finite.
 //! - `mgr::rotary::other-column`: joining jobs made for different columns.
+//! - `mgr::rotary::other-a-axis`: joining jobs made for machines whose A axes turn opposite
+//!   ways.
 //! - `mgr::rotary::no-a-axis`: the `grbl` dialect.
 
 use std::f64::consts::{PI, TAU};
@@ -88,6 +103,70 @@ pub const CHORD_TOLERANCE: f64 = 0.005;
 
 /// Clearance of the rapids above the surface when none is given, in mm.
 pub const DEFAULT_SAFE: f64 = 5.0;
+
+/// Which way positive A turns the stock, seen from the +X end of the column: see the module
+/// docs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ASense {
+    /// Counter-clockwise (right-handedly about +X, carrying +Y towards +Z): A = y / R.
+    #[default]
+    StockCcw,
+    /// Clockwise (RS274NGC's positive A for the tool relative to a turning stock): A = −y / R.
+    StockCw,
+}
+
+impl ASense {
+    /// Both senses, the default first.
+    pub const ALL: [ASense; 2] = [ASense::StockCcw, ASense::StockCw];
+
+    /// The name a program gives it: "stock-ccw" or "stock-cw".
+    pub fn name(self) -> &'static str {
+        match self {
+            ASense::StockCcw => "stock-ccw",
+            ASense::StockCw => "stock-cw",
+        }
+    }
+
+    /// The sense of a name, if it is one of [`ASense::name`]'s.
+    pub fn parse(name: &str) -> Option<ASense> {
+        ASense::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// Which way the stock turns for positive A, seen from +X.
+    pub fn turn(self) -> &'static str {
+        match self {
+            ASense::StockCcw => "counter-clockwise",
+            ASense::StockCw => "clockwise",
+        }
+    }
+
+    /// 1 or −1: A = sign · y / R.
+    pub fn sign(self) -> f64 {
+        match self {
+            ASense::StockCcw => 1.0,
+            ASense::StockCw => -1.0,
+        }
+    }
+
+    /// A in degrees for the arc length `y` round a column of radius `r`.
+    pub fn a_of(self, y: f64, r: f64) -> f64 {
+        self.sign() * (y / r).to_degrees()
+    }
+
+    /// The arc length round a column of radius `r` at A = `a` degrees: the inverse of
+    /// [`ASense::a_of`] (exactly: only a sign differs between the senses).
+    pub fn y_of(self, a: f64, r: f64) -> f64 {
+        self.sign() * (a.to_radians() * r)
+    }
+
+    /// The sign of A on the side of the layout's negative y (`lo`) or positive y.
+    fn side(self, lo: bool) -> &'static str {
+        match (self, lo) {
+            (ASense::StockCcw, true) | (ASense::StockCw, false) => "negative",
+            _ => "positive",
+        }
+    }
+}
 
 /// Machine coordinates of a rotary move's end: `x` and `z` in mm, `a` in degrees.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -181,6 +260,8 @@ pub struct RotaryToolpath {
     pub tools: Vec<Tool>,
     /// The radius of every rapid move across the work (R + clearance).
     pub safe_z: f64,
+    /// Which way positive A turns the stock on the machine the job is for.
+    pub a_sense: ASense,
     pub blocks: Vec<RotaryBlock>,
 }
 
@@ -203,6 +284,19 @@ impl RotaryToolpath {
                     b.describe()
                 ),
             ));
+        }
+        if self.a_sense != other.a_sense {
+            return Err(Diagnostic::error(
+                "mgr::rotary::other-a-axis",
+                format!(
+                    "these jobs are for machines whose A axes turn opposite ways: positive A turns the stock {} ({}) for one and {} ({}) for the other",
+                    self.a_sense.turn(),
+                    self.a_sense.name(),
+                    other.a_sense.turn(),
+                    other.a_sense.name()
+                ),
+            )
+            .with_help("make both jobs for the same sense of the A axis"));
         }
         self.column.length = match (a.length, b.length) {
             (Some(x), Some(y)) => Some(x.max(y)),
@@ -259,11 +353,14 @@ pub struct Wrap {
     pub safe: f64,
     /// What the block's comment calls the rule; empty: "engrave on the lines, depth .. mm".
     pub rule: String,
+    /// Which way positive A turns the stock on the machine: the sign of A = ±y / R.
+    pub a_sense: ASense,
 }
 
 impl Wrap {
     /// Engraving on the lines of a layout `depth` deep round a free-standing column of
-    /// `radius`, in one pass, rapids 5 mm above the surface.
+    /// `radius`, in one pass, rapids 5 mm above the surface, for a machine whose positive A
+    /// turns the stock counter-clockwise.
     pub fn new(radius: f64, tool: Tool, depth: f64) -> Wrap {
         Wrap {
             radius,
@@ -274,6 +371,7 @@ impl Wrap {
             stepdown: None,
             safe: DEFAULT_SAFE,
             rule: String::new(),
+            a_sense: ASense::StockCcw,
         }
     }
 
@@ -414,7 +512,8 @@ pub fn wrap_paths(paths: &[Path], spec: &Wrap) -> Result<RotaryToolpath, Diagnos
     };
     let planar = carve::moves(&cut, safe_z, DVec2::ZERO);
     let mut fit = Extent::default();
-    let to_axes = |p: DVec3| Axes::new(p.x, (p.y / r).to_degrees(), p.z);
+    let sense = spec.a_sense;
+    let to_axes = |p: DVec3| Axes::new(p.x, sense.a_of(p.y, r), p.z);
     let mut moves: Vec<RotaryMove> = Vec::with_capacity(planar.len());
     let mut at: Option<DVec3> = None;
     let push = |moves: &mut Vec<RotaryMove>, m: RotaryMove| {
@@ -462,6 +561,7 @@ pub fn wrap_paths(paths: &[Path], spec: &Wrap) -> Result<RotaryToolpath, Diagnos
         },
         tools: vec![spec.tool.clone()],
         safe_z,
+        a_sense: sense,
         blocks: vec![RotaryBlock {
             rule,
             tool: 0,
@@ -574,9 +674,10 @@ impl Extent {
             }
         } else if spec.proud < 1.0 {
             let half = 0.5 * arc;
+            // Which side of the wall is which sign of A depends on the sense of A.
             for (over, side) in [
-                (-half - self.lo.y, "negative"),
-                (self.hi.y - half, "positive"),
+                (-half - self.lo.y, spec.a_sense.side(true)),
+                (self.hi.y - half, spec.a_sense.side(false)),
             ] {
                 if over > slack {
                     parts.push(format!(
@@ -675,7 +776,8 @@ fn header(out: &mut String, tp: &RotaryToolpath) {
     comment(
         out,
         &format!(
-            "A turns about X; A = y/R in degrees, y the layout's arc length round the column and R = {} mm",
+            "A turns about X; A = {}y/R in degrees, y the layout's arc length round the column and R = {} mm",
+            if tp.a_sense == ASense::StockCw { "-" } else { "" },
             num(tp.column.radius)
         ),
     );
@@ -685,7 +787,10 @@ fn header(out: &mut String, tp: &RotaryToolpath) {
     );
     comment(
         out,
-        "the layout reads unmirrored when positive A turns the stock counter-clockwise seen from +X",
+        &format!(
+            "the layout reads unmirrored when positive A turns the stock {} seen from +X",
+            tp.a_sense.turn()
+        ),
     );
     for (i, t) in tp.tools.iter().enumerate() {
         comment(out, &format!("tool {}: {}", i + 1, t.describe()));
@@ -776,16 +881,17 @@ pub fn development_shell(column: &Column) -> f64 {
 }
 
 /// The job as 3-axis moves on the column's development, for the voxel stone: x round the column
-/// (arc length R·A at the surface, 0 at A = 0), y along it (X), z the height above the surface
-/// (Z − R). A straight move in (X, A) is straight in the development, so the moves map one to
-/// one. The tool is taken as cutting a plane: exact along the column, and across it off by the
+/// (the layout's arc length y at the surface, R·A or −R·A as the job's [`ASense`] has it, 0 at
+/// A = 0: the same development for either sense), y along it (X), z the height above the
+/// surface (Z − R). A straight move in (X, A) is straight in the development, so the moves map
+/// one to one. The tool is taken as cutting a plane: exact along the column, and across it off by the
 /// surface's sagitta over the tool's half width, R − √(R² − (D/2)²) — 0.0075 mm for a 3 mm
 /// tool on a 150 mm column, below any resolution worth simulating.
 pub fn development(tp: &RotaryToolpath) -> super::ir::Toolpath {
     use super::ir::{Block, Move, Stock, Toolpath};
     use glam::DVec3;
     let r = tp.column.radius;
-    let at = |a: &Axes| DVec3::new(a.a.to_radians() * r, a.x, a.z - r);
+    let at = |a: &Axes| DVec3::new(tp.a_sense.y_of(a.a, r), a.x, a.z - r);
     let length = tp.column.length.unwrap_or_else(|| {
         tp.blocks
             .iter()
@@ -1112,6 +1218,106 @@ mod tests {
         for (z, w) in zs.iter().zip(want) {
             assert!((z - w).abs() < 1e-12, "{zs:?}");
         }
+    }
+
+    #[test]
+    fn the_sense_of_a_negates_a_and_nothing_else() {
+        let s = Shape::from_elements([
+            Element::segment(DVec2::new(2.0, -3.0), DVec2::new(12.0, 7.0)),
+            Element::arc(DVec2::new(6.0, 5.0), 2.0, 0.3, 2.5),
+            Element::circle(DVec2::new(20.0, -8.0), 3.0),
+        ]);
+        let mut w = Wrap::new(10.0, vbit(), 1.0);
+        w.stepdown = Some(0.5);
+        let ccw = wrap(&s, &w).unwrap();
+        w.a_sense = ASense::StockCw;
+        let cw = wrap(&s, &w).unwrap();
+        assert_eq!(
+            (ccw.a_sense, cw.a_sense),
+            (ASense::StockCcw, ASense::StockCw)
+        );
+        assert_eq!(ccw.move_count(), cw.move_count());
+        let (mut from_ccw, mut from_cw) = (
+            Axes::new(0.0, 0.0, ccw.safe_z),
+            Axes::new(0.0, 0.0, cw.safe_z),
+        );
+        for (m, n) in ccw.blocks[0].moves.iter().zip(&cw.blocks[0].moves) {
+            let (p, q) = (m.end(), n.end());
+            assert_eq!(std::mem::discriminant(m), std::mem::discriminant(n));
+            assert_eq!((p.x, p.z), (q.x, q.z));
+            assert_eq!(p.a, -q.a, "{p:?} {q:?}");
+            // Inverse time: the same minutes for the same move.
+            assert_eq!(tip_length(from_ccw, p), tip_length(from_cw, q));
+            assert_eq!(is_plunge(from_ccw, p), is_plunge(from_cw, q));
+            (from_ccw, from_cw) = (p, q);
+        }
+        // The development is the layout again, whichever the sense.
+        let (d, e) = (development(&ccw), development(&cw));
+        assert_eq!(d.stock, e.stock);
+        for (m, n) in d.blocks[0].moves.iter().zip(&e.blocks[0].moves) {
+            assert!((m.end() - n.end()).length() < 1e-9, "{m:?} {n:?}");
+        }
+        for name in ["stock-ccw", "stock-cw"] {
+            assert_eq!(ASense::parse(name).unwrap().name(), name);
+        }
+        assert_eq!(ASense::parse("cw"), None);
+        assert_eq!(ASense::default(), ASense::StockCcw);
+    }
+
+    #[test]
+    fn the_side_of_the_wall_is_named_by_the_sign_of_a() {
+        let r = 10.0;
+        let turn = TAU * r;
+        // On the layout's positive y, past the proud part's edge at 0.375 of a turn.
+        let s = Shape::from_elements([Element::segment(
+            DVec2::new(5.0, 0.0),
+            DVec2::new(5.0, 0.45 * turn),
+        )]);
+        let mut w = Wrap::new(r, vbit(), 1.0);
+        w.proud = 0.75;
+        let side = |w: &Wrap, s: &Shape| {
+            let e = wrap(s, w).unwrap_err();
+            assert_eq!(e.code, "mgr::rotary::does-not-fit");
+            assert!(
+                e.message
+                    .contains("(the proud part is A = -135.000 to 135.000 deg)"),
+                "{}",
+                e.message
+            );
+            if e.message.contains("side of positive A") {
+                "positive"
+            } else {
+                assert!(e.message.contains("side of negative A"), "{}", e.message);
+                "negative"
+            }
+        };
+        let mirrored = s.transform(&crate::geom::transform::Similarity {
+            m: glam::DMat2::from_cols(DVec2::new(1.0, 0.0), DVec2::new(0.0, -1.0)),
+            t: DVec2::ZERO,
+        });
+        assert_eq!(side(&w, &s), "positive");
+        assert_eq!(side(&w, &mirrored), "negative");
+        w.a_sense = ASense::StockCw;
+        assert_eq!(side(&w, &s), "negative");
+        assert_eq!(side(&w, &mirrored), "positive");
+    }
+
+    #[test]
+    fn jobs_for_opposite_senses_of_a_do_not_join() {
+        let s =
+            Shape::from_elements([Element::segment(DVec2::new(0.0, 0.0), DVec2::new(3.0, 1.0))]);
+        let mut tp = wrap(&s, &Wrap::new(10.0, vbit(), 1.0)).unwrap();
+        let mut w = Wrap::new(10.0, vbit(), 1.0);
+        w.a_sense = ASense::StockCw;
+        let e = tp.append(wrap(&s, &w).unwrap()).unwrap_err();
+        assert_eq!(e.code, "mgr::rotary::other-a-axis");
+        assert!(
+            e.message.contains("counter-clockwise (stock-ccw)")
+                && e.message.contains("clockwise (stock-cw)"),
+            "{}",
+            e.message
+        );
+        assert_eq!(tp.blocks.len(), 1, "nothing joined");
     }
 
     #[test]
