@@ -4,18 +4,20 @@
 
 use std::rc::Rc;
 
-use super::{opt, req, Args, Builtin, Ty, TYPE};
+use super::{opt, req, Args, Builtin, Ty, RANGE, TYPE};
 use crate::diag::Diagnostic;
 use crate::eval::interp::Interp;
 use crate::eval::value::Value;
 use crate::making::Making;
-use crate::toolpath::rotary::{self, Wrap};
+use crate::toolpath::rotary::{self, ASense, Wrap};
 
 type R = Result<Value, Diagnostic>;
 
-/// `carve_column(column, layout, tool, depth, stepdown, safe)`: the layout, drawn in the
-/// column's development as `place` takes it (x round the column, y up), engraved on its lines
-/// with the tool along the column's normal, `depth` deep along it.
+/// `carve_column(column, layout, tool, depth, stepdown, safe, a_axis)`: the layout, drawn in
+/// the column's development as `place` takes it (x round the column, y up), engraved on its
+/// lines with the tool along the column's normal, `depth` deep along it, for a machine whose
+/// positive A turns the stock counter-clockwise ("stock-ccw", the default) or clockwise
+/// ("stock-cw") seen from the column's +X end.
 fn carve_column(_: &mut Interp, a: &Args) -> R {
     let column = match a.value(0) {
         Some(Value::Making(m)) => match m.as_ref() {
@@ -51,6 +53,17 @@ fn carve_column(_: &mut Interp, a: &Args) -> R {
     if a.has(5) {
         spec.safe = a.positive_length(5)?;
     }
+    if a.has(6) {
+        let name = a.string(6)?;
+        spec.a_sense = ASense::parse(&name).ok_or_else(|| {
+            a.error(
+                6,
+                RANGE,
+                format!("`a_axis` is \"stock-ccw\" or \"stock-cw\", found \"{name}\""),
+            )
+            .with_help("\"stock-ccw\" (the default) when positive A turns the stock counter-clockwise seen from the column's +X end, \"stock-cw\" when it turns it clockwise")
+        })?;
+    }
     let job = rotary::wrap(&rotary::from_column_layout(&layout), &spec)
         .map_err(|d| d.with_label(a.span(1), "this layout"))?;
     Ok(Value::Making(Rc::new(Making::RotaryJob(Box::new(job)))))
@@ -58,5 +71,5 @@ fn carve_column(_: &mut Interp, a: &Args) -> R {
 
 #[rustfmt::skip]
 pub static BUILTINS: &[Builtin] = &[
-    Builtin { name: "carve_column", params: &[req("column", Ty::Any), req("layout", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepdown", Ty::Length), opt("safe", Ty::Length)], variadic: false, ret: Ty::Any, doc: "engrave a layout drawn in a column's development (x round, y up) on the column with a rotary A axis: a 4-axis job that `emit` writes as LinuxCNC G-code", run: carve_column },
+    Builtin { name: "carve_column", params: &[req("column", Ty::Any), req("layout", Ty::Shape), req("tool", Ty::Any), req("depth", Ty::Length), opt("stepdown", Ty::Length), opt("safe", Ty::Length), opt("a_axis", Ty::Str)], variadic: false, ret: Ty::Any, doc: "engrave a layout drawn in a column's development (x round, y up) on the column with a rotary A axis: a 4-axis job that `emit` writes as LinuxCNC G-code; `a_axis` is which way positive A turns the stock seen from the column's +X end, \"stock-ccw\" (default) or \"stock-cw\"", run: carve_column },
 ];
