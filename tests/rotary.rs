@@ -12,7 +12,7 @@ use mgr::place::surface::Cylinder;
 use mgr::shape::{Element, Shape};
 use mgr::toolpath::gcode::Dialect;
 use mgr::toolpath::ir::{Tool, ToolKind};
-use mgr::toolpath::rotary::{self, Axes, RotaryMove, RotaryToolpath, Wrap};
+use mgr::toolpath::rotary::{self, ASense, Axes, RotaryMove, RotaryToolpath, Wrap};
 
 mod common;
 
@@ -33,6 +33,11 @@ fn vbit() -> Tool {
 /// The six-fold grid strip of §4.1 round a column of radius 30 mm, 60 mm long: six circles
 /// round (grid radius 2πR/6), the paper's height along the axis.
 fn grid_column() -> RotaryToolpath {
+    grid_column_for(ASense::StockCcw)
+}
+
+/// [`grid_column`] for a machine whose A turns the stock the given way.
+fn grid_column_for(sense: ASense) -> RotaryToolpath {
     let (r, h) = (30.0, 60.0);
     let strip = cases::column_strip(r, h, TAU * r / 6.0);
     assert!(!strip.is_empty());
@@ -43,6 +48,7 @@ fn grid_column() -> RotaryToolpath {
     };
     let mut spec = Wrap::on(&column, vbit(), 1.0);
     spec.stepdown = Some(0.5);
+    spec.a_sense = sense;
     rotary::wrap(&rotary::from_column_layout(&strip), &spec).expect("the strip fits")
 }
 
@@ -297,4 +303,177 @@ fn every_rotary_job_of_the_examples_passes_linuxcnc() {
         }
     }
     assert!(found > 0, "the column example carves round its column");
+}
+
+/// The G-code of a job, its lines split into words.
+fn words(tp: &RotaryToolpath) -> Vec<Vec<String>> {
+    rotary::write(tp, Dialect::LinuxCnc).unwrap()[0]
+        .1
+        .lines()
+        .map(|l| l.split_whitespace().map(str::to_string).collect())
+        .collect()
+}
+
+/// `cw` is `ccw` for a machine of the other sense: the same moves with every A negated, and the
+/// same development move for move; the files differ only in their A words and the two header
+/// lines that say the sense; rs274 reads the clockwise one back as its IR.
+fn check_senses(ccw: &RotaryToolpath, cw: &RotaryToolpath, name: &str) {
+    assert_eq!(
+        (ccw.a_sense, cw.a_sense),
+        (ASense::StockCcw, ASense::StockCw)
+    );
+    assert_eq!(ccw.blocks.len(), cw.blocks.len());
+    let mut turned = 0;
+    for (b, c) in ccw.blocks.iter().zip(&cw.blocks) {
+        assert_eq!(b.moves.len(), c.moves.len(), "{name}: move count");
+        for (m, n) in b.moves.iter().zip(&c.moves) {
+            let (p, q) = (m.end(), n.end());
+            assert_eq!(
+                matches!(m, RotaryMove::Feed(_)),
+                matches!(n, RotaryMove::Feed(_))
+            );
+            assert!(
+                p.x == q.x && p.z == q.z && p.a == -q.a,
+                "{name}: {p:?} against {q:?}"
+            );
+            turned += usize::from(p.a.abs() > 1.0);
+        }
+    }
+    assert!(turned > 10, "{name}: the job goes round the column");
+    // The development is the layout whichever way A turns.
+    let (d, e) = (rotary::development(ccw), rotary::development(cw));
+    assert_eq!(d.stock, e.stock);
+    assert_eq!(d.blocks.len(), e.blocks.len());
+    for (b, c) in d.blocks.iter().zip(&e.blocks) {
+        assert_eq!(b.moves.len(), c.moves.len());
+        for (m, n) in b.moves.iter().zip(&c.moves) {
+            assert_eq!(std::mem::discriminant(m), std::mem::discriminant(n));
+            assert!(
+                (m.end() - n.end()).abs().max_element() <= 1e-9,
+                "{name}: development {m:?} against {n:?}"
+            );
+        }
+    }
+    // The files: word for word the same but for A (negated) and the sense in the header.
+    let (f, g) = (words(ccw), words(cw));
+    assert_eq!(f.len(), g.len());
+    let mut header = Vec::new();
+    for (i, (l, k)) in f.iter().zip(&g).enumerate() {
+        if l.first().is_some_and(|w| w.starts_with('(')) {
+            if l != k {
+                header.push(i);
+            }
+            continue;
+        }
+        assert_eq!(l.len(), k.len(), "{name}: line {i}");
+        for (u, v) in l.iter().zip(k) {
+            match (u.strip_prefix('A'), v.strip_prefix('A')) {
+                (Some(a), Some(b)) => {
+                    let (a, b): (f64, f64) = (a.parse().unwrap(), b.parse().unwrap());
+                    assert_eq!(a, -b, "{name}: line {i}: {u} against {v}");
+                }
+                _ => assert_eq!(u, v, "{name}: line {i}"),
+            }
+        }
+    }
+    assert_eq!(
+        header,
+        [2, 4],
+        "{name}: the header lines that say the sense"
+    );
+    let text = |w: &[String]| w.join(" ");
+    assert_eq!(
+        text(&g[4]),
+        "(the layout reads unmirrored when positive A turns the stock clockwise seen from +X)"
+    );
+    assert_eq!(
+        text(&f[4]),
+        "(the layout reads unmirrored when positive A turns the stock counter-clockwise seen from +X)"
+    );
+    assert!(text(&g[2]).starts_with("(A turns about X; A = -y/R in degrees"));
+    assert!(text(&f[2]).starts_with("(A turns about X; A = y/R in degrees"));
+    check_with_rs274(cw, &format!("{name}-cw"));
+}
+
+#[test]
+fn a_job_for_a_stock_turning_clockwise_has_every_a_negated_and_passes_linuxcnc() {
+    check_senses(
+        &grid_column(),
+        &grid_column_for(ASense::StockCw),
+        "grid-column",
+    );
+    // On the engaged column, the proud part centred on A = 0 fits either way.
+    let case = cases::mama_hatun_column(150.0, 300.0, 0.75, 6).unwrap();
+    let layout = rotary::from_column_layout(&case.layout);
+    let mut spec = Wrap::on(&case.column, vbit(), 1.5);
+    let ccw = rotary::wrap(&layout, &spec).unwrap();
+    spec.a_sense = ASense::StockCw;
+    let cw = rotary::wrap(&layout, &spec).unwrap();
+    check_senses(&ccw, &cw, "mama-hatun");
+    // Two tools on one column, joined for the same machine.
+    let mut two = Vec::new();
+    for sense in ASense::ALL {
+        let mut tp = grid_column_for(sense);
+        let flat = Tool {
+            kind: ToolKind::Flat,
+            diameter: 1.0,
+            feed: 300.0,
+            plunge: 100.0,
+            ..vbit()
+        };
+        let s = Shape::from_elements([Element::circle(DVec2::new(10.0, 20.0), 3.0)]);
+        let mut spec = Wrap::new(30.0, flat, 0.3);
+        spec.a_sense = sense;
+        tp.append(rotary::wrap(&s, &spec).unwrap()).unwrap();
+        two.push(tp);
+    }
+    check_senses(&two[0], &two[1], "two-tools");
+}
+
+/// The rotary job a program ends with.
+fn job_of(src: &str) -> RotaryToolpath {
+    use mgr::diag::SourceFile;
+    use mgr::eval::{run_source, Loader, Value};
+    use mgr::making::Making;
+    let out = run_source(&SourceFile::new("test.mgr", src), Loader::default());
+    let rendered: String = out.diagnostics.iter().map(|d| d.render_plain()).collect();
+    assert!(!out.has_errors(), "{src}\n{rendered}");
+    match out.value {
+        Some(Value::Making(m)) => match m.as_ref() {
+            Making::RotaryJob(tp) => (**tp).clone(),
+            other => panic!("not a rotary job: {}", other.type_name()),
+        },
+        other => panic!("not a rotary job: {other:?}"),
+    }
+}
+
+/// The first error of a program that must fail, with its code, rendered.
+fn diagnostic(src: &str) -> String {
+    use mgr::diag::SourceFile;
+    use mgr::eval::{run_source, Loader};
+    let out = run_source(&SourceFile::new("test.mgr", src), Loader::default());
+    let d = out
+        .diagnostics
+        .iter()
+        .find(|d| d.is_error())
+        .unwrap_or_else(|| panic!("should fail:\n{src}"));
+    format!("[{}]\n{}", d.code, d.render_plain())
+}
+
+const CARVE: &str = "let col = column(30mm, 60mm, proud: 0.75)\ncarve_column(col, circle((10mm, 30mm), 8mm) + segment((-20mm, 10mm), (25mm, 50mm)), flat(2mm, flute: 10mm, feed: 600, plunge: 200), 1mm";
+
+#[test]
+fn a_program_chooses_the_sense_of_a_and_a_bad_one_is_a_diagnostic() {
+    let default = job_of(&format!("{CARVE})"));
+    let ccw = job_of(&format!("{CARVE}, a_axis: \"stock-ccw\")"));
+    let cw = job_of(&format!("{CARVE}, a_axis: \"stock-cw\")"));
+    assert_eq!(default, ccw, "stock-ccw is the default");
+    check_senses(&ccw, &cw, "program");
+    insta::assert_snapshot!(
+        "bad-a-axis",
+        diagnostic(&format!("{CARVE}, a_axis: \"clockwise\")"))
+    );
+    // Not a string at all: a type mismatch, not a panic.
+    let d = diagnostic(&format!("{CARVE}, a_axis: 1)"));
+    assert!(d.contains("type-mismatch"), "{d}");
 }
