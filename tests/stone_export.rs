@@ -425,3 +425,105 @@ fn the_hillshade_decodes_at_the_grids_size_and_shows_the_carving() {
     .unwrap_err();
     assert_eq!(bad.code, "mgr::stone::png");
 }
+
+/// Triangles through the STL writer and back, for the checks above.
+fn stl_of(tris: &[export::Triangle]) -> Stl {
+    read_stl(&export::stl_bytes(tris, "test"))
+}
+
+fn longest_edge(tris: &[export::Triangle]) -> f64 {
+    let d = |a: [f32; 3], b: [f32; 3]| -> f64 {
+        (0..3)
+            .map(|i| (b[i] as f64 - a[i] as f64).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    };
+    tris.iter()
+        .flat_map(|t| [d(t[0], t[1]), d(t[1], t[2]), d(t[2], t[0])])
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn refining_keeps_the_mesh_closed_and_its_volume_and_shortens_every_edge() {
+    let s = carved();
+    let coarse = export::mesh(&s, &StlOptions::default()).triangles;
+    let v0 = signed_volume(&stl_of(&coarse));
+    for max_edge in [5.0, 2.0, 0.7] {
+        let fine = export::refine(&coarse, max_edge);
+        let stl = stl_of(&fine);
+        assert_closed(&stl);
+        let v = signed_volume(&stl);
+        let longest = longest_edge(&fine);
+        println!(
+            "max edge {max_edge} mm: {} -> {} triangles, longest edge {longest:.4} mm, volume {v0:.4} mm³ moved by {:.1e}",
+            coarse.len(),
+            fine.len(),
+            v - v0
+        );
+        assert!(longest <= max_edge, "edge {longest} over {max_edge}");
+        // Midpoints are rounded to f32 once: the volume moves by rounding only.
+        assert!((v - v0).abs() <= 1e-6 * v0, "volume {v0} -> {v}");
+    }
+}
+
+#[test]
+fn refining_random_stones_keeps_them_closed() {
+    let mut r = Lcg(11);
+    for case in 0..40 {
+        let nx = 1 + (r.next() % 7) as usize;
+        let ny = 1 + (r.next() % 7) as usize;
+        let mut s = stone(nx as f64, ny as f64, 2.0, 1.0);
+        for i in 0..s.grid.len() {
+            match r.next() % 5 {
+                0 => s.cut_from_above(i, -4.0),
+                1 => s.cut_from_above(i, -((r.next() % 3) as f32) * 0.5),
+                _ => {}
+            }
+        }
+        let coarse = export::mesh(&s, &StlOptions::default()).triangles;
+        let max_edge = [0.3, 0.5, 1.1][case % 3];
+        let fine = export::refine(&coarse, max_edge);
+        let stl = stl_of(&fine);
+        assert_closed(&stl);
+        assert!(longest_edge(&fine) <= max_edge, "case {case}");
+        let (v0, v) = (signed_volume(&stl_of(&coarse)), signed_volume(&stl));
+        assert!(
+            (v - v0).abs() <= 1e-5 * v0.max(1.0),
+            "case {case}: {v0} -> {v}"
+        );
+    }
+}
+
+#[test]
+fn refining_stops_at_the_cap_and_skips_what_it_cannot_use() {
+    let s = carved();
+    let coarse = export::mesh(&s, &StlOptions::default()).triangles;
+    // The cap stops between rounds: fewer triangles, still closed.
+    let capped = export::refine_capped(&coarse, 0.1, 4 * coarse.len());
+    assert!(capped.len() <= 4 * coarse.len() && capped.len() > coarse.len());
+    assert_closed(&stl_of(&capped));
+    // Limits that are not lengths leave the mesh alone.
+    for bad in [f64::NAN, 0.0, -1.0] {
+        assert_eq!(export::refine(&coarse, bad), coarse);
+    }
+    assert_eq!(export::refine(&coarse, f64::INFINITY), coarse);
+    // Non-finite and collapsed triangles are dropped, never a panic.
+    let a = [0.0, 0.0, 0.0];
+    let b = [10.0, 0.0, 0.0];
+    let c = [0.0, 10.0, 0.0];
+    let bad = vec![[a, b, [f32::NAN, 0.0, 0.0]], [a, a, b], [a, b, c]];
+    let out = export::refine(&bad, 1.0);
+    assert!(out.iter().flatten().flatten().all(|x| x.is_finite()));
+    let area: f64 = out
+        .iter()
+        .map(|t| {
+            let (u, v) = (
+                DVec2::new((t[1][0] - t[0][0]) as f64, (t[1][1] - t[0][1]) as f64),
+                DVec2::new((t[2][0] - t[0][0]) as f64, (t[2][1] - t[0][1]) as f64),
+            );
+            u.perp_dot(v) / 2.0
+        })
+        .sum();
+    assert!((area - 50.0).abs() < 1e-9, "area {area}");
+    assert!(longest_edge(&out) <= 1.0);
+}

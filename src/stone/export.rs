@@ -636,6 +636,136 @@ fn check_face(
     worst.map(|(c, _)| c)
 }
 
+/// The most triangles [`refine`] makes (8 Mi, a 400 MB STL): past it, refinement stops.
+pub const MAX_REFINED_TRIANGLES: usize = 1 << 23;
+
+/// The triangles subdivided until no edge is longer than `max_edge` (mm, measured in 3-D in the
+/// development: x, y and z alike), orientation kept. Vertical walls are split only where they
+/// are taller than `max_edge`; a map need not be straight along z for the result to follow it.
+///
+/// Conforming: whether an edge splits, and where (its exact midpoint), depends on its two
+/// endpoints alone, so the two triangles sharing an edge split it the same way and a closed mesh
+/// stays closed, bit for bit. A triangle with one, two or three long edges is cut into two, three
+/// or four (red-green refinement), round after round. The edges a round makes are at most √3/2
+/// of the longest edge before it, or within the limit, so the rounds end.
+///
+/// Guards, all silent: triangles with a non-finite coordinate or two equal vertices are left out
+/// (dropping a triangle with two equal vertices keeps a closed mesh closed: its two other edges
+/// are each other's reverse); a `max_edge` that is not a positive number leaves the rest as it
+/// is; an edge whose midpoint rounds to an endpoint stays whole; and a round that would pass
+/// [`MAX_REFINED_TRIANGLES`] is not made, so the result is then coarser than asked but still
+/// conforming.
+pub fn refine(triangles: &[Triangle], max_edge: f64) -> Vec<Triangle> {
+    refine_capped(triangles, max_edge, MAX_REFINED_TRIANGLES)
+}
+
+/// [`refine`] with its own cap on the number of triangles.
+pub fn refine_capped(triangles: &[Triangle], max_edge: f64, cap: usize) -> Vec<Triangle> {
+    let labelled = triangles.iter().map(|&t| (t, 0u8)).collect();
+    refine_labelled(labelled, max_edge, cap)
+        .into_iter()
+        .map(|(t, _)| t)
+        .collect()
+}
+
+/// Refinement carrying a label (the part of the mesh) from each triangle to its pieces. The
+/// whole mesh is refined at once: the cap stops every part at the same round, so the parts still
+/// meet edge to edge.
+fn refine_labelled(input: Vec<(Triangle, u8)>, max_edge: f64, cap: usize) -> Vec<(Triangle, u8)> {
+    let mut pending: Vec<(Triangle, u8)> = input.into_iter().filter(|(t, _)| usable(t)).collect();
+    if max_edge.is_nan() || max_edge <= 0.0 {
+        return pending;
+    }
+    let max2 = max_edge * max_edge;
+    // A triangle with no long edge never changes again: its edges decide alone.
+    let mut done = Vec::new();
+    while !pending.is_empty() {
+        let splits: Vec<[Option<[f32; 3]>; 3]> =
+            pending.iter().map(|(t, _)| edge_splits(t, max2)).collect();
+        let pieces: usize = splits
+            .iter()
+            .map(|s| 1 + s.iter().filter(|m| m.is_some()).count())
+            .sum();
+        if done.len() + pieces > cap {
+            break;
+        }
+        let mut next = Vec::new();
+        for ((t, label), s) in pending.iter().zip(&splits) {
+            if s.iter().all(Option::is_none) {
+                done.push((*t, *label));
+            } else {
+                next.extend(subdivide(t, s).into_iter().map(|c| (c, *label)));
+            }
+        }
+        pending = next;
+    }
+    done.extend(pending);
+    done
+}
+
+/// Finite coordinates and three distinct vertices.
+fn usable(t: &Triangle) -> bool {
+    t.iter().flatten().all(|c| c.is_finite()) && t[0] != t[1] && t[1] != t[2] && t[2] != t[0]
+}
+
+fn dist2(a: [f32; 3], b: [f32; 3]) -> f64 {
+    (0..3).map(|i| (b[i] as f64 - a[i] as f64).powi(2)).sum()
+}
+
+/// The midpoints of the triangle's edges (v0 v1, v1 v2, v2 v0) that split.
+fn edge_splits(t: &Triangle, max2: f64) -> [Option<[f32; 3]>; 3] {
+    [0, 1, 2].map(|k| split_point(t[k], t[(k + 1) % 3], max2))
+}
+
+/// Where an edge longer than the limit splits: its midpoint, rounded once to f32. The endpoints
+/// are taken in a fixed order (by their bits) so that both triangles on the edge do the very same
+/// arithmetic.
+fn split_point(a: [f32; 3], b: [f32; 3], max2: f64) -> Option<[f32; 3]> {
+    let (p, q) = if a.map(f32::to_bits) <= b.map(f32::to_bits) {
+        (a, b)
+    } else {
+        (b, a)
+    };
+    if dist2(p, q) <= max2 {
+        return None;
+    }
+    let m = [0, 1, 2].map(|i| ((p[i] as f64 + q[i] as f64) * 0.5) as f32);
+    (m != p && m != q).then_some(m)
+}
+
+/// A triangle cut at the midpoints of its split edges, each piece wound like the triangle.
+fn subdivide(t: &Triangle, s: &[Option<[f32; 3]>; 3]) -> Vec<Triangle> {
+    let n = s.iter().filter(|m| m.is_some()).count();
+    // Rotate so that the pattern starts at edge 0: the split edge for one, the first of the two
+    // split edges (the whole one is then v2 v0) for two.
+    let r = (0..3)
+        .find(|&k| match n {
+            1 => s[k].is_some(),
+            2 => s[(k + 2) % 3].is_none(),
+            _ => true,
+        })
+        .unwrap_or(0);
+    let v = [0, 1, 2].map(|i| t[(r + i) % 3]);
+    let m = [0, 1, 2].map(|i| s[(r + i) % 3]);
+    match (n, m) {
+        (1, [Some(m0), _, _]) => vec![[v[0], m0, v[2]], [m0, v[1], v[2]]],
+        (2, [Some(m0), Some(m1), None]) => {
+            // The corner at v1 comes off; the quad left is cut along its shorter diagonal, which
+            // keeps the pieces fatter (the choice is inside the triangle, so free).
+            let corner = [m0, v[1], m1];
+            if dist2(v[0], m1) <= dist2(m0, v[2]) {
+                vec![corner, [v[0], m0, m1], [v[0], m1, v[2]]]
+            } else {
+                vec![corner, [v[0], m0, v[2]], [m0, m1, v[2]]]
+            }
+        }
+        (3, [Some(m0), Some(m1), Some(m2)]) => {
+            vec![[v[0], m0, m2], [m0, v[1], m1], [m2, m1, v[2]], [m0, m1, m2]]
+        }
+        _ => vec![*t],
+    }
+}
+
 /// The height map: z of the top surface per column, −thickness where cut through, row by row.
 fn height_values(stone: &Stone) -> Vec<f32> {
     let bottom = -(stone.stock.thickness() as f32);
