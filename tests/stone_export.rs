@@ -527,3 +527,126 @@ fn refining_stops_at_the_cap_and_skips_what_it_cannot_use() {
     assert!((area - 50.0).abs() < 1e-9, "area {area}");
     assert!(longest_edge(&out) <= 1.0);
 }
+
+/// The development of a column of radius `r`: x round it, y along it, z outward from the surface.
+fn cylinder(r: f64) -> impl Fn(glam::DVec3) -> glam::DVec3 {
+    move |p| {
+        let (s, c) = (p.x / r).sin_cos();
+        glam::DVec3::new((r + p.z) * s, -(r + p.z) * c, p.y)
+    }
+}
+
+fn radius(v: [f32; 3]) -> f64 {
+    (v[0] as f64).hypot(v[1] as f64)
+}
+
+#[test]
+fn a_flat_stone_on_a_column_approaches_the_shell_sectors_volume() {
+    let (w, d, t, r) = (60.0, 40.0, 10.0, 50.0);
+    let s = stone(w, d, t, 1.0);
+    // ∫ over the strip of (R + z) dz, the angle being x / R.
+    let exact = w / r * d * (r * t - t * t / 2.0);
+    let map = cylinder(r);
+    let mut last = f64::INFINITY;
+    for max_edge in [8.0, 4.0, 2.0, 1.0, 0.5] {
+        let m = export::mapped_mesh(&s, &StlOptions::default(), max_edge, &map);
+        let stl = stl_of(&m.triangles);
+        assert_closed(&stl);
+        let v = signed_volume(&stl);
+        let err = (v - exact) / exact;
+        println!(
+            "max edge {max_edge} mm: {} triangles, volume {v:.3} vs {exact:.3} mm³ ({err:+.2e})",
+            m.triangles.len()
+        );
+        // Inscribed in the outer surface (volume lost) and in the inner one (volume gained, less):
+        // a little under, by O(e²): measured 0.073 e² / R² at every step.
+        assert!(err < 0.0 && err.abs() < 0.1 * max_edge * max_edge / (r * r));
+        assert!(err.abs() < last / 3.0);
+        last = err.abs();
+    }
+}
+
+#[test]
+fn a_flat_stone_on_a_column_keeps_its_top_within_the_chord_error() {
+    let (r, max_edge) = (50.0, 2.0);
+    let s = stone(60.0, 40.0, 10.0, 1.0);
+    let m = export::mapped_mesh(&s, &StlOptions::default(), max_edge, &cylinder(r));
+    let sagitta = r - (r * r - (max_edge / 2.0).powi(2)).sqrt();
+    let (mut worst_vertex, mut worst_inside) = (0.0f64, 0.0f64);
+    for t in &m.triangles[..m.top] {
+        for v in t {
+            worst_vertex = worst_vertex.max((radius(*v) - r).abs());
+        }
+        // Edge midpoints and the centroid: where a flat triangle is furthest inside.
+        let mid = |a: [f32; 3], b: [f32; 3]| [0, 1, 2].map(|i| (a[i] + b[i]) / 2.0);
+        let centroid = [0, 1, 2].map(|i| (t[0][i] + t[1][i] + t[2][i]) / 3.0);
+        for p in [mid(t[0], t[1]), mid(t[1], t[2]), mid(t[2], t[0]), centroid] {
+            let dr = radius(p) - r;
+            assert!(dr <= 1e-4, "{p:?} outside the column by {dr}");
+            worst_inside = worst_inside.max(-dr);
+        }
+    }
+    println!(
+        "top at {max_edge} mm edges: vertices off the column by {worst_vertex:.1e} mm, faces inside by up to {worst_inside:.5} mm (chord error {sagitta:.5} mm)"
+    );
+    assert!(
+        worst_vertex < 1e-4,
+        "vertex off the column by {worst_vertex}"
+    );
+    assert!(
+        worst_inside <= sagitta + 1e-4,
+        "{worst_inside} vs {sagitta}"
+    );
+    // The bottom sits on the column's inner radius.
+    for t in &m.triangles[m.top + m.walls..] {
+        assert!(t.iter().all(|v| (radius(*v) - (r - 10.0)).abs() < 1e-4));
+    }
+}
+
+#[test]
+fn a_map_that_mirrors_is_turned_back_to_face_outward() {
+    let s = carved();
+    let r = 30.0;
+    let straight = cylinder(r);
+    let mirrored = move |p: glam::DVec3| straight(p) * glam::DVec3::new(1.0, 1.0, -1.0);
+    let m = export::mapped_mesh(&s, &StlOptions::default(), 2.0, &cylinder(r));
+    let n = export::mapped_mesh(&s, &StlOptions::default(), 2.0, &mirrored);
+    let (a, b) = (stl_of(&m.triangles), stl_of(&n.triangles));
+    assert_closed(&a);
+    assert_closed(&b);
+    let (va, vb) = (signed_volume(&a), signed_volume(&b));
+    assert!(va > 0.0 && (va - vb).abs() < 1e-6 * va, "{va} vs {vb}");
+    // A carved stone: every column's solid weighed by (R + z) / R, against the mesh.
+    let mut want = 0.0;
+    for iy in 0..s.grid.ny {
+        for ix in 0..s.grid.nx {
+            for run in s.runs(ix, iy) {
+                let (lo, hi) = (run.lo as f64, run.hi as f64);
+                want += s.grid.cell_area() * ((hi - lo) + (hi * hi - lo * lo) / (2.0 * r));
+            }
+        }
+    }
+    println!("carved on a column of {r} mm: mesh {va:.2} vs columns {want:.2} mm³");
+    assert!((va - want).abs() / want < 0.01, "{va} vs {want}");
+}
+
+#[test]
+fn the_mapped_stl_is_the_same_on_every_run_and_says_it_is_mapped() {
+    let s = carved();
+    let map = cylinder(40.0);
+    let opts = StlOptions::default();
+    let bytes = export::stl_mapped(&s, &opts, 1.5, &map);
+    assert_eq!(bytes, export::stl_mapped(&s, &opts, 1.5, &map));
+    assert!(String::from_utf8_lossy(&bytes[..80]).contains("mapped"));
+    let stl = read_stl(&bytes);
+    assert_closed(&stl);
+    assert_normals_match_winding(&stl);
+    // Unrefined through the identity it is the flat mesh, triangle for triangle.
+    let flat = export::mesh(&s, &opts);
+    let same = export::mapped_mesh(&s, &opts, f64::INFINITY, &|p| p);
+    assert_eq!(same.triangles, flat.triangles);
+    assert_eq!(
+        (same.top, same.walls, same.bottom),
+        (flat.top, flat.walls, flat.bottom)
+    );
+}

@@ -40,6 +40,16 @@
 //!
 //! Columns cut through are not in the footprint: a through-cut is a real hole, with vertical
 //! walls at the columns' edges. A stone cut through everywhere exports as an empty mesh.
+//!
+//! # Stones on a curved surface
+//!
+//! A stone whose grid is the development of a curved surface (x, y on the unfolded layout, z
+//! along the surface's normal) is exported through a map from the development into space
+//! ([`mapped_mesh`], [`stl_mapped`]). The flat mesh's big triangles would chord through the
+//! curved surface, so it is first [`refine`]d until no edge is longer than a given length; the
+//! refinement is conforming, so the mapped mesh is as closed as the flat one. On a surface of
+//! radius R, a face with edges up to e then stays within the chord error R − √(R² − (e/2)²) of
+//! the surface, its vertices on it.
 
 use std::fmt::Write as _;
 
@@ -47,6 +57,8 @@ use spade::{
     ConstrainedDelaunayTriangulation, HasPosition, HierarchyHintGenerator, Point2, Triangulation,
 };
 use tiny_skia::Pixmap;
+
+use glam::DVec3;
 
 use super::Stone;
 use crate::diag::Diagnostic;
@@ -764,6 +776,93 @@ fn subdivide(t: &Triangle, s: &[Option<[f32; 3]>; 3]) -> Vec<Triangle> {
         }
         _ => vec![*t],
     }
+}
+
+/// The stone's mesh carried from its development into space: [`mesh`], [`refine`]d to
+/// `max_edge` in the development so that flat triangles do not chord through the curved
+/// surface, then every vertex mapped (f32 → f64 → `map` → f32). The same development vertex maps
+/// to the same bits wherever it occurs, so the mesh stays closed. `max_edge` is measured in the
+/// development; where the map stretches it (off a sphere's equator, say), pick it for the stretch.
+///
+/// Where the map reverses orientation the triangles are turned over so that they face outward
+/// again: that is read from the sign of the mapped mesh's volume, which is the integral of the
+/// map's Jacobian determinant over the stone, so one sign test covers the whole stone rather than
+/// one point of it. Triangles whose mapped vertices are not finite or coincide (a map folding
+/// the development onto a point, as at a pole) are left out.
+pub fn mapped_mesh(
+    stone: &Stone,
+    opts: &StlOptions,
+    max_edge: f64,
+    map: &dyn Fn(DVec3) -> DVec3,
+) -> Mesh {
+    let flat = mesh(stone, opts);
+    let labelled = flat
+        .triangles
+        .iter()
+        .enumerate()
+        .map(|(k, &t)| (t, part_of(&flat, k)))
+        .collect();
+    let mut fine = refine_labelled(labelled, max_edge, MAX_REFINED_TRIANGLES);
+    // Parts back in order (top, walls, bottom); the sort is stable, so the order is fixed.
+    fine.sort_by_key(|&(_, label)| label);
+    let mapped: Vec<(Triangle, u8)> = fine
+        .into_iter()
+        .filter_map(|(t, label)| Some((map_triangle(&t, map)?, label)))
+        .collect();
+    let turn = volume_of(mapped.iter().map(|(t, _)| t)) < 0.0;
+    let mut m = Mesh::default();
+    for (t, label) in mapped {
+        m.triangles.push(if turn { [t[0], t[2], t[1]] } else { t });
+        match label {
+            0 => m.top += 1,
+            1 => m.walls += 1,
+            _ => m.bottom += 1,
+        }
+    }
+    m
+}
+
+/// Top 0, walls 1, bottom 2.
+fn part_of(m: &Mesh, k: usize) -> u8 {
+    if k < m.top {
+        0
+    } else if k < m.top + m.walls {
+        1
+    } else {
+        2
+    }
+}
+
+fn map_triangle(t: &Triangle, map: &dyn Fn(DVec3) -> DVec3) -> Option<Triangle> {
+    let p = t.map(|v| {
+        let q = map(DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64));
+        [q.x as f32, q.y as f32, q.z as f32]
+    });
+    usable(&p).then_some(p)
+}
+
+/// The signed volume enclosed by closed triangles (positive when they face outward).
+fn volume_of<'a>(triangles: impl Iterator<Item = &'a Triangle>) -> f64 {
+    let p = |v: [f32; 3]| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64);
+    triangles
+        .map(|t| p(t[0]).dot(p(t[1]).cross(p(t[2]))) / 6.0)
+        .sum()
+}
+
+/// The stone carried into space by `map` as a binary STL (mm): see [`mapped_mesh`].
+pub fn stl_mapped(
+    stone: &Stone,
+    opts: &StlOptions,
+    max_edge: f64,
+    map: &dyn Fn(DVec3) -> DVec3,
+) -> Vec<u8> {
+    let m = mapped_mesh(stone, opts, max_edge, map);
+    // The header holds 80 bytes: the edge length and the count, not the parts.
+    let header = format!(
+        "mgr stone mapped from its development, mm, edges <= {max_edge:.3} mm, {} triangles",
+        m.triangles.len()
+    );
+    stl_bytes(&m.triangles, &header)
 }
 
 /// The height map: z of the top surface per column, −thickness where cut through, row by row.
