@@ -401,9 +401,19 @@ pub fn stone_picture(stone: &crate::stone::Stone) -> Picture {
 pub fn stone_listing(stone: &crate::stone::Stone) -> String {
     use crate::stone::read;
     let g = stone.grid;
+    let stock = match &stone.development {
+        // A curved stone: its columns are its normals; what is read is unfolded.
+        Some(d) => format!(
+            "{}, {} mm thick along its normals; read in its unfolded state ({:.1} x {:.1} mm), areas and lengths measured there",
+            d.describe(),
+            stone.stock.thickness(),
+            g.nx as f64 * g.res,
+            g.ny as f64 * g.res
+        ),
+        None => stone.stock.describe(),
+    };
     let mut out = format!(
-        "stock: {}\nresolution: {} mm ({} x {} columns)\nremoved volume: {:.1} mm^3\n",
-        stone.stock.describe(),
+        "stock: {stock}\nresolution: {} mm ({} x {} columns)\nremoved volume: {:.1} mm^3\n",
         g.res,
         g.nx,
         g.ny,
@@ -521,7 +531,7 @@ pub fn write_stone(
             picture_to_svg(&picture, &SvgOptions::default()).into_bytes(),
         ),
         (format!("{name}.txt"), stone_listing(stone).into_bytes()),
-        (format!("{name}.stl"), export::stl(stone)),
+        (format!("{name}.stl"), stone_stl(stone)),
         (
             format!("{name}.heightmap.npy"),
             export::npy_height_map(stone),
@@ -538,6 +548,24 @@ pub fn write_stone(
         out.push(p);
     }
     Ok(out)
+}
+
+/// The carved stone as STL: a curved stone's development mapped into space, its triangles
+/// refined so that their chords stay within 0.01 mm of the curved surface.
+fn stone_stl(stone: &crate::stone::Stone) -> Vec<u8> {
+    use crate::stone::export;
+    let Some(dev) = &stone.development else {
+        return export::stl(stone);
+    };
+    let bend = dev.max_thickness().min(dev.concave_radius());
+    let max_edge = if bend.is_finite() {
+        (8.0 * bend * 0.01).sqrt().max(2.0 * stone.grid.res)
+    } else {
+        f64::INFINITY
+    };
+    export::stl_mapped(stone, &export::StlOptions::default(), max_edge, &|p| {
+        stone.to_space(p)
+    })
 }
 
 /// A rotary job unrolled: the column's development (x round it, y along it, as `place`
@@ -661,10 +689,8 @@ pub fn write_surface_job(
     name: &str,
     dir: &Path,
 ) -> Result<Vec<PathBuf>, Diagnostic> {
-    use crate::stone::develop::Development;
-    if let crate::place::Surface::Archstone(_) = &j.surface {
-        let (lo, _) = j.surface.bounds();
-        return write_gcode(&j.toolpath.shifted(-lo), name, dir);
+    if let Some(flat) = j.flat_job() {
+        return write_gcode(&flat, name, dir);
     }
     let p = dir.join(format!("{name}.cl"));
     write(

@@ -253,6 +253,11 @@ fn every_example_job_passes_linuxcnc() {
                 if let Making::Job(tp) = m.as_ref() {
                     check_with_rs274(tp, &e.name);
                 }
+                if let Making::SurfaceJob(j) = m.as_ref() {
+                    if let Some(tp) = j.flat_job() {
+                        check_with_rs274(&tp, &e.name);
+                    }
+                }
             }
         }
     }

@@ -75,6 +75,12 @@ fn example_jobs() -> Vec<(String, Toolpath)> {
                 if let Making::Job(tp) = m.as_ref() {
                     jobs.push((e.name.clone(), tp.clone()));
                 }
+                // A flat archstone's job is written for the tile lying face up.
+                if let Making::SurfaceJob(j) = m.as_ref() {
+                    if let Some(tp) = j.flat_job() {
+                        jobs.push((e.name.clone(), tp));
+                    }
+                }
             }
         }
     }

@@ -6,21 +6,16 @@
 
 use std::f64::consts::PI;
 
-use mgr::diag::SourceFile;
-use mgr::eval::{run_source, Loader, Outcome, Value};
+mod common;
+
+use common::program::{ok, run};
+use mgr::eval::Value;
 use mgr::place::cases::{buruciye_dome, mahperi_crown, mahperi_square, mama_hatun_squinch};
 use mgr::place::Tool;
 
-fn run(src: &str) -> Outcome {
-    run_source(&SourceFile::new("test.mgr", src), Loader::default())
-}
-
 /// The program's last value, which must be a number.
 fn number(src: &str) -> f64 {
-    let out = run(src);
-    let rendered: String = out.diagnostics.iter().map(|d| d.render_plain()).collect();
-    assert!(!out.has_errors(), "{src}\n{rendered}");
-    match out.value {
+    match ok(src).value {
         Some(Value::Num(n)) => n.v,
         other => panic!("{src}: not a number: {other:?}"),
     }
@@ -28,10 +23,7 @@ fn number(src: &str) -> f64 {
 
 /// The program's last value, a list of numbers.
 fn numbers(src: &str) -> Vec<f64> {
-    let out = run(src);
-    let rendered: String = out.diagnostics.iter().map(|d| d.render_plain()).collect();
-    assert!(!out.has_errors(), "{src}\n{rendered}");
-    match out.value {
+    match ok(src).value {
         Some(Value::List(items)) => items
             .iter()
             .map(|v| match v {

@@ -64,6 +64,21 @@ pub struct SurfaceJob {
     pub toolpath: Toolpath,
 }
 
+impl SurfaceJob {
+    /// The 3-axis job of a flat archstone carved lying face up, its outline's lower left
+    /// corner at the origin (the stock's corner, as G-code has it); `None` for a curved stone.
+    pub fn flat_job(&self) -> Option<Toolpath> {
+        use crate::stone::develop::Development;
+        match &self.surface {
+            crate::place::Surface::Archstone(_) => {
+                let (lo, _) = self.surface.bounds();
+                Some(self.toolpath.shifted(-lo))
+            }
+            _ => None,
+        }
+    }
+}
+
 /// Something the evaluator keeps for later (a function value), opaque to the making module.
 #[derive(Clone)]
 pub struct Later(pub std::rc::Rc<dyn std::any::Any>);

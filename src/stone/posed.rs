@@ -183,41 +183,16 @@ fn step(p: &Profile, res: f64, stretch: f64) -> f64 {
 /// the layout, and `step / 10` in z (a ramp's bottom between two poses stands half a z step
 /// above the exact one).
 fn samples(from: DVec3, m: &Move, step: f64) -> Vec<DVec3> {
-    let dz = (m.end().z - from.z).abs();
-    let count = |len: f64| {
-        ((len / step).max(10.0 * dz / step).ceil() as usize).clamp(1, MAX_POSES_PER_MOVE)
-    };
-    match *m {
-        Move::Rapid(to) | Move::Linear(to) => {
-            let n = count((to - from).length());
-            (0..=n)
-                .map(|k| from.lerp(to, k as f64 / n as f64))
-                .collect()
+    m.points_from(from, |piece| {
+        let n = (piece.length() / step)
+            .max(10.0 * piece.rise().abs() / step)
+            .ceil();
+        if n.is_finite() {
+            (n as usize).clamp(1, MAX_POSES_PER_MOVE)
+        } else {
+            1
         }
-        Move::Arc { to, center, ccw } => {
-            let (v0, v1) = (from.truncate() - center, to.truncate() - center);
-            let rho = v0.length();
-            let tau = std::f64::consts::TAU;
-            let (th0, th1) = (v0.y.atan2(v0.x), v1.y.atan2(v1.x));
-            let mut sweep = if ccw { th1 - th0 } else { th0 - th1 }.rem_euclid(tau);
-            if sweep < 1e-12 {
-                sweep = tau;
-            }
-            let dir = if ccw { 1.0 } else { -1.0 };
-            let n = count((rho * sweep).hypot(to.z - from.z));
-            (0..=n)
-                .map(|k| {
-                    let f = k as f64 / n as f64;
-                    if k == n {
-                        return to;
-                    }
-                    let th = th0 + dir * sweep * f;
-                    let xy = center + rho * DVec2::new(th.cos(), th.sin());
-                    DVec3::new(xy.x, xy.y, from.z + (to.z - from.z) * f)
-                })
-                .collect()
-        }
-    }
+    })
 }
 
 /// The tool at development point `p`, or `None` when it cannot reach the stone.

@@ -13,9 +13,9 @@
 
 use std::fmt::Write;
 
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 
-use super::ir::{Move, Toolpath};
+use super::ir::{Move, Piece, Toolpath};
 use crate::stone::develop::Development;
 
 /// Largest layout distance between two cutter locations (mm).
@@ -98,44 +98,19 @@ fn goto(out: &mut String, dev: &dyn Development, p: DVec3) {
 
 /// Development points along a move from `from`, both ends included.
 fn points(from: DVec3, m: &Move) -> Vec<DVec3> {
-    match *m {
-        Move::Rapid(to) | Move::Linear(to) => {
-            let n = steps((to.truncate() - from.truncate()).length() / STEP);
-            (0..=n)
-                .map(|k| from.lerp(to, k as f64 / n as f64))
-                .collect()
-        }
-        Move::Arc { to, center, ccw } => {
-            let (v0, v1) = (from.truncate() - center, to.truncate() - center);
-            let rho = v0.length();
-            let (th0, th1) = (v0.y.atan2(v0.x), v1.y.atan2(v1.x));
-            let tau = std::f64::consts::TAU;
-            let mut sweep = if ccw { th1 - th0 } else { th0 - th1 }.rem_euclid(tau);
-            if sweep < 1e-12 {
-                sweep = tau;
-            }
+    m.points_from(from, |piece| match piece {
+        Piece::Line { length, .. } => steps(length / STEP),
+        Piece::Arc { radius, sweep, .. } => {
             // The angle whose chord strays SAGITTA from the arc, and the one of length STEP.
-            let by_sag = if rho > SAGITTA {
-                2.0 * (1.0 - SAGITTA / rho).acos()
+            let by_sag = if radius > SAGITTA {
+                2.0 * (1.0 - SAGITTA / radius).acos()
             } else {
-                tau
+                std::f64::consts::TAU
             };
-            let by_len = STEP / rho.max(1e-9);
-            let n = steps(sweep / by_sag.min(by_len));
-            let dir = if ccw { 1.0 } else { -1.0 };
-            (0..=n)
-                .map(|k| {
-                    if k == n {
-                        return to;
-                    }
-                    let f = k as f64 / n as f64;
-                    let th = th0 + dir * sweep * f;
-                    let xy = center + rho * DVec2::new(th.cos(), th.sin());
-                    DVec3::new(xy.x, xy.y, from.z + (to.z - from.z) * f)
-                })
-                .collect()
+            let by_len = STEP / radius.max(1e-9);
+            steps(sweep / by_sag.min(by_len))
         }
-    }
+    })
 }
 
 /// Pieces for a length measured in steps: at least one, at most a million.

@@ -127,6 +127,77 @@ impl Move {
             Move::Arc { to, .. } => to,
         }
     }
+
+    /// Points along the move from `from`, both ends included, in `pieces(shape)` equal steps
+    /// (at least one). An arc is read as G-code reads it: the radius is the start's, and the
+    /// same start and end make a full circle; z changes evenly along it.
+    pub fn points_from(&self, from: DVec3, pieces: impl Fn(Piece) -> usize) -> Vec<DVec3> {
+        match *self {
+            Move::Rapid(to) | Move::Linear(to) => {
+                let n = pieces(Piece::Line {
+                    length: (to.truncate() - from.truncate()).length(),
+                    rise: to.z - from.z,
+                })
+                .max(1);
+                (0..=n)
+                    .map(|k| from.lerp(to, k as f64 / n as f64))
+                    .collect()
+            }
+            Move::Arc { to, center, ccw } => {
+                let (v0, v1) = (from.truncate() - center, to.truncate() - center);
+                let radius = v0.length();
+                let (th0, th1) = (v0.y.atan2(v0.x), v1.y.atan2(v1.x));
+                let tau = std::f64::consts::TAU;
+                let mut sweep = if ccw { th1 - th0 } else { th0 - th1 }.rem_euclid(tau);
+                if sweep < 1e-12 {
+                    sweep = tau;
+                }
+                let n = pieces(Piece::Arc {
+                    radius,
+                    sweep,
+                    rise: to.z - from.z,
+                })
+                .max(1);
+                let dir = if ccw { 1.0 } else { -1.0 };
+                (0..=n)
+                    .map(|k| {
+                        if k == n {
+                            return to;
+                        }
+                        let f = k as f64 / n as f64;
+                        let th = th0 + dir * sweep * f;
+                        let xy = center + radius * DVec2::new(th.cos(), th.sin());
+                        DVec3::new(xy.x, xy.y, from.z + (to.z - from.z) * f)
+                    })
+                    .collect()
+            }
+        }
+    }
+}
+
+/// What a move is, for choosing how finely to sample it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Piece {
+    /// A straight move: its length in the plane and its change in z.
+    Line { length: f64, rise: f64 },
+    /// An arc: its radius, its sweep (radians, in (0, 2π]) and its change in z.
+    Arc { radius: f64, sweep: f64, rise: f64 },
+}
+
+impl Piece {
+    /// Length in the plane.
+    pub fn length(&self) -> f64 {
+        match *self {
+            Piece::Line { length, .. } => length,
+            Piece::Arc { radius, sweep, .. } => radius * sweep,
+        }
+    }
+
+    pub fn rise(&self) -> f64 {
+        match *self {
+            Piece::Line { rise, .. } | Piece::Arc { rise, .. } => rise,
+        }
+    }
 }
 
 /// Moves made with one tool for one carving rule of one phase.

@@ -1,3 +1,6 @@
 //! Helpers shared by the integration tests.
 
+#![allow(dead_code)] // each test binary uses some of the helpers
+
+pub mod program;
 pub mod rs274;

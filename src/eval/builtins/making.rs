@@ -790,6 +790,9 @@ fn carve_job(i: &mut Interp, a: &Args) -> R {
     if blocks.is_empty() {
         return Err(a.error(1, DEGENERATE, "a carving needs at least one phase"));
     }
+    if let Some(surface) = &surface {
+        off_the_stone(surface, &blocks).map_err(|d| d.with_label(a.span(1), "these phases"))?;
+    }
     let toolpath = Toolpath {
         stock,
         tools,
@@ -803,6 +806,49 @@ fn carve_job(i: &mut Interp, a: &Args) -> R {
         }))),
         None => making(Making::Job(toolpath)),
     }
+}
+
+/// A cut on a stone surface whose tool centre leaves the stone: there is no stone there to
+/// carve (and no surface to stand the tool on).
+fn off_the_stone(
+    surface: &crate::place::Surface,
+    blocks: &[crate::toolpath::ir::Block],
+) -> Result<(), Diagnostic> {
+    let slack = 1e-6 * surface.size();
+    for b in blocks {
+        let mut from = glam::DVec3::new(0.0, 0.0, 1.0);
+        for m in &b.moves {
+            let to = m.end();
+            let cutting = to.z < 0.0 || from.z < 0.0;
+            // The ends, and for an arc points between them a tenth of its sweep apart.
+            let at = m.points_from(from, |p| match p {
+                crate::toolpath::ir::Piece::Arc { .. } => 10,
+                _ => 1,
+            });
+            if cutting {
+                for p in at.iter().map(|p| p.truncate()) {
+                    let off = surface.outside_by(p);
+                    if off > slack {
+                        return Err(Diagnostic::error(
+                            "mgr::place::does-not-fit",
+                            format!(
+                                "phase {} ({}) cuts {} off the {}, at ({:.3}, {:.3}) of its unfolded state",
+                                b.phase,
+                                b.rule,
+                                Number::length(off),
+                                surface.name(),
+                                p.x,
+                                p.y
+                            ),
+                        )
+                        .with_help("cut the layout to the stone first: `cut_to_stone(layout, stone)` from `use placement`"));
+                    }
+                }
+            }
+            from = to;
+        }
+    }
+    Ok(())
 }
 
 /// How thick a curved stone is behind its surface when a program does not say.
@@ -825,23 +871,29 @@ fn carved_stone_arg(
                 SURFACE_THICKNESS.min(0.5 * s.max_thickness()),
             )?;
             if thickness >= s.max_thickness() {
-                return Err(a.error(
-                    t,
-                    RANGE,
-                    format!(
-                        "{} cannot be {} thick: its normals meet {} behind the surface",
-                        s.describe(),
-                        Number::length(thickness),
+                return Err(a
+                    .error(
+                        t,
+                        RANGE,
+                        format!(
+                            "{} cannot be {} thick: its normals meet {} behind the surface",
+                            s.describe(),
+                            Number::length(thickness),
+                            Number::length(s.max_thickness())
+                        ),
+                    )
+                    .with_help(format!(
+                        "make it thinner than {}",
                         Number::length(s.max_thickness())
-                    ),
-                ));
+                    )));
             }
             let (lo, hi) = s.bounds();
             let stock = Stock::Block {
                 width: hi.x - lo.x,
                 depth: hi.y - lo.y,
                 thickness,
-                material: s.describe(),
+                // Brackets, not parentheses: the material is named in G-code comments.
+                material: s.describe().replace('(', "[").replace(')', "]"),
             };
             return Ok((stock, Some(s.clone())));
         }

@@ -369,23 +369,44 @@ fn curves(_: &mut Interp, a: &Args) -> R {
     ))
 }
 
-/// `unfolded(placed)`: where the placed curves lie in the stone's unfolded state — what a
-/// carving on the stone follows. Paper puts the layout's own points on the stone, so it is the
-/// layout; the rope's and the compass's circles are traced as polylines through their samples.
+/// `unfolded(placed, tolerance)`: where the placed curves lie in the stone's unfolded state —
+/// what a carving on the stone follows. Paper puts the layout's own points on the stone, so it
+/// is the layout; the rope's and the compass's circles are traced again, as polylines whose
+/// chords stay within `tolerance` (0.01 mm) of the curves in space (a placement's own samples
+/// are as fine as a picture needs, not a cut).
 fn unfolded(_: &mut Interp, a: &Args) -> R {
     let p = placed_arg(a, 0)?;
     if let crate::place::Tool::Paper { .. } = p.placement.tool {
         return Ok(Value::Shape(std::sync::Arc::new(p.layout.clone())));
     }
+    let tol = if a.has(1) {
+        let t = a.length(1)?;
+        if !(t.is_finite() && t > 0.0) {
+            return Err(a.error(1, RANGE, "`tolerance` must be greater than 0"));
+        }
+        t
+    } else {
+        0.01
+    };
+    let surface = &p.placement.surface;
+    let fine = crate::place::place(
+        &p.layout,
+        surface,
+        p.placement.tool,
+        crate::place::Sampling {
+            rel: tol / surface.size(),
+        },
+    )
+    .map_err(|d| d.with_label(a.span(0), "placed here"))?;
     let mut elements = Vec::new();
-    for c in &p.placement.curves {
+    for c in &fine.curves {
         for w in c.layout.windows(2) {
             if (w[1] - w[0]).length() > 1e-9 {
                 elements.push(crate::shape::Element::segment(w[0], w[1]));
             }
         }
     }
-    for q in &p.placement.points {
+    for q in &fine.points {
         elements.push(crate::shape::Element::point(q.layout));
     }
     Ok(Value::Shape(std::sync::Arc::new(
@@ -631,7 +652,7 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "square_tile", params: &[req("width", Ty::Length)], variadic: false, ret: Ty::Any, doc: "a square archstone of a width, its bottom edge centred on the origin", run: square_tile },
     Builtin { name: "crown_tile", params: &[req("bottom", Ty::Length), req("top", Ty::Length), req("height", Ty::Length)], variadic: false, ret: Ty::Any, doc: "the acute crown archstone: a symmetric trapezoid `bottom` wide at the intrados, `top` wide at the extrados, its bottom edge centred on the origin", run: crown_tile },
     Builtin { name: "place", params: &[req("layout", Ty::Shape), req("surface", Ty::Any), req("tool", Ty::Str), opt("flexible", Ty::Bool), opt("sampling", Ty::Number)], variadic: false, ret: Ty::Any, doc: "a layout drawn in the unfolded state placed on a stone by \"paper\" (its lines through the development; `flexible: true` stretches it over a hemisphere), \"rope\" (circles of the rope's length along the surface, lines as taut strings) or \"compass\" (circles of a straight opening); sampled to `sampling` (1e-3) of the layout's size", run: place_fn },
-    Builtin { name: "unfolded", params: &[req("placed", Ty::Any)], variadic: false, ret: Ty::Shape, doc: "where a placed layout's curves lie in the stone's unfolded state, for carving on the stone: the layout itself for paper, the traced circles (polylines) for rope and compass", run: unfolded },
+    Builtin { name: "unfolded", params: &[req("placed", Ty::Any), opt("tolerance", Ty::Length)], variadic: false, ret: Ty::Shape, doc: "where a placed layout's curves lie in the stone's unfolded state, for carving on the stone: the layout itself for paper, the circles traced again as polylines within `tolerance` (0.01 mm) of them in space for rope and compass", run: unfolded },
     Builtin { name: "distortion", params: &[req("placed", Ty::Any)], variadic: false, ret: Ty::List, doc: "of a paper placement: [largest relative length error, largest angle error, largest length error in mm] of its elements on the stone", run: distortion },
     Builtin { name: "deviation", params: &[req("placed", Ty::Any)], variadic: false, ret: Ty::Length, doc: "of a rope or compass placement on a stone paper can lie on: how far its circles are from paper's at most, along the surface", run: deviation },
     Builtin { name: "curves", params: &[req("placed", Ty::Any)], variadic: false, ret: Ty::List, doc: "a placed layout's elements one by one, each a placed layout of one element, in the layout's element order", run: curves },
