@@ -14,7 +14,8 @@
 //! - `develop` — curved stones as the development of their surface, columns along its normals;
 //! - `posed` — carving them with the tool along the normal;
 //! - `read` — height field, levels, sections as shapes, profiles, islands, volume;
-//! - `export` — binary STL, `.npy` height maps, hillshade PNG.
+//! - `export` — binary STL, `.npy` height maps, hillshade PNG;
+//! - `view` — a shaded 3-D picture of the stone along any direction (its own z-buffer).
 
 pub mod contour;
 pub mod develop;
@@ -24,6 +25,7 @@ pub mod fit;
 pub mod posed;
 pub mod read;
 pub mod sim;
+pub mod view;
 
 use std::cmp::Ordering;
 use std::collections::BTreeMap;

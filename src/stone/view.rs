@@ -1,0 +1,379 @@
+//! A shaded picture of the carved stone in 3-D: an orthographic view along any direction, for a
+//! flat stone or a curved one mapped from its development into space.
+//!
+//! The stone becomes a closed mesh of the column tops sampled on a grid about a pixel apart (two
+//! triangles per cell whose four corners are solid), the same grid at the stock's bottom, and
+//! walls between them along every boundary of the sampled top (the outline, holes cut through,
+//! a curved stone's rim). A small z-buffer rasteriser draws it; each triangle is shaded flat,
+//! Lambertian from its own normal in space, so the carving's edges stay crisp.
+//!
+//! The light is fixed to the view, over the viewer's left shoulder (from the upper left, in
+//! front), so that whatever the direction the faces towards the viewer read the same way: those
+//! turned to the upper left bright, those turned away from it dark. A face is lit on whichever
+//! side the viewer sees.
+
+use glam::{DVec2, DVec3};
+use tiny_skia::Pixmap;
+
+use super::Stone;
+use crate::diag::Diagnostic;
+use crate::render::png::MAX_SIDE;
+
+/// The stone's colour fully lit: a warm grey.
+const STONE: [f32; 3] = [200.0, 192.0, 180.0];
+
+/// Light that reaches every face, as a fraction of full light.
+const AMBIENT: f64 = 0.25;
+
+/// The light's direction in the view's frame (right, up, towards the viewer), before
+/// normalising: from the upper left, in front.
+const LIGHT: DVec3 = DVec3::new(-1.0, 1.0, 1.5);
+
+/// Blank space round the stone, as a fraction of the longer side.
+const MARGIN: f64 = 0.03;
+
+/// The stone seen along `toward` (the direction from the stone towards the viewer), as PNG
+/// bytes: an orthographic projection fitted to `size` pixels on the longer side, the stone in a
+/// warm grey shaded by a light from the viewer's upper left, on white. Screen right is
+/// `Z × toward` (X when looking straight up or down), screen up is `toward × right`, so z is up
+/// whenever the view is not from straight above or below, and from above +y is up.
+///
+/// A stone cut away entirely gives a blank picture. The result depends only on the stone and
+/// the arguments: the same stone gives the same bytes.
+pub fn shaded_png(stone: &Stone, toward: DVec3, size: u32) -> Result<Vec<u8>, Diagnostic> {
+    let view = View::new(stone, toward, size)?;
+    let mut raster = Raster::new(view.width, view.height);
+    if view.scale > 0.0 {
+        draw(stone, &view, &mut raster);
+    }
+    raster.encode()
+}
+
+/// The size and direction checks, the sampling and the fit of the picture.
+struct View {
+    /// Screen right, up and towards the viewer, in space.
+    right: DVec3,
+    up: DVec3,
+    toward: DVec3,
+    /// The sampled column indices across and along the grid.
+    xs: Vec<usize>,
+    ys: Vec<usize>,
+    /// The stock's bottom, as a column z.
+    bottom: f64,
+    /// Pixels per millimetre (0 when there is nothing to draw).
+    scale: f64,
+    /// Screen coordinates (mm) of the picture's upper left corner, margin included.
+    left: f64,
+    top: f64,
+    width: usize,
+    height: usize,
+}
+
+impl View {
+    fn new(stone: &Stone, toward: DVec3, size: u32) -> Result<View, Diagnostic> {
+        if size == 0 || size > MAX_SIDE {
+            return Err(Diagnostic::error(
+                "mgr::render::size",
+                format!("cannot make a picture of {size} pixels a side"),
+            )
+            .with_help(format!(
+                "choose a size between 1 and {MAX_SIDE} pixels for the longer side"
+            )));
+        }
+        let toward = toward.normalize_or_zero();
+        if toward == DVec3::ZERO || !toward.is_finite() {
+            return Err(Diagnostic::error(
+                "mgr::render::direction",
+                "the view needs a direction to look from, not a zero or infinite vector",
+            )
+            .with_help("give the direction from the stone towards the viewer, e.g. (0, -1, 1)"));
+        }
+        let right = DVec3::Z.cross(toward).try_normalize().unwrap_or(DVec3::X);
+        let up = toward.cross(right);
+        let g = stone.grid;
+        let n = g.nx.max(g.ny);
+        // Samples about a pixel apart or more: a finer mesh only costs time.
+        let step = n.div_ceil(size as usize).max(1);
+        let mut view = View {
+            right,
+            up,
+            toward,
+            xs: samples(g.nx, step),
+            ys: samples(g.ny, step),
+            bottom: -stone.stock.thickness(),
+            scale: 0.0,
+            left: 0.0,
+            top: 0.0,
+            width: size as usize,
+            height: size as usize,
+        };
+        // The screen bounds of every point the mesh can use.
+        let mut lo = DVec2::INFINITY;
+        let mut hi = DVec2::NEG_INFINITY;
+        for &iy in &view.ys {
+            for &ix in &view.xs {
+                if let Some((top, bottom)) = view.column(stone, ix, iy) {
+                    for p in [top, bottom] {
+                        let s = DVec2::new(p.x, p.y);
+                        lo = lo.min(s);
+                        hi = hi.max(s);
+                    }
+                }
+            }
+        }
+        let extent = hi - lo;
+        let longest = extent.x.max(extent.y);
+        if !(longest.is_finite() && longest > 0.0) {
+            return Ok(view);
+        }
+        let side = size as f64;
+        let margin = (side * MARGIN).round();
+        let inner = if side - 2.0 * margin >= 1.0 {
+            side - 2.0 * margin
+        } else {
+            side
+        };
+        let margin = 0.5 * (side - inner);
+        view.scale = inner / longest;
+        let pixels =
+            |e: f64| ((e * view.scale + 2.0 * margin).round() as usize).clamp(1, size as usize);
+        view.width = pixels(extent.x);
+        view.height = pixels(extent.y);
+        // Centre the stone in the picture.
+        view.left = 0.5 * (lo.x + hi.x) - 0.5 * view.width as f64 / view.scale;
+        view.top = 0.5 * (lo.y + hi.y) + 0.5 * view.height as f64 / view.scale;
+        Ok(view)
+    }
+
+    /// Column (ix, iy)'s top and the stock's bottom below it, in the view's frame (right, up,
+    /// towards the viewer, in mm); `None` when it is cut through or either is not finite.
+    fn column(&self, stone: &Stone, ix: usize, iy: usize) -> Option<(DVec3, DVec3)> {
+        let z = stone.top_z(ix, iy)? as f64;
+        let c = stone.grid.center(ix, iy);
+        let top = self.frame(stone.to_space(c.extend(z)));
+        let bottom = self.frame(stone.to_space(c.extend(self.bottom)));
+        (top.is_finite() && bottom.is_finite()).then_some((top, bottom))
+    }
+
+    fn frame(&self, p: DVec3) -> DVec3 {
+        DVec3::new(p.dot(self.right), p.dot(self.up), p.dot(self.toward))
+    }
+
+    /// A point of the view's frame in pixels: x right, y down from the top row, depth kept.
+    fn pixel(&self, p: DVec3) -> DVec3 {
+        DVec3::new(
+            (p.x - self.left) * self.scale,
+            (self.top - p.y) * self.scale,
+            p.z,
+        )
+    }
+}
+
+/// Every `step`-th index of `0..n`, and the last.
+fn samples(n: usize, step: usize) -> Vec<usize> {
+    let mut v: Vec<usize> = (0..n).step_by(step).collect();
+    if n > 0 && v.last() != Some(&(n - 1)) {
+        v.push(n - 1);
+    }
+    v
+}
+
+/// Draw the stone's mesh a row of cells at a time, keeping two rows of samples.
+fn draw(stone: &Stone, view: &View, raster: &mut Raster) {
+    let row = |iy: usize| -> Vec<Option<(DVec3, DVec3)>> {
+        view.xs
+            .iter()
+            .map(|&ix| view.column(stone, ix, iy))
+            .collect()
+    };
+    let cells = view.xs.len().saturating_sub(1);
+    // Which cells of the row below were drawn (none below the first).
+    let mut below = vec![false; cells];
+    let Some(&first) = view.ys.first() else {
+        return;
+    };
+    let mut lower = row(first);
+    for &iy in view.ys.iter().skip(1) {
+        let upper = row(iy);
+        let corners = |i: usize| Some([lower[i]?, lower[i + 1]?, upper[i + 1]?, upper[i]?]);
+        let mut drawn = vec![false; cells];
+        for (i, d) in drawn.iter_mut().enumerate() {
+            let Some(c) = corners(i) else {
+                continue;
+            };
+            *d = true;
+            let [a, b, p, q] = c.map(|c| c.0);
+            raster.triangle(view, a, b, p, None);
+            raster.triangle(view, a, p, q, None);
+            // The bottom faces away from the top: seen only from behind the stone.
+            let out: DVec3 = c.iter().map(|(t, b)| *b - *t).sum();
+            let [a, b, p, q] = c.map(|c| c.1);
+            raster.triangle(view, a, b, p, Some(out));
+            raster.triangle(view, a, p, q, Some(out));
+        }
+        // Walls along the row of samples below these cells, where drawn meets undrawn.
+        for i in 0..cells {
+            if drawn[i] != below[i] {
+                raster.wall(view, lower[i], lower[i + 1]);
+            }
+        }
+        // Walls between the cells of this row.
+        for i in 0..=cells {
+            let left = i > 0 && drawn[i - 1];
+            let here = i < cells && drawn[i];
+            if left != here {
+                raster.wall(view, lower[i], upper[i]);
+            }
+        }
+        below = drawn;
+        lower = upper;
+    }
+    for i in 0..cells {
+        if below[i] {
+            raster.wall(view, lower[i], lower[i + 1]);
+        }
+    }
+}
+
+/// A picture being drawn: the nearest depth and the light of each pixel.
+struct Raster {
+    width: usize,
+    height: usize,
+    /// The light's direction in the view's frame.
+    sun: DVec3,
+    /// Towards the viewer: larger is nearer. `-∞` where nothing is drawn.
+    depth: Vec<f32>,
+    /// The light (0 to 1) of what is drawn; negative for the background.
+    light: Vec<f32>,
+}
+
+impl Raster {
+    fn new(width: usize, height: usize) -> Raster {
+        Raster {
+            width,
+            height,
+            sun: LIGHT.normalize(),
+            depth: vec![f32::NEG_INFINITY; width * height],
+            light: vec![-1.0; width * height],
+        }
+    }
+
+    /// The wall from the tops of two neighbouring samples down to the bottom below them.
+    fn wall(&mut self, view: &View, p: Option<(DVec3, DVec3)>, q: Option<(DVec3, DVec3)>) {
+        if let (Some((pt, pb)), Some((qt, qb))) = (p, q) {
+            self.triangle(view, pt, qt, qb, None);
+            self.triangle(view, pt, qb, pb, None);
+        }
+    }
+
+    /// Draw a triangle given in the view's frame, lit on the side the viewer sees. With
+    /// `outward`, the direction out of the stone there, a triangle facing away from the viewer
+    /// is left out.
+    fn triangle(&mut self, view: &View, a: DVec3, b: DVec3, c: DVec3, outward: Option<DVec3>) {
+        let n = (b - a).cross(c - a);
+        if outward.is_some_and(|out| n.dot(out) * n.z <= 0.0) {
+            return;
+        }
+        let n = if n.z < 0.0 { -n } else { n }.normalize_or_zero();
+        let lit = AMBIENT + (1.0 - AMBIENT) * n.dot(self.sun).max(0.0);
+        self.fill(view.pixel(a), view.pixel(b), view.pixel(c), lit as f32);
+    }
+
+    fn fill(&mut self, a: DVec3, b: DVec3, c: DVec3, lit: f32) {
+        if !(a.is_finite() && b.is_finite() && c.is_finite()) {
+            return;
+        }
+        let edges = [Edge::new(b, c), Edge::new(c, a), Edge::new(a, b)];
+        let area = edges[0].at(a.x, a.y);
+        if !area.is_finite() || area.abs() <= 1e-12 {
+            return;
+        }
+        // Inside where every edge function is ≥ 0 after orienting the triangle: a pixel
+        // centre on an edge two triangles share is in both, so they leave no crack.
+        let sign = area.signum();
+        let (w, h) = (self.width as f64, self.height as f64);
+        let x0 = (a.x.min(b.x).min(c.x) - 0.5).ceil().max(0.0);
+        let x1 = (a.x.max(b.x).max(c.x) - 0.5).floor().min(w - 1.0);
+        let y0 = (a.y.min(b.y).min(c.y) - 0.5).ceil().max(0.0);
+        let y1 = (a.y.max(b.y).max(c.y) - 0.5).floor().min(h - 1.0);
+        if x0 > x1 || y0 > y1 {
+            return;
+        }
+        let (x0, x1, y0, y1) = (x0 as usize, x1 as usize, y0 as usize, y1 as usize);
+        let inv = 1.0 / area.abs();
+        for py in y0..=y1 {
+            let y = py as f64 + 0.5;
+            let row = py * self.width;
+            for px in x0..=x1 {
+                let x = px as f64 + 0.5;
+                let e = edges.map(|e| sign * e.at(x, y));
+                if e[0] < 0.0 || e[1] < 0.0 || e[2] < 0.0 {
+                    continue;
+                }
+                let d = ((e[0] * a.z + e[1] * b.z + e[2] * c.z) * inv) as f32;
+                let k = row + px;
+                if d > self.depth[k] {
+                    self.depth[k] = d;
+                    self.light[k] = lit;
+                }
+            }
+        }
+    }
+
+    fn encode(&self) -> Result<Vec<u8>, Diagnostic> {
+        let err = |msg: String| Diagnostic::error("mgr::render::size", msg);
+        let mut pixmap = Pixmap::new(self.width as u32, self.height as u32).ok_or_else(|| {
+            err(format!(
+                "cannot make a picture of {} × {} pixels",
+                self.width, self.height
+            ))
+        })?;
+        for (px, &l) in pixmap.data_mut().chunks_exact_mut(4).zip(&self.light) {
+            let rgb = if l < 0.0 {
+                [255, 255, 255]
+            } else {
+                STONE.map(|c| (c * l).round().clamp(0.0, 255.0) as u8)
+            };
+            px.copy_from_slice(&[rgb[0], rgb[1], rgb[2], 255]);
+        }
+        pixmap.encode_png().map_err(|e| {
+            Diagnostic::error(
+                "mgr::render::png",
+                format!("the PNG could not be encoded: {e}"),
+            )
+        })
+    }
+}
+
+/// An edge's function, the same on both triangles that share the edge up to its sign: it is
+/// evaluated from the edge's lesser end whichever way round the triangle goes.
+#[derive(Clone, Copy)]
+struct Edge {
+    ox: f64,
+    oy: f64,
+    dx: f64,
+    dy: f64,
+    sign: f64,
+}
+
+impl Edge {
+    fn new(p: DVec3, q: DVec3) -> Edge {
+        let (o, e, sign) = if (p.x, p.y) <= (q.x, q.y) {
+            (p, q, 1.0)
+        } else {
+            (q, p, -1.0)
+        };
+        Edge {
+            ox: o.x,
+            oy: o.y,
+            dx: e.x - o.x,
+            dy: e.y - o.y,
+            sign,
+        }
+    }
+
+    /// Twice the signed area of the edge and the point (x, y).
+    fn at(&self, x: f64, y: f64) -> f64 {
+        self.sign * (self.dx * (y - self.oy) - self.dy * (x - self.ox))
+    }
+}
