@@ -377,3 +377,304 @@ impl Edge {
         self.sign * (self.dx * (y - self.oy) - self.dy * (x - self.ox))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::*;
+    use crate::place::{Hemisphere, Surface};
+    use crate::stone::Run;
+    use crate::toolpath::ir::Stock;
+
+    fn block(w: f64, d: f64, t: f64, res: f64) -> Stone {
+        let stock = Stock::Block {
+            width: w,
+            depth: d,
+            thickness: t,
+            material: "limestone".into(),
+        };
+        Stone::new(&stock, res, 1 << 30).unwrap()
+    }
+
+    /// Lower every column whose centre is within `half` of the line y = `y` to `-depth`.
+    fn groove_along_x(s: &mut Stone, y: f64, half: f64, depth: f32) {
+        for iy in 0..s.grid.ny {
+            for ix in 0..s.grid.nx {
+                if (s.grid.center(ix, iy).y - y).abs() <= half {
+                    let i = s.grid.index(ix, iy);
+                    s.cut_from_above(i, -depth);
+                }
+            }
+        }
+    }
+
+    fn decode(png: &[u8]) -> Pixmap {
+        Pixmap::decode_png(png).unwrap()
+    }
+
+    fn rgb(img: &Pixmap, x: u32, y: u32) -> [u8; 3] {
+        let p = img.pixel(x, y).unwrap();
+        [p.red(), p.green(), p.blue()]
+    }
+
+    /// The pixel a point of the stone (in space) lands on.
+    fn pixel_of(s: &Stone, toward: DVec3, size: u32, p: DVec3) -> (u32, u32) {
+        let v = View::new(s, toward, size).unwrap();
+        let q = v.pixel(v.frame(p));
+        (q.x as u32, q.y as u32)
+    }
+
+    const WHITE: [u8; 3] = [255, 255, 255];
+
+    /// A shade of the stone's colour: not the background, and red ≥ green ≥ blue as in the
+    /// warm grey.
+    fn is_stone(c: [u8; 3]) -> bool {
+        c != WHITE && c[0] >= c[1] && c[1] >= c[2] && c[0] > 40
+    }
+
+    #[test]
+    fn a_groove_seen_from_above_has_a_dark_wall_away_from_the_light() {
+        let mut s = block(40.0, 30.0, 10.0, 0.5);
+        groove_along_x(&mut s, 15.0, 2.0, 3.0);
+        let png = shaded_png(&s, DVec3::Z, 200).unwrap();
+        let img = decode(&png);
+        // 39.5 × 29.5 mm between the outer columns' centres, in 188 pixels and a margin.
+        assert_eq!(img.width(), 200);
+        assert_eq!(img.height(), 152);
+        let at = |x: f64, y: f64, z: f64| {
+            let (px, py) = pixel_of(&s, DVec3::Z, 200, DVec3::new(x, y, z));
+            rgb(&img, px, py)
+        };
+        let flat = at(20.0, 25.0, 0.0);
+        let floor = at(20.0, 15.0, -3.0);
+        // The walls span half a millimetre between the last column at the top and the first
+        // in the groove: the north one faces south, away from the light from the north-west.
+        let north_wall = at(20.0, 17.0, -1.5);
+        let south_wall = at(20.0, 13.0, -1.5);
+        assert!(is_stone(flat), "{flat:?}");
+        assert_eq!(flat, floor);
+        assert!(is_stone(north_wall) && is_stone(south_wall));
+        assert!(north_wall[0] + 40 < flat[0], "{north_wall:?} vs {flat:?}");
+        assert!(
+            north_wall[0] + 40 < south_wall[0],
+            "{north_wall:?} vs {south_wall:?}"
+        );
+        // Off the stone: white.
+        assert_eq!(rgb(&img, 1, 1), WHITE);
+        assert_eq!(rgb(&img, 199, 151), WHITE);
+        // The flat top is the stone's colour at one light, exactly.
+        let lit = AMBIENT + (1.0 - AMBIENT) * LIGHT.normalize().z;
+        assert_eq!(flat, STONE.map(|c| (c * lit as f32).round() as u8));
+    }
+
+    #[test]
+    fn seen_from_the_front_the_top_is_above_the_front_face_and_there_are_no_cracks() {
+        let mut s = block(40.0, 30.0, 10.0, 0.5);
+        groove_along_x(&mut s, 15.0, 2.0, 3.0);
+        let toward = DVec3::new(0.0, -1.0, 1.0);
+        let img = decode(&shaded_png(&s, toward, 300).unwrap());
+        let at = |p: DVec3| {
+            let (x, y) = pixel_of(&s, toward, 300, p);
+            rgb(&img, x, y)
+        };
+        let top = at(DVec3::new(10.0, 25.0, 0.0));
+        let front = at(DVec3::new(10.0, 0.0, -5.0));
+        assert!(is_stone(top) && is_stone(front));
+        // The front wall is lower in the picture and turned further from the light.
+        let (_, y_top) = pixel_of(&s, toward, 300, DVec3::new(10.0, 25.0, 0.0));
+        let (_, y_front) = pixel_of(&s, toward, 300, DVec3::new(10.0, 0.0, -5.0));
+        assert!(y_front > y_top);
+        assert!(front[0] < top[0], "{front:?} vs {top:?}");
+        // Inside the stone's outline, no background shows through between triangles.
+        let (x0, y0) = pixel_of(&s, toward, 300, DVec3::new(1.0, 29.0, 0.0));
+        let (x1, y1) = pixel_of(&s, toward, 300, DVec3::new(39.0, 1.0, -9.0));
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                assert_ne!(rgb(&img, x, y), WHITE, "a crack at ({x}, {y})");
+            }
+        }
+    }
+
+    #[test]
+    fn pixel_centres_on_shared_edges_are_drawn_once_at_least() {
+        // Ten columns 1 mm apart from above at 8 pixels a millimetre, the column centres
+        // exactly on pixel corners: every cell's diagonal runs through pixel centres.
+        let s = block(10.0, 10.0, 2.0, 1.0);
+        let v = View::new(&s, DVec3::Z, 76).unwrap();
+        assert_eq!(v.scale, 8.0);
+        let corner = v.pixel(v.frame(DVec3::new(0.5, 9.5, 0.0)));
+        assert_eq!((corner.x, corner.y), (2.0, 2.0));
+        let img = decode(&shaded_png(&s, DVec3::Z, 76).unwrap());
+        for y in 2..74 {
+            for x in 2..74 {
+                assert_ne!(rgb(&img, x, y), WHITE, "a crack at ({x}, {y})");
+            }
+        }
+        assert_eq!(rgb(&img, 1, 40), WHITE);
+        assert_eq!(rgb(&img, 74, 40), WHITE);
+    }
+
+    #[test]
+    fn the_same_stone_gives_the_same_bytes() {
+        let mut s = block(30.0, 20.0, 5.0, 0.25);
+        groove_along_x(&mut s, 8.0, 1.5, 2.0);
+        let toward = DVec3::new(-0.3, -1.0, 0.8);
+        assert_eq!(
+            shaded_png(&s, toward, 240).unwrap(),
+            shaded_png(&s, toward, 240).unwrap()
+        );
+    }
+
+    #[test]
+    fn sizes_and_directions_out_of_range_are_diagnostics() {
+        let s = block(10.0, 10.0, 2.0, 1.0);
+        for size in [0, MAX_SIDE + 1, u32::MAX] {
+            let e = shaded_png(&s, DVec3::Z, size).unwrap_err();
+            assert_eq!(e.code, "mgr::render::size");
+        }
+        assert!(shaded_png(&s, DVec3::Z, MAX_SIDE.min(64)).is_ok());
+        for toward in [DVec3::ZERO, DVec3::new(f64::NAN, 0.0, 1.0), DVec3::INFINITY] {
+            let e = shaded_png(&s, toward, 50).unwrap_err();
+            assert_eq!(e.code, "mgr::render::direction");
+        }
+    }
+
+    #[test]
+    fn a_stone_cut_away_is_a_blank_picture_and_bad_points_are_left_out() {
+        let mut s = block(10.0, 10.0, 2.0, 1.0);
+        for i in 0..s.grid.len() {
+            s.cut_from_above(i, 5.0);
+            s.cut_from_above(i, -5.0);
+        }
+        let img = decode(&shaded_png(&s, DVec3::new(1.0, -1.0, 1.0), 64).unwrap());
+        assert_eq!((img.width(), img.height()), (64, 64));
+        assert!(img
+            .pixels()
+            .iter()
+            .all(|p| p.red() == 255 && p.blue() == 255));
+
+        // A column whose top is infinite is skipped with the cells round it.
+        let mut s = block(10.0, 10.0, 2.0, 1.0);
+        s.top[s.grid.index(5, 5)] = Run {
+            lo: -2.0,
+            hi: f32::INFINITY,
+        };
+        s.top[s.grid.index(2, 2)] = Run {
+            lo: f32::NEG_INFINITY,
+            hi: -1.0,
+        };
+        let img = decode(&shaded_png(&s, DVec3::Z, 64).unwrap());
+        assert!(is_stone(rgb(&img, 5, 5)));
+        // One-column stones and single rows give pictures too.
+        let thin = block(1.0, 10.0, 2.0, 1.0);
+        for toward in [DVec3::Z, DVec3::X, DVec3::NEG_Z, DVec3::Y] {
+            assert!(shaded_png(&thin, toward, 32).is_ok());
+        }
+    }
+
+    fn dome() -> Stone {
+        let surface = Surface::Hemisphere(Hemisphere { radius: 50.0 });
+        Stone::developed(Arc::new(surface), 10.0, 0.5, 1 << 30).unwrap()
+    }
+
+    /// Rings and spokes cut into a dome, in its development.
+    fn carved_dome() -> Stone {
+        let mut s = dome();
+        for iy in 0..s.grid.ny {
+            for ix in 0..s.grid.nx {
+                let p = s.grid.center(ix, iy);
+                let r = p.length();
+                let ring = [20.0, 45.0, 70.0].iter().any(|c| (r - c).abs() < 1.5);
+                let a = p.y.atan2(p.x).rem_euclid(std::f64::consts::TAU / 8.0);
+                let spoke = r > 20.0
+                    && r < 70.0
+                    && (a * r).min((std::f64::consts::TAU / 8.0 - a) * r) < 1.0;
+                if ring || spoke {
+                    let i = s.grid.index(ix, iy);
+                    s.cut_from_above(i, -2.0);
+                }
+            }
+        }
+        s
+    }
+
+    #[test]
+    fn a_dome_from_above_is_round() {
+        let s = dome();
+        let img = decode(&shaded_png(&s, DVec3::Z, 200).unwrap());
+        let (w, h) = (img.width(), img.height());
+        assert!(w.abs_diff(h) <= 2, "{w} × {h}");
+        assert!(is_stone(rgb(&img, w / 2, h / 2)));
+        for (x, y) in [(0, 0), (w - 1, 0), (0, h - 1), (w - 1, h - 1)] {
+            assert_eq!(rgb(&img, x, y), WHITE);
+        }
+        // Just inside the rim along the axes and on the diagonals, round rather than square.
+        let d = (w as f64 / 2.0 * (1.0 - 2.0 * MARGIN - 0.05)) as u32;
+        for (x, y) in [(w / 2 - d, h / 2), (w / 2 + d, h / 2), (w / 2, h / 2 - d)] {
+            assert!(is_stone(rgb(&img, x, y)), "({x}, {y})");
+        }
+        let diag = (d as f64 * 0.8) as u32;
+        assert_eq!(rgb(&img, w / 2 - diag, h / 2 - diag), WHITE);
+        assert_eq!(rgb(&img, w / 2 + diag, h / 2 + diag), WHITE);
+    }
+
+    #[test]
+    #[ignore = "writes pictures to look at into the temporary directory"]
+    fn pictures_to_look_at() {
+        let dir = std::env::temp_dir();
+        let toward = DVec3::new(-0.4, -1.0, 0.9);
+        std::fs::write(
+            dir.join("view-dome.png"),
+            shaded_png(&carved_dome(), toward, 800).unwrap(),
+        )
+        .unwrap();
+        let mut s = block(60.0, 40.0, 12.0, 0.2);
+        groove_along_x(&mut s, 20.0, 3.0, 4.0);
+        for iy in 0..s.grid.ny {
+            for ix in 0..s.grid.nx {
+                let p = s.grid.center(ix, iy);
+                let d = p - DVec2::new(15.0, 20.0);
+                let r2 = 64.0 - d.length_squared();
+                let i = s.grid.index(ix, iy);
+                if r2 > 0.0 {
+                    s.cut_from_above(i, -(r2.sqrt() as f32) * 0.6);
+                }
+                if (p - DVec2::new(45.0, 10.0)).length() < 4.0 {
+                    s.cut_from_above(i, -20.0);
+                }
+            }
+        }
+        std::fs::write(
+            dir.join("view-flat.png"),
+            shaded_png(&s, toward, 800).unwrap(),
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("view-flat-top.png"),
+            shaded_png(&s, DVec3::Z, 400).unwrap(),
+        )
+        .unwrap();
+    }
+
+    #[test]
+    #[ignore = "timing"]
+    fn timing() {
+        let mut s = block(200.0, 200.0, 10.0, 0.1);
+        groove_along_x(&mut s, 100.0, 20.0, 3.0);
+        for toward in [DVec3::Z, DVec3::new(-0.4, -1.0, 0.9)] {
+            let t = std::time::Instant::now();
+            let png = shaded_png(&s, toward, 800).unwrap();
+            eprintln!("2000 × 2000 at 800: {:?}, {} bytes", t.elapsed(), png.len());
+        }
+        let d = carved_dome();
+        let t = std::time::Instant::now();
+        shaded_png(&d, DVec3::new(-0.4, -1.0, 0.9), 800).unwrap();
+        eprintln!(
+            "dome {} × {} at 800: {:?}",
+            d.grid.nx,
+            d.grid.ny,
+            t.elapsed()
+        );
+    }
+}
