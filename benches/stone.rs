@@ -281,5 +281,85 @@ fn main() {
             r.removed_volume
         );
     }
+    curved_stones();
     println!("peak memory (VmHWM): {}", peak_memory());
+}
+
+/// Engraving along the normals of a curved stone (`stone::posed`): 10 m of circles about the
+/// top of a dome of radius 100 mm (its development 314 mm square, 9.9 million columns), and the
+/// same moves on a flat archstone's development against the flat simulation.
+fn curved_stones() {
+    use mgr::place::{Archstone, Hemisphere, Surface};
+    use std::sync::Arc;
+    // Twenty circles about the top, 7.5 mm apart, as 0.5 mm chords.
+    let circles: Vec<Vec<(f64, f64)>> = (1..=20)
+        .map(|k| {
+            let r = 7.5 * k as f64;
+            let n = (std::f64::consts::TAU * r / 0.5).ceil() as usize;
+            (0..=n)
+                .map(|i| {
+                    let a = std::f64::consts::TAU * i as f64 / n as f64;
+                    (r * a.cos(), r * a.sin())
+                })
+                .collect()
+        })
+        .collect();
+    let dome = Arc::new(Surface::Hemisphere(Hemisphere { radius: 100.0 }));
+    for (name, t) in [
+        ("2 mm flat", flat(2.0)),
+        (
+            "60° V-bit",
+            tool(
+                ToolKind::V {
+                    angle: 60f64.to_radians(),
+                    tip: 0.0,
+                },
+                2.0,
+            ),
+        ),
+    ] {
+        let tp = engraving(&circles, 1.0, t);
+        let mut best = f64::INFINITY;
+        let mut last = None;
+        for _ in 0..RUNS {
+            drop(last.take());
+            let mut stone = Stone::developed(dome.clone(), 20.0, RES, 4 << 30).expect("a stone");
+            let t = Instant::now();
+            let r = simulate(&mut stone, &tp, &SimOptions { progress: false }).expect("a run");
+            best = best.min(t.elapsed().as_secs_f64());
+            last = Some((r, stone));
+        }
+        let (r, stone) = last.expect("a run");
+        report(
+            &format!(
+                "dome of radius 100 mm, {:.1} m of circles along the normals, {name}",
+                stroke_length(&circles) / 1e3
+            ),
+            best,
+            &tp,
+            &r,
+            &stone,
+            4.0,
+        );
+    }
+    // The flat archstone: the posed simulation of the straight lines above, against `sim`.
+    let lines: Vec<Vec<(f64, f64)>> = (0..34)
+        .map(|k| {
+            let y = 4.0 + k as f64 * 8.8;
+            vec![(-147.0, y), (147.0, y)]
+        })
+        .collect();
+    let tp = engraving(&lines, 1.0, flat(2.0));
+    let tile = Arc::new(Surface::Archstone(Archstone::square(300.0)));
+    let mut stone = Stone::developed(tile, 20.0, RES, 4 << 30).expect("a stone");
+    let t = Instant::now();
+    let r = simulate(&mut stone, &tp, &SimOptions { progress: false }).expect("a run");
+    report(
+        "a flat archstone along its normal, the 10 m of straight lines (one run)",
+        t.elapsed().as_secs_f64(),
+        &tp,
+        &r,
+        &stone,
+        2.0,
+    );
 }

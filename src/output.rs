@@ -541,6 +541,14 @@ pub fn write_stone(
             export::height_map_json(stone).into_bytes(),
         ),
     ];
+    let mut files = files;
+    if let Some(dev) = &stone.development {
+        // A curved stone is also seen in space, shaded, as its placed layout is.
+        files.push((
+            format!("{name}.view.png"),
+            crate::stone::view::shaded_png(stone, dev.view_direction(), 800)?,
+        ));
+    }
     let mut out = Vec::new();
     for (file, bytes) in files {
         let p = dir.join(file);

@@ -135,14 +135,33 @@ fn a_flat_archstone_carves_as_a_flat_block() {
         run(&mut flat, &t, moves.clone());
         let g = flat.grid;
         assert_eq!((g.nx, g.ny), (curved.grid.nx, curved.grid.ny));
+        // Within res/20 of the exact stone along the surface's normal: a column's height is
+        // within tol of the exact heights of the column or its neighbours (on a steep wall
+        // a column can stand on the other side of it, within tol sideways).
+        let exact = |ix: usize, iy: usize| flat.top_z(ix, iy).unwrap() as f64;
         let mut worst = 0.0f64;
+        let mut off = 0usize;
         for iy in 0..g.ny {
             for ix in 0..g.nx {
-                let (a, b) = (curved.top_z(ix, iy).unwrap(), flat.top_z(ix, iy).unwrap());
-                worst = worst.max((a - b).abs() as f64);
+                let z = curved.top_z(ix, iy).unwrap() as f64;
+                let here = (z - exact(ix, iy)).abs();
+                if here <= tol {
+                    continue;
+                }
+                off += 1;
+                let near = (iy.saturating_sub(1)..(iy + 2).min(g.ny))
+                    .flat_map(|j| (ix.saturating_sub(1)..(ix + 2).min(g.nx)).map(move |i| (i, j)))
+                    .map(|(i, j)| exact(i, j));
+                let (lo, hi) = near.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(v), b.max(v))
+                });
+                let beside = (lo - tol - z).max(z - hi - tol).max(0.0);
+                worst = worst.max(beside);
             }
         }
-        assert!(worst <= tol, "{}: {worst} mm apart", t.describe());
+        assert!(worst <= 1e-9, "{}: {worst} mm off", t.describe());
+        // Only columns on walls differ by more than tol.
+        assert!(off < g.len() / 100, "{}: {off} columns off", t.describe());
         let (va, vb) = (curved.removed_volume(), flat.removed_volume());
         assert!((va / vb - 1.0).abs() < 0.01, "{va} vs {vb}");
     }
@@ -199,7 +218,8 @@ fn a_ring_round_a_column_keeps_its_depth_along_the_normal() {
     );
     for x in [-80.0, -10.0, 0.1, 33.3, 90.0] {
         let d = depth_at(&s, DVec2::new(x, 20.1));
-        assert!((d - 1.5).abs() < 2e-3, "at {x}: {d}");
+        // Within res/20 (the scallops between tool positions).
+        assert!((d - 1.5).abs() <= 0.2 / 20.0, "at {x}: {d}");
     }
     // 2 mm to the side of the line, the ball leaves R − √(R² − 2²) less: 0 (its edge).
     let edge = depth_at(&s, DVec2::new(5.0, 22.3));

@@ -18,15 +18,6 @@ fn a_over_sin(a: f64) -> f64 {
     }
 }
 
-/// The angle two points at least `inner` from an axis or centre subtend when they are `d`
-/// apart: an upper bound.
-fn angle_apart(d: f64, inner: f64) -> f64 {
-    if inner <= 0.0 {
-        return PI;
-    }
-    2.0 * (d / (2.0 * inner)).min(1.0).asin()
-}
-
 impl Development for Surface {
     fn describe(&self) -> String {
         Surface::describe(self)
@@ -67,18 +58,23 @@ impl Development for Surface {
     }
 
     fn reach(&self, p: DVec2, d: f64, depth: f64) -> f64 {
-        match self {
-            // Round the column the points are at least R − depth from the axis; along it,
-            // lengths are kept.
-            Surface::Cylinder(c) => {
-                let round = c.radius * angle_apart(d, c.radius - depth);
-                round.hypot(d) * 1.01
+        // A point within d of the normal line at p, at least `inner` from the axis or centre the
+        // normals meet at, is at most θ = asin(d / inner) round from it; its column is at most
+        // R θ = d · (R / inner) · (θ / sin θ) away in the layout.
+        let round = |radius: f64| {
+            let inner = radius - depth;
+            if inner <= d {
+                return PI * radius;
             }
-            // On the dome: the angle at the centre, as arc length on the surface, stretched
-            // across the meridians by the azimuthal map.
+            let th = (d / inner).asin();
+            d * (radius / inner) * a_over_sin(th)
+        };
+        match self {
+            Surface::Cylinder(c) => round(c.radius) * 1.01,
+            // On the dome, also stretched across the meridians by the azimuthal map.
             Surface::Hemisphere(h) => {
-                let g = h.radius * angle_apart(d, h.radius - depth);
-                let a = ((p.length() + FRAC_PI_2 * g) / h.radius).min(FRAC_PI_2);
+                let g = round(h.radius);
+                let a = ((p.length() + g) / h.radius).min(FRAC_PI_2);
                 g * a_over_sin(a) * 1.01
             }
             // The stone is on the convex side of the curve, where its normals spread: layout
@@ -122,6 +118,10 @@ impl Development for Surface {
             Surface::Squinch(s) if s.curve > 0.0 => s.curve,
             _ => f64::INFINITY,
         }
+    }
+
+    fn view_direction(&self) -> DVec3 {
+        super::view::View::for_surface(self, 1).toward
     }
 
     fn max_thickness(&self) -> f64 {

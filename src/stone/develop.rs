@@ -35,8 +35,8 @@ pub trait Development: Send + Sync + std::fmt::Debug {
     fn on_stone(&self, p: DVec2) -> bool;
     /// The layout coordinates' bounding box of the stone: (low corner, high corner).
     fn bounds(&self) -> (DVec2, DVec2);
-    /// An upper bound on the layout distance from `p` of any point of the stone (within
-    /// `depth` of its surface) that lies within `d` of the surface point at `p` in space.
+    /// An upper bound on the layout distance from `p` of the column through any point of the
+    /// stone (within `depth` of its surface) that lies within `d` of the normal line at `p`.
     fn reach(&self, p: DVec2, d: f64, depth: f64) -> f64;
     /// An upper bound on how far apart in space two points at offset `z` are, per unit of
     /// layout distance between them.
@@ -47,6 +47,8 @@ pub trait Development: Send + Sync + std::fmt::Debug {
     /// whose tip is above the surface can still reach the stone beside it); `f64::INFINITY`
     /// for a convex or flat surface.
     fn concave_radius(&self) -> f64;
+    /// The direction towards the viewer of the stone's pictures in space.
+    fn view_direction(&self) -> DVec3;
     /// The deepest the stone can be before its normals meet (the smallest radius of curvature
     /// of the side the stone is on); `f64::INFINITY` when they never do.
     fn max_thickness(&self) -> f64;

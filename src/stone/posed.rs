@@ -17,16 +17,15 @@
 //! for the bull nose's torus, by minimising the convex distance to its core and bisecting the
 //! two ends. The tool goes on for ever along its axis, as on a flat stone.
 //!
-//! **Between poses.** Poses are at most res/2 apart in space, and closer for pointed tools: a
-//! column beside the path a distance δ from the tip's line, halfway between two tip positions
-//! s apart, is cut k·(√(δ² + s²/4) − δ) less deep than the exact sweep (k = 1/tan(angle/2)),
-//! most at the tip's edge δ = tip/2, so s is chosen to keep that under res/20. The sides of a groove
-//! between poses stand at most ρ − √(ρ² − s²/4) inside the exact sweep for a footprint of radius
-//! ρ: under 0.01 mm for a 3 mm tool at res 0.5 mm. Flat and ball bottoms are exact up to s²/8R.
-//! On a ramp the poses are also at most s/10 apart in z, which puts the bottom between them
-//! within s/20 ≤ res/40 of the exact one. All told, a column is within res/20 of the exact
-//! swept volume.
-//!
+//! **Between poses.** What lies between two poses s apart is within res/20 of the exact swept
+//! surface, measured along that surface's normal: a section of radius ρ swept by discs s apart
+//! is scalloped s²/8ρ, so s ≤ √(8ρ·res/20) for the tool's section at the surface (the groove's
+//! edge) and, for a ball or a bull nose, for its rounded bottom; a V-bit's bottom between two
+//! tips rises k·(√(a² + s²/4) − a) (k = 1/tan(angle/2), a the tip's radius), cos(angle/2) of
+//! that along its flanks' normal. Poses are never further apart than res, and on a ramp at most
+//! s/10 apart in z. Where a wall is steep the height of a column beside it can differ more
+//! than res/20 from the exact one (the wall is within res/20 sideways).
+
 //! **Order.** A pose only removes solid, and removal commutes, so the result does not depend on
 //! the order in which columns see the poses: rows are split into bands run in parallel, and a
 //! parallel run gives the same bytes as a sequential one.
@@ -63,11 +62,21 @@ struct Pose {
     tip: DVec3,
     axis: DVec3,
     profile: Profile,
-    /// The layout box of the columns it can reach.
-    lo: DVec2,
-    hi: DVec2,
+    /// The columns it can reach: centres within `reach` of `at` in the layout.
+    at: DVec2,
+    reach: f64,
     /// Index into the chunk's move table.
     tag: u32,
+}
+
+impl Pose {
+    fn lo(&self) -> DVec2 {
+        self.at - DVec2::splat(self.reach)
+    }
+
+    fn hi(&self) -> DVec2 {
+        self.at + DVec2::splat(self.reach)
+    }
 }
 
 /// A column's segment of the normal: `origin + s·dir` for `0 ≤ s ≤ thickness` is the point at
@@ -147,7 +156,9 @@ pub(crate) fn run(
             let tag = moves.len() as u32;
             moves.push((bi, mi, matches!(m, Move::Rapid(_))));
             let res = stone.grid.res;
-            for p in samples(pos, m, step(&profile, res, dev.stretch(pos.z.max(end.z)))) {
+            let depth = (-pos.z).min(-end.z).max(0.0);
+            let stretch = dev.stretch(pos.z.max(end.z));
+            for p in samples(pos, m, step(&profile, res, depth, stretch)) {
                 if let Some(pose) = pose_at(dev.as_ref(), p, profile, thickness, res, tag) {
                     poses.push(pose);
                 }
@@ -166,17 +177,28 @@ pub(crate) fn run(
     Ok((report, pos))
 }
 
-/// The largest distance between poses for a tool (see the module docs).
-fn step(p: &Profile, res: f64, stretch: f64) -> f64 {
+/// The largest distance between poses for a tool whose tip is `depth` below the surface (see
+/// the module docs): what is left between two poses stays within res/20 of the exact sweep,
+/// measured along the swept surface's normal.
+fn step(p: &Profile, res: f64, depth: f64, stretch: f64) -> f64 {
+    let e = res / 20.0;
+    // Discs of radius ρ, s apart, leave scallops s²/8ρ deep between them.
+    let scallop = |rho: f64| (8.0 * rho.max(res) * e).sqrt();
+    // The groove's edge at the surface, the narrowest section that matters for its walls.
+    let edge = scallop(p.radius_at(depth));
     let s = match *p {
-        // The cone's surface nearest the tip (ρ = a) rises most between two poses.
+        // A flat bottom is exact.
+        Profile::Flat { .. } => edge,
+        Profile::Ball { r } => edge.min(scallop(r)),
+        Profile::Bull { c, .. } => edge.min(scallop(c)),
+        // Between two tips the cone's bottom rises by k(√(a² + s²/4) − a), cos(angle/2) of
+        // that along the normal of its flanks.
         Profile::Cone { a, k, .. } => {
-            let e = res / 20.0;
-            (2.0 * ((a + e / k).powi(2) - a * a).sqrt()).min(0.5 * res)
+            let cos = k / (1.0 + k * k).sqrt();
+            edge.min(2.0 * ((a + e / cos).powi(2) - a * a).sqrt())
         }
-        _ => 0.5 * res,
     };
-    s / stretch.max(1.0)
+    s.min(res) / stretch.max(1.0)
 }
 
 /// Development points along a move from `from`, both ends included, at most `step` apart in
@@ -199,9 +221,8 @@ fn samples(from: DVec3, m: &Move, step: f64) -> Vec<DVec3> {
 ///
 /// Which columns it can reach: stone inside the tool lies below the tangent plane at `P(p)`,
 /// or above it by at most the sag `σ` of a concave surface under the tool. So it is no higher
-/// above the tip than `hmax = −z + σ`, within the tool's section there (`radius_at(hmax)`) of
-/// the axis, which passes through `P(p)`; a tip higher above the surface than `σ` meets
-/// nothing.
+/// above the tip than `hmax = −z + σ`, and within the tool's section there (`radius_at(hmax)`)
+/// of the axis — the normal line at `p`; a tip higher above the surface than `σ` meets nothing.
 fn pose_at(
     dev: &dyn Development,
     p: DVec3,
@@ -220,17 +241,15 @@ fn pose_at(
     if p.z > sag {
         return None;
     }
-    let hmax = -p.z + sag;
     let q = p.truncate();
     let n = dev.normal(q);
-    let d = profile.radius_at(hmax + res).hypot(p.z.abs() + sag) + res;
-    let reach = dev.reach(q, d, thickness) + res;
+    let lateral = profile.radius_at(-p.z + sag + res) + res;
     Some(Pose {
         tip: dev.point(q) + p.z * n,
         axis: n,
         profile,
-        lo: q - DVec2::splat(reach),
-        hi: q + DVec2::splat(reach),
+        at: q,
+        reach: dev.reach(q, lateral, thickness) + res,
         tag,
     })
 }
@@ -250,8 +269,8 @@ fn apply(
     // The poses each band can see.
     let mut lists: Vec<Vec<u32>> = vec![Vec::new(); bands];
     for (k, p) in poses.iter().enumerate() {
-        let rows = grid.rows_between_y(p.lo.y, p.hi.y);
-        if rows.is_empty() || grid.columns_between_x(p.lo.x, p.hi.x).is_empty() {
+        let rows = grid.rows_between_y(p.lo().y, p.hi().y);
+        if rows.is_empty() || grid.columns_between_x(p.lo().x, p.hi().x).is_empty() {
             continue;
         }
         for list in &mut lists[rows.start / BAND_ROWS..rows.end.div_ceil(BAND_ROWS)] {
@@ -296,11 +315,13 @@ fn apply(
         let base = row0 * grid.nx;
         for &k in list {
             let p = &poses[k as usize];
-            let rows = grid.rows_between_y(p.lo.y, p.hi.y);
-            let cols = grid.columns_between_x(p.lo.x, p.hi.x);
+            let rows = grid.rows_between_y(p.lo().y, p.hi().y);
             let mut cut = false;
             for iy in rows.start.max(row0)..rows.end.min(row1) {
-                for ix in cols.clone() {
+                // The row's columns within `reach` of the pose: a disc, not its box.
+                let dy = grid.origin.y + (iy as f64 + 0.5) * grid.res - p.at.y;
+                let half = (p.reach * p.reach - dy * dy).max(0.0).sqrt();
+                for ix in grid.columns_between_x(p.at.x - half, p.at.x + half) {
                     let i = grid.index(ix, iy);
                     if top[i - base].is_empty() {
                         continue;
@@ -538,8 +559,8 @@ mod tests {
             tip: DVec3::ZERO,
             axis: DVec3::Z,
             profile,
-            lo: DVec2::ZERO,
-            hi: DVec2::ZERO,
+            at: DVec2::ZERO,
+            reach: 0.0,
             tag: 0,
         }
     }

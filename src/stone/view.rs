@@ -26,8 +26,9 @@ const STONE: [f32; 3] = [200.0, 192.0, 180.0];
 const AMBIENT: f64 = 0.25;
 
 /// The light's direction in the view's frame (right, up, towards the viewer), before
-/// normalising: from the upper left, in front.
-const LIGHT: DVec3 = DVec3::new(-1.0, 1.0, 1.5);
+/// normalising: from the upper left, mostly from in front (so a face turned to the viewer is
+/// well lit whichever way the view looks at the stone).
+const LIGHT: DVec3 = DVec3::new(-1.0, 1.0, 3.0);
 
 /// Blank space round the stone, as a fraction of the longer side.
 const MARGIN: f64 = 0.03;
