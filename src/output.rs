@@ -559,21 +559,24 @@ pub fn write_stone(
 }
 
 /// The carved stone as STL: a curved stone's development mapped into space, its triangles
-/// refined so that their chords stay within 0.01 mm of the curved surface.
+/// refined where their edges would chord more than 0.01 mm from the curved surface.
 fn stone_stl(stone: &crate::stone::Stone) -> Vec<u8> {
     use crate::stone::export;
     let Some(dev) = &stone.development else {
         return export::stl(stone);
     };
+    // Vertices at least as close as a chord that strays 0.01 mm on the tightest curve, so
+    // that no triangle of a flat field is long where the stone bends; the carved surface
+    // followed as closely (the simulation itself is good to res/20).
+    let chord = 0.01;
     let bend = dev.max_thickness().min(dev.concave_radius());
-    let max_edge = if bend.is_finite() {
-        (8.0 * bend * 0.01).sqrt().max(2.0 * stone.grid.res)
-    } else {
-        f64::INFINITY
+    let opts = export::StlOptions {
+        tolerance: chord,
+        // A lattice cell as wide as the longest chord within `chord` of the curve (a finer one
+        // makes more triangles than the refinement it saves).
+        lattice: bend.is_finite().then(|| (8.0 * bend * chord).sqrt()),
     };
-    export::stl_mapped(stone, &export::StlOptions::default(), max_edge, &|p| {
-        stone.to_space(p)
-    })
+    export::stl_mapped_within(stone, &opts, chord, &|p| stone.to_space(p))
 }
 
 /// A rotary job unrolled: the column's development (x round it, y along it, as `place`

@@ -330,7 +330,13 @@ fn the_stl_is_the_same_on_every_run_and_coarser_tolerances_shrink_it() {
     let s = carved();
     assert_eq!(export::stl(&s), export::stl(&s));
     let fine = export::mesh(&s, &StlOptions::default());
-    let coarse = export::mesh(&s, &StlOptions { tolerance: 0.05 });
+    let coarse = export::mesh(
+        &s,
+        &StlOptions {
+            tolerance: 0.05,
+            ..StlOptions::default()
+        },
+    );
     assert!(coarse.triangles.len() < fine.triangles.len());
     println!(
         "carved {}x{}: {} triangles ({} top, {} walls, {} bottom); at 0.05 mm: {}",
@@ -649,4 +655,42 @@ fn the_mapped_stl_is_the_same_on_every_run_and_says_it_is_mapped() {
         (same.top, same.walls, same.bottom),
         (flat.top, flat.walls, flat.bottom)
     );
+}
+
+#[test]
+fn refined_where_the_map_bends_the_mesh_stays_within_the_chord_and_flat_parts_stay_coarse() {
+    // A carved stone on a column, refined only where an edge would chord more than 0.01 mm
+    // from the column, on a lattice a chord wide: closed, every face within 0.01 mm of the
+    // column (inside it), and far fewer triangles than refining every edge to that chord.
+    let (r, chord): (f64, f64) = (50.0, 0.01);
+    let s = carved();
+    let lattice = (8.0 * r * chord).sqrt();
+    let opts = StlOptions {
+        lattice: Some(lattice),
+        ..StlOptions::default()
+    };
+    let map = cylinder(r);
+    let m = export::mapped_mesh_within(&s, &opts, chord, &map);
+    let stl = stl_of(&m.triangles);
+    assert_closed(&stl);
+    let mut worst = 0.0f64;
+    for t in m.triangles[..m.top].iter() {
+        let z = |v: [f32; 3]| radius(v) - r;
+        let centroid = [0, 1, 2].map(|i| (t[0][i] + t[1][i] + t[2][i]) / 3.0);
+        // How far the face is inside the surface its corners are on.
+        let corners = (z(t[0]) + z(t[1]) + z(t[2])) / 3.0;
+        worst = worst.max(corners - z(centroid));
+    }
+    assert!(
+        worst <= chord + 1e-4,
+        "a face {worst} mm inside its corners"
+    );
+    let uniform = export::mapped_mesh(&s, &StlOptions::default(), lattice / 4.0, &map);
+    println!(
+        "refined where it bends: {} triangles (faces within {worst:.4} mm); every edge to {:.2} mm: {}",
+        m.triangles.len(),
+        lattice / 4.0,
+        uniform.triangles.len()
+    );
+    assert!(m.triangles.len() * 2 < uniform.triangles.len());
 }

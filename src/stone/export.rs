@@ -72,11 +72,18 @@ pub struct StlOptions {
     /// Largest height difference (mm) allowed between the mesh and a column's top at the
     /// column's centre.
     pub tolerance: f64,
+    /// Keep a vertex at least every this many mm each way (the columns on a lattice), however
+    /// flat the stone is there: for a mesh that is to be bent into space, whose triangles must
+    /// not be long wherever the map curves. `None`: only where the surface needs them.
+    pub lattice: Option<f64>,
 }
 
 impl Default for StlOptions {
     fn default() -> StlOptions {
-        StlOptions { tolerance: 0.001 }
+        StlOptions {
+            tolerance: 0.001,
+            lattice: None,
+        }
     }
 }
 
@@ -457,10 +464,16 @@ pub fn mesh(stone: &Stone, opts: &StlOptions) -> Mesh {
     // Centres that stay at first: where the neighbourhood is not planar.
     let mut kept = vec![false; g.len()];
     let mut interior = Vec::new();
+    // Columns on the lattice, if one is asked for: every `every` columns each way.
+    let every = opts
+        .lattice
+        .filter(|l| l.is_finite() && *l > 0.0)
+        .map(|l| ((l / g.res).floor() as i64).max(1));
+    let on_lattice = |i: i64, j: i64| every.is_some_and(|k| i % k == k / 2 && j % k == k / 2);
     for j in 0..f.ny {
         for i in 0..f.nx {
             if let Some(z) = f.at(i, j) {
-                if !f.locally_planar(i, j, tol) {
+                if on_lattice(i, j) || !f.locally_planar(i, j, tol) {
                     kept[(j * f.nx + i) as usize] = true;
                     interior.push(centre(i, j, z));
                 }
@@ -674,26 +687,44 @@ pub fn refine(triangles: &[Triangle], max_edge: f64) -> Vec<Triangle> {
 /// [`refine`] with its own cap on the number of triangles.
 pub fn refine_capped(triangles: &[Triangle], max_edge: f64, cap: usize) -> Vec<Triangle> {
     let labelled = triangles.iter().map(|&t| (t, 0u8)).collect();
-    refine_labelled(labelled, max_edge, cap)
+    refine_labelled(labelled, &longer_than(max_edge), cap)
         .into_iter()
         .map(|(t, _)| t)
         .collect()
 }
 
+/// Which edges split: a test of an edge's two endpoints (given in a fixed order), `None` when
+/// nothing does.
+type SplitTest<'a> = Option<Box<dyn Fn([f32; 3], [f32; 3]) -> bool + 'a>>;
+
+/// Edges longer than `max_edge` split (none when it is not a positive number).
+fn longer_than(max_edge: f64) -> SplitTest<'static> {
+    if max_edge.is_nan() || max_edge <= 0.0 {
+        return None;
+    }
+    let max2 = max_edge * max_edge;
+    Some(Box::new(move |a, b| dist2(a, b) > max2))
+}
+
 /// Refinement carrying a label (the part of the mesh) from each triangle to its pieces. The
 /// whole mesh is refined at once: the cap stops every part at the same round, so the parts still
 /// meet edge to edge.
-fn refine_labelled(input: Vec<(Triangle, u8)>, max_edge: f64, cap: usize) -> Vec<(Triangle, u8)> {
+fn refine_labelled(
+    input: Vec<(Triangle, u8)>,
+    split: &SplitTest<'_>,
+    cap: usize,
+) -> Vec<(Triangle, u8)> {
     let mut pending: Vec<(Triangle, u8)> = input.into_iter().filter(|(t, _)| usable(t)).collect();
-    if max_edge.is_nan() || max_edge <= 0.0 {
+    let Some(split) = split else {
         return pending;
-    }
-    let max2 = max_edge * max_edge;
+    };
     // A triangle with no long edge never changes again: its edges decide alone.
     let mut done = Vec::new();
     while !pending.is_empty() {
-        let splits: Vec<[Option<[f32; 3]>; 3]> =
-            pending.iter().map(|(t, _)| edge_splits(t, max2)).collect();
+        let splits: Vec<[Option<[f32; 3]>; 3]> = pending
+            .iter()
+            .map(|(t, _)| edge_splits(t, split.as_ref()))
+            .collect();
         let pieces: usize = splits
             .iter()
             .map(|s| 1 + s.iter().filter(|m| m.is_some()).count())
@@ -725,20 +756,24 @@ fn dist2(a: [f32; 3], b: [f32; 3]) -> f64 {
 }
 
 /// The midpoints of the triangle's edges (v0 v1, v1 v2, v2 v0) that split.
-fn edge_splits(t: &Triangle, max2: f64) -> [Option<[f32; 3]>; 3] {
-    [0, 1, 2].map(|k| split_point(t[k], t[(k + 1) % 3], max2))
+fn edge_splits(t: &Triangle, split: &dyn Fn([f32; 3], [f32; 3]) -> bool) -> [Option<[f32; 3]>; 3] {
+    [0, 1, 2].map(|k| split_point(t[k], t[(k + 1) % 3], split))
 }
 
-/// Where an edge longer than the limit splits: its midpoint, rounded once to f32. The endpoints
-/// are taken in a fixed order (by their bits) so that both triangles on the edge do the very same
-/// arithmetic.
-fn split_point(a: [f32; 3], b: [f32; 3], max2: f64) -> Option<[f32; 3]> {
+/// Where an edge that splits does: its midpoint, rounded once to f32. The endpoints are taken
+/// in a fixed order (by their bits) so that both triangles on the edge do the very same
+/// arithmetic, the test included.
+fn split_point(
+    a: [f32; 3],
+    b: [f32; 3],
+    split: &dyn Fn([f32; 3], [f32; 3]) -> bool,
+) -> Option<[f32; 3]> {
     let (p, q) = if a.map(f32::to_bits) <= b.map(f32::to_bits) {
         (a, b)
     } else {
         (b, a)
     };
-    if dist2(p, q) <= max2 {
+    if !split(p, q) {
         return None;
     }
     let m = [0, 1, 2].map(|i| ((p[i] as f64 + q[i] as f64) * 0.5) as f32);
@@ -795,6 +830,43 @@ pub fn mapped_mesh(
     max_edge: f64,
     map: &dyn Fn(DVec3) -> DVec3,
 ) -> Mesh {
+    map_mesh(stone, opts, &longer_than(max_edge), map)
+}
+
+/// The stone's mesh carried into space like [`mapped_mesh`], refined only where the map bends
+/// an edge: an edge splits when its mapped midpoint is more than `chord` (mm) from the middle of
+/// its mapped ends. Flat parts keep their large triangles (a length limit would cut the long,
+/// thin triangles a triangulation fans out across a flat field into thousands). The test needs
+/// a map that bends one way along a straight line of the development, as the stones' maps do: a
+/// map bending both ways along one edge could hide its bend from the midpoint.
+pub fn mapped_mesh_within(
+    stone: &Stone,
+    opts: &StlOptions,
+    chord: f64,
+    map: &dyn Fn(DVec3) -> DVec3,
+) -> Mesh {
+    map_mesh(stone, opts, &bent_more_than(chord, map), map)
+}
+
+/// Edges that the map bends more than `chord` away from their chord in space.
+fn bent_more_than<'a>(chord: f64, map: &'a dyn Fn(DVec3) -> DVec3) -> SplitTest<'a> {
+    if chord.is_nan() || chord <= 0.0 {
+        return None;
+    }
+    let d = |v: [f32; 3]| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64);
+    Some(Box::new(move |a, b| {
+        let (pa, pb) = (d(a), d(b));
+        let mid = map(0.5 * (pa + pb));
+        (mid - 0.5 * (map(pa) + map(pb))).length() > chord
+    }))
+}
+
+fn map_mesh(
+    stone: &Stone,
+    opts: &StlOptions,
+    split: &SplitTest<'_>,
+    map: &dyn Fn(DVec3) -> DVec3,
+) -> Mesh {
     let flat = mesh(stone, opts);
     let labelled = flat
         .triangles
@@ -802,7 +874,7 @@ pub fn mapped_mesh(
         .enumerate()
         .map(|(k, &t)| (t, part_of(&flat, k)))
         .collect();
-    let mut fine = refine_labelled(labelled, max_edge, MAX_REFINED_TRIANGLES);
+    let mut fine = refine_labelled(labelled, split, MAX_REFINED_TRIANGLES);
     // Parts back in order (top, walls, bottom); the sort is stable, so the order is fixed.
     fine.sort_by_key(|&(_, label)| label);
     let mapped: Vec<(Triangle, u8)> = fine
@@ -847,6 +919,22 @@ fn volume_of<'a>(triangles: impl Iterator<Item = &'a Triangle>) -> f64 {
     triangles
         .map(|t| p(t[0]).dot(p(t[1]).cross(p(t[2]))) / 6.0)
         .sum()
+}
+
+/// The stone carried into space by `map` as a binary STL (mm), refined where the map bends an
+/// edge more than `chord` (see [`mapped_mesh_within`]).
+pub fn stl_mapped_within(
+    stone: &Stone,
+    opts: &StlOptions,
+    chord: f64,
+    map: &dyn Fn(DVec3) -> DVec3,
+) -> Vec<u8> {
+    let m = mapped_mesh_within(stone, opts, chord, map);
+    let header = format!(
+        "mgr stone mapped from its development, mm, chords within {chord} mm, {} triangles",
+        m.triangles.len()
+    );
+    stl_bytes(&m.triangles, &header)
 }
 
 /// The stone carried into space by `map` as a binary STL (mm): see [`mapped_mesh`].
