@@ -239,3 +239,27 @@ fn odd_inputs_are_diagnostics_not_panics() {
         assert!(out.is_ok(), "panicked: {body}");
     }
 }
+
+#[test]
+fn a_phase_on_a_curved_stone_reads_the_stone_the_phases_before_left() {
+    // Phase 2 is made from the dome as phase 1 left it: the ring's groove is read back 1 mm deep
+    // along the normal, and the closed island it encloses is engraved round again, deeper.
+    let src = format!(
+        "{TOOLS}let dome = hemisphere(200mm)
+let job = carve(dome, [
+  phase(1, \"ring\", [engrave(circle((0, 0), 40mm), f, 1mm)]),
+  phase(2, \"round the island\", fn(carved) {{
+    assert(abs(depth_at(carved, (40mm, 0mm)) - 1mm) < 0.02mm, \"phase 2 sees the ring 1 mm deep\")
+    let inside = islands(carved, 0.5mm, closed: true)
+    assert(len(inside) == 1, \"the ring encloses one island\")
+    [engrave(inside[0], f, 2mm)]
+  }}),
+], resolution: 0.5mm, thickness: 20mm)
+let s = simulate(job, resolution: 0.5mm)
+[len(islands(s, 0.5mm, closed: true)), depth_at(s, (38.4mm, 0mm)), depth_at(s, (0mm, 0mm))]"
+    );
+    let n = numbers(&src);
+    assert_eq!(n[0], 1.0, "{n:?}");
+    assert!(n[1] > 1.5, "{n:?}");
+    assert!(n[2].abs() < 1e-6, "{n:?}");
+}
