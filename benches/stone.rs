@@ -208,6 +208,10 @@ fn main() {
     timed("height map .npy", &mut || {
         format!("{} bytes", mgr::stone::export::npy_height_map(&stone).len())
     });
+    timed("shaded 3-D view PNG (800 px)", &mut || {
+        let png = mgr::stone::view::shaded_png(&stone, DVec3::new(-0.45, -1.0, 0.6), 800);
+        format!("{} bytes", png.map(|p| p.len()).unwrap_or(0))
+    });
     timed("hillshade PNG", &mut || {
         let png = mgr::stone::export::hillshade_png(&stone, &Default::default());
         format!("{} bytes", png.map(|p| p.len()).unwrap_or(0))

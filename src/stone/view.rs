@@ -579,27 +579,6 @@ mod tests {
         Stone::developed(Arc::new(surface), 10.0, 0.5, 1 << 30).unwrap()
     }
 
-    /// Rings and spokes cut into a dome, in its development.
-    fn carved_dome() -> Stone {
-        let mut s = dome();
-        for iy in 0..s.grid.ny {
-            for ix in 0..s.grid.nx {
-                let p = s.grid.center(ix, iy);
-                let r = p.length();
-                let ring = [20.0, 45.0, 70.0].iter().any(|c| (r - c).abs() < 1.5);
-                let a = p.y.atan2(p.x).rem_euclid(std::f64::consts::TAU / 8.0);
-                let spoke = r > 20.0
-                    && r < 70.0
-                    && (a * r).min((std::f64::consts::TAU / 8.0 - a) * r) < 1.0;
-                if ring || spoke {
-                    let i = s.grid.index(ix, iy);
-                    s.cut_from_above(i, -2.0);
-                }
-            }
-        }
-        s
-    }
-
     #[test]
     fn a_dome_from_above_is_round() {
         let s = dome();
@@ -618,64 +597,5 @@ mod tests {
         let diag = (d as f64 * 0.8) as u32;
         assert_eq!(rgb(&img, w / 2 - diag, h / 2 - diag), WHITE);
         assert_eq!(rgb(&img, w / 2 + diag, h / 2 + diag), WHITE);
-    }
-
-    #[test]
-    #[ignore = "writes pictures to look at into the temporary directory"]
-    fn pictures_to_look_at() {
-        let dir = std::env::temp_dir();
-        let toward = DVec3::new(-0.4, -1.0, 0.9);
-        std::fs::write(
-            dir.join("view-dome.png"),
-            shaded_png(&carved_dome(), toward, 800).unwrap(),
-        )
-        .unwrap();
-        let mut s = block(60.0, 40.0, 12.0, 0.2);
-        groove_along_x(&mut s, 20.0, 3.0, 4.0);
-        for iy in 0..s.grid.ny {
-            for ix in 0..s.grid.nx {
-                let p = s.grid.center(ix, iy);
-                let d = p - DVec2::new(15.0, 20.0);
-                let r2 = 64.0 - d.length_squared();
-                let i = s.grid.index(ix, iy);
-                if r2 > 0.0 {
-                    s.cut_from_above(i, -(r2.sqrt() as f32) * 0.6);
-                }
-                if (p - DVec2::new(45.0, 10.0)).length() < 4.0 {
-                    s.cut_from_above(i, -20.0);
-                }
-            }
-        }
-        std::fs::write(
-            dir.join("view-flat.png"),
-            shaded_png(&s, toward, 800).unwrap(),
-        )
-        .unwrap();
-        std::fs::write(
-            dir.join("view-flat-top.png"),
-            shaded_png(&s, DVec3::Z, 400).unwrap(),
-        )
-        .unwrap();
-    }
-
-    #[test]
-    #[ignore = "timing"]
-    fn timing() {
-        let mut s = block(200.0, 200.0, 10.0, 0.1);
-        groove_along_x(&mut s, 100.0, 20.0, 3.0);
-        for toward in [DVec3::Z, DVec3::new(-0.4, -1.0, 0.9)] {
-            let t = std::time::Instant::now();
-            let png = shaded_png(&s, toward, 800).unwrap();
-            eprintln!("2000 × 2000 at 800: {:?}, {} bytes", t.elapsed(), png.len());
-        }
-        let d = carved_dome();
-        let t = std::time::Instant::now();
-        shaded_png(&d, DVec3::new(-0.4, -1.0, 0.9), 800).unwrap();
-        eprintln!(
-            "dome {} × {} at 800: {:?}",
-            d.grid.nx,
-            d.grid.ny,
-            t.elapsed()
-        );
     }
 }
