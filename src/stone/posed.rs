@@ -9,22 +9,32 @@
 //! surface at the interpolated height (a 5-axis machine interpolating in the surface's
 //! coordinates).
 //!
-//! **The cut.** Each move is sampled at tool positions (poses) close enough that what lies
-//! between them is within a bound of the exact swept volume, and each pose subtracts the posed
-//! tool exactly from every column it meets: a column is a segment of a normal, the tool a convex
-//! solid of revolution, so the intersection is one interval along the segment, found in closed
-//! form (flat: a cylinder and a plane; ball: with a sphere; V and drill: a cone, a quadric) or,
-//! for the bull nose's torus, by minimising the convex distance to its core and bisecting the
-//! two ends. The tool goes on for ever along its axis, as on a flat stone.
+//! **The cut.** Each move is sampled at tool positions (poses), and each pose subtracts the
+//! posed tool exactly from every column it meets: a column is a segment of a normal, the tool a
+//! convex solid of revolution, so the intersection is one interval along the segment, found in
+//! closed form (flat: a cylinder and a plane; ball: with a sphere; V and drill: a cone, a
+//! quadric) or, for the bull nose's torus, by minimising the convex distance to its core and
+//! bisecting the two ends. The tool goes on for ever along its axis, as on a flat stone.
 //!
-//! **Between poses.** What lies between two poses s apart is within res/20 of the exact swept
-//! surface, measured along that surface's normal: a section of radius ρ swept by discs s apart
-//! is scalloped s²/8ρ, so s ≤ √(8ρ·res/20) for the tool's section at the surface (the groove's
-//! edge) and, for a ball or a bull nose, for its rounded bottom; a V-bit's bottom between two
-//! tips rises k·(√(a² + s²/4) − a) (k = 1/tan(angle/2), a the tip's radius), cos(angle/2) of
-//! that along its flanks' normal. Poses are never further apart than res, and on a ramp at most
-//! s/10 apart in z. Where a wall is steep the height of a column beside it can differ more
-//! than res/20 from the exact one (the wall is within res/20 sideways).
+//! **Level cuts slide.** Most of a carving is level — the tip at one depth below the surface —
+//! and for a flat tool or a V-bit the poses of a level move are not samples but the ends of
+//! slides: the tool moves straight across its axis from one pose to the next with its axis kept,
+//! and what a slide sweeps (`0 ≤ u ≤ len`, `h ≥ 0`, `|w| ≤` the tool's section at height h,
+//! with u along the slide and w across it) is linear in the column's parameter, so it too is
+//! cut exactly. The poses are as far apart as the surface allows: the slide's middle within
+//! res/20 of the tool's true path, its axis within res/20 / depth of the next pose's (so the
+//! upright tool strays at most res/20 inside the stone), and no slide longer than twice the
+//! tool's diameter. On a flat stone a level cut is then exact, as on the flat simulation.
+//!
+//! **Between samples.** Elsewhere (ramps, plunges, ball and bull-nose tools) what lies between
+//! two poses s apart is within res/20 of the exact swept surface, measured along that surface's
+//! normal: a section of radius ρ swept by discs s apart is scalloped s²/8ρ, so s ≤ √(8ρ·res/20)
+//! for the tool's section at the surface (the groove's edge) and, for a ball or a bull nose,
+//! for its rounded bottom; a V-bit's bottom between two tips rises k·(√(a² + s²/4) − a)
+//! (k = 1/tan(angle/2), a the tip's radius), cos(angle/2) of that along its flanks' normal.
+//! Poses are never further apart than res, and on a ramp at most s/10 apart in z. Where a wall
+//! is steep the height of a column beside it can differ more than res/20 from the exact one
+//! (the wall is within res/20 sideways).
 
 //! **Order.** A pose only removes solid, and removal commutes, so the result does not depend on
 //! the order in which columns see the poses: rows are split into bands run in parallel, and a
@@ -65,8 +75,18 @@ struct Pose {
     /// The columns it can reach: centres within `reach` of `at` in the layout.
     at: DVec2,
     reach: f64,
+    /// For a level move: the tool also slides from here to the next pose, its axis kept.
+    sweep: Option<Slide>,
     /// Index into the chunk's move table.
     tag: u32,
+}
+
+/// A slide of the tool across its axis: `len` along `along`, `side` the other way across.
+#[derive(Debug, Clone, Copy)]
+struct Slide {
+    along: DVec3,
+    side: DVec3,
+    len: f64,
 }
 
 impl Pose {
@@ -157,10 +177,28 @@ pub(crate) fn run(
             moves.push((bi, mi, matches!(m, Move::Rapid(_))));
             let res = stone.grid.res;
             let depth = (-pos.z).min(-end.z).max(0.0);
-            let stretch = dev.stretch(pos.z.max(end.z));
-            for p in samples(pos, m, step(&profile, res, depth, stretch)) {
-                if let Some(pose) = pose_at(dev.as_ref(), p, profile, thickness, res, tag) {
-                    poses.push(pose);
+            let slides = matches!(profile, Profile::Flat { .. } | Profile::Cone { .. });
+            if slides && pos.z == end.z && pos.z < 0.0 {
+                // A level cut: the tool slides between poses, as far apart as the surface's
+                // bend allows.
+                let points =
+                    sliding_samples(dev.as_ref(), pos, m, res / 20.0, 4.0 * profile.radius());
+                for w in points.windows(2) {
+                    if let Some(mut pose) =
+                        pose_at(dev.as_ref(), w[0], profile, thickness, res, tag)
+                    {
+                        pose.slide_to(dev.as_ref(), w[1]);
+                        poses.push(pose);
+                    }
+                }
+                // The tool at the end, unless the next move starts there with a pose of its own.
+                if let (Some(&last), None) = (points.last(), b.moves.get(mi + 1)) {
+                    poses.extend(pose_at(dev.as_ref(), last, profile, thickness, res, tag));
+                }
+            } else {
+                let stretch = dev.stretch(pos.z.max(end.z));
+                for p in samples(pos, m, step(&profile, res, depth, stretch)) {
+                    poses.extend(pose_at(dev.as_ref(), p, profile, thickness, res, tag));
                 }
             }
             pos = end;
@@ -217,6 +255,72 @@ fn samples(from: DVec3, m: &Move, step: f64) -> Vec<DVec3> {
     })
 }
 
+/// Development points along a level move from `from` between which the tool can slide with its
+/// axis kept: each piece's middle in space within `e` of the chord between its ends, the axis at
+/// its ends within `e / depth` of each other (so the tool, kept upright, strays at most `e`
+/// where it is in the stone), and no piece longer than `longest`.
+fn sliding_samples(
+    dev: &dyn Development,
+    from: DVec3,
+    m: &Move,
+    e: f64,
+    longest: f64,
+) -> Vec<DVec3> {
+    let depth = (-from.z).max(0.0);
+    // The move as points res/2 apart (e is res/20), the candidates for the pieces' ends.
+    let fine = samples(from, m, 10.0 * e);
+    let at = |k: usize| fine[k];
+    let tip = |p: DVec3| {
+        let q = p.truncate();
+        dev.point(q) + p.z * dev.normal(q)
+    };
+    let too_far = |i: usize, j: usize| {
+        let (a, b) = (at(i), at(j));
+        let (ta, tb) = (tip(a), tip(b));
+        let mid = tip(at((i + j) / 2));
+        (ta - tb).length() > longest
+            || (mid - 0.5 * (ta + tb)).length() > e
+            || (dev.normal(a.truncate()) - dev.normal(b.truncate())).length() * depth > e
+    };
+    // Greedy: from each kept point, the furthest fine point that is not too far (by halving).
+    let mut out = vec![at(0)];
+    let last = fine.len() - 1;
+    let mut i = 0;
+    while i < last {
+        let mut step = last - i;
+        while step > 1 && too_far(i, i + step) {
+            step /= 2;
+        }
+        i += step.max(1);
+        out.push(at(i));
+    }
+    out
+}
+
+impl Pose {
+    /// Make the pose slide to development point `to` (the next pose), and reach the columns
+    /// the slide can.
+    fn slide_to(&mut self, dev: &dyn Development, to: DVec3) {
+        let q = to.truncate();
+        let end = dev.point(q) + to.z * dev.normal(q);
+        let v = end - self.tip;
+        let across = v - v.dot(self.axis) * self.axis;
+        let len = across.length();
+        if len.is_nan() || len <= 1e-12 {
+            return;
+        }
+        let along = across / len;
+        self.sweep = Some(Slide {
+            along,
+            side: self.axis.cross(along),
+            len,
+        });
+        let half = 0.5 * (q - self.at).length();
+        self.at = 0.5 * (self.at + q);
+        self.reach += half;
+    }
+}
+
 /// The tool at development point `p`, or `None` when it cannot reach the stone.
 ///
 /// Which columns it can reach: stone inside the tool lies below the tangent plane at `P(p)`,
@@ -250,6 +354,7 @@ fn pose_at(
         profile,
         at: q,
         reach: dev.reach(q, lateral, thickness) + res,
+        sweep: None,
         tag,
     })
 }
@@ -473,8 +578,49 @@ fn quadratic(a: f64, b: f64, c: f64) -> [Span; 2] {
     }
 }
 
-/// The part of a column's segment (`s` from 0 to `len`) inside the posed tool, if any.
+/// The part of a column's segment (`s` from 0 to `len`) inside the posed tool, or swept by it
+/// sliding to the next pose, if any.
 fn interval(pose: &Pose, ray: Ray, len: f64) -> Option<(f64, f64)> {
+    let mut span = tool_span(pose, ray, len);
+    if let Some(slide) = &pose.sweep {
+        span = span.hull(slide_span(pose, slide, ray, len));
+    }
+    (!span.is_empty()).then_some((span.lo, span.hi))
+}
+
+/// The part of the segment inside the tool sliding across its axis, past its start: with h the
+/// height above the tip, u the distance along the slide and w across it, `0 ≤ u ≤ len`,
+/// `h ≥ 0` and `|w| ≤` the tool's section at h — all linear in s for a flat tool
+/// (`|w| ≤ R`) and a cone (`|w| ≤ a + h/k`, and R). Together with the tool at either end this
+/// is the swept volume (the section across a slide is the tool's at that height).
+fn slide_span(pose: &Pose, slide: &Slide, ray: Ray, len: f64) -> Span {
+    let w = ray.origin - pose.tip;
+    let u = ray.dir;
+    let lin = |d: DVec3| (w.dot(d), u.dot(d));
+    let (h0, hd) = lin(pose.axis);
+    let (a0, ad) = lin(slide.along);
+    let (s0, sd) = lin(slide.side);
+    let r = pose.profile.radius();
+    let mut span = Span { lo: 0.0, hi: len }
+        .and(at_least(hd, h0))
+        .and(at_least(ad, a0))
+        .and(at_least(-ad, slide.len - a0))
+        .and(at_least(-sd, r - s0))
+        .and(at_least(sd, r + s0));
+    if let Profile::Cone { a, k, .. } = pose.profile {
+        // |side| ≤ a + h/k.
+        span = span
+            .and(at_least(hd / k - sd, a + h0 / k - s0))
+            .and(at_least(hd / k + sd, a + h0 / k + s0));
+    }
+    match pose.profile {
+        Profile::Flat { .. } | Profile::Cone { .. } => span,
+        _ => Span::NONE,
+    }
+}
+
+/// The part of the segment inside the tool at its pose.
+fn tool_span(pose: &Pose, ray: Ray, len: f64) -> Span {
     let a = pose.axis;
     let w = ray.origin - pose.tip;
     let u = ray.dir;
@@ -488,9 +634,9 @@ fn interval(pose: &Pose, ray: Ray, len: f64) -> Option<(f64, f64)> {
     let [cyl, _] = quadratic(qa, qb, qc - r * r);
     let base = cyl.and(seg);
     if base.is_empty() {
-        return None;
+        return Span::NONE;
     }
-    let span = match pose.profile {
+    match pose.profile {
         Profile::Flat { .. } => base.and(at_least(hd, h0)),
         Profile::Ball { r } => {
             let above = base.and(at_least(hd, h0 - r));
@@ -509,8 +655,7 @@ fn interval(pose: &Pose, ray: Ray, len: f64) -> Option<(f64, f64)> {
             let rho = (qa * s * s + 2.0 * qb * s + qc).max(0.0).sqrt();
             (rho, h0 + hd * s)
         }),
-    };
-    (!span.is_empty()).then_some((span.lo, span.hi))
+    }
 }
 
 /// The bull nose: within `c` of its core `{ρ ≤ flat, h ≥ c}`. The squared excess distance is
@@ -561,6 +706,7 @@ mod tests {
             profile,
             at: DVec2::ZERO,
             reach: 0.0,
+            sweep: None,
             tag: 0,
         }
     }
@@ -651,6 +797,81 @@ mod tests {
                         assert!(
                             (s0 - a).abs() < 5e-4 && (s1 - b).abs() < 5e-4,
                             "{p:?} ray {k}: {s0}..{s1} vs {a}..{b}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_sliding_tool_sweeps_what_its_positions_along_the_slide_cover() {
+        let axis = DVec3::new(0.2, -0.1, 1.0).normalize();
+        let along = axis.cross(DVec3::new(0.3, 1.0, 0.1)).normalize();
+        let slide = Slide {
+            along,
+            side: axis.cross(along),
+            len: 2.5,
+        };
+        for p in [
+            Profile::Flat { r: 1.5 },
+            Profile::Cone {
+                r: 3.0,
+                a: 0.1,
+                k: 3f64.sqrt(),
+            },
+            Profile::Cone {
+                r: 3.0,
+                a: 0.0,
+                k: 1.0,
+            },
+        ] {
+            let pose = Pose {
+                axis,
+                sweep: Some(slide),
+                ..pose(p)
+            };
+            for k in 0..60 {
+                let t = k as f64 * 0.61;
+                let ray = Ray {
+                    origin: DVec3::new(1.5 * t.cos() + 1.0, 1.5 * t.sin(), 2.0),
+                    dir: DVec3::new(0.15 * t.sin(), -0.1, -1.0).normalize(),
+                };
+                // Inside the tool at some position along the slide (the end one included: the
+                // next pose's tool is its own).
+                let inside = |s: f64| {
+                    (0..=400).any(|j| {
+                        let tip = pose.tip + along * slide.len * j as f64 / 400.0;
+                        let q = ray.origin + s * ray.dir - tip;
+                        let h = q.dot(axis);
+                        let rho = (q - h * axis).length();
+                        rho <= p.radius() && h >= p.h(rho)
+                    })
+                };
+                let n = 4000;
+                let hits: Vec<f64> = (0..=n)
+                    .map(|i| 5.0 * i as f64 / n as f64)
+                    .filter(|&s| inside(s))
+                    .collect();
+                let end = Pose {
+                    tip: pose.tip + along * slide.len,
+                    sweep: None,
+                    ..pose
+                };
+                let got = [interval(&pose, ray, 5.0), interval(&end, ray, 5.0)];
+                let (lo, hi) = got
+                    .iter()
+                    .flatten()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &(x, y)| {
+                        (a.min(x), b.max(y))
+                    });
+                match hits.first() {
+                    None => assert!(lo > hi, "{p:?} ray {k}: cut {lo}..{hi}, nothing inside"),
+                    Some(&a) => {
+                        let b = hits[hits.len() - 1];
+                        assert!(
+                            (lo - a).abs() < 3e-3 && (hi - b).abs() < 3e-3,
+                            "{p:?} ray {k}: {lo}..{hi} vs {a}..{b}"
                         );
                     }
                 }
