@@ -711,6 +711,22 @@ mod tests {
         }
     }
 
+    /// Whether the point at `s` along `ray` is inside the tool `p` with its tip at `tip`.
+    fn inside_tool(p: &Profile, tip: DVec3, axis: DVec3, ray: &Ray, s: f64) -> bool {
+        let q = ray.origin + s * ray.dir - tip;
+        let h = q.dot(axis);
+        let rho = (q - h * axis).length();
+        rho <= p.radius() && h >= p.h(rho)
+    }
+
+    /// The values of s in [0, 5] at `n` even steps where `inside` holds.
+    fn hits(n: usize, inside: impl Fn(f64) -> bool) -> Vec<f64> {
+        (0..=n)
+            .map(|i| 5.0 * i as f64 / n as f64)
+            .filter(|&s| inside(s))
+            .collect()
+    }
+
     /// A vertical column at (x, 0) from z = 0 down: s is the depth.
     fn down(x: f64, top: f64) -> Ray {
         Ray {
@@ -779,17 +795,7 @@ mod tests {
                     origin: DVec3::new(1.2 * t.cos(), 1.2 * t.sin(), 2.0),
                     dir: DVec3::new(0.1 * t.sin(), -0.2, -1.0).normalize(),
                 };
-                let inside = |s: f64| {
-                    let q = ray.origin + s * ray.dir - pose.tip;
-                    let h = q.dot(axis);
-                    let rho = (q - h * axis).length();
-                    rho <= p.radius() && h >= p.h(rho)
-                };
-                let n = 20000;
-                let hits: Vec<f64> = (0..=n)
-                    .map(|i| 5.0 * i as f64 / n as f64)
-                    .filter(|&s| inside(s))
-                    .collect();
+                let hits = hits(20000, |s| inside_tool(&p, pose.tip, axis, &ray, s));
                 match interval(&pose, ray, 5.0) {
                     None => assert!(hits.is_empty(), "{p:?} ray {k}: missed {hits:?}"),
                     Some((s0, s1)) => {
@@ -839,20 +845,12 @@ mod tests {
                 };
                 // Inside the tool at some position along the slide (the end one included: the
                 // next pose's tool is its own).
-                let inside = |s: f64| {
+                let hits = hits(4000, |s| {
                     (0..=400).any(|j| {
                         let tip = pose.tip + along * slide.len * j as f64 / 400.0;
-                        let q = ray.origin + s * ray.dir - tip;
-                        let h = q.dot(axis);
-                        let rho = (q - h * axis).length();
-                        rho <= p.radius() && h >= p.h(rho)
+                        inside_tool(&p, tip, axis, &ray, s)
                     })
-                };
-                let n = 4000;
-                let hits: Vec<f64> = (0..=n)
-                    .map(|i| 5.0 * i as f64 / n as f64)
-                    .filter(|&s| inside(s))
-                    .collect();
+                });
                 let end = Pose {
                     tip: pose.tip + along * slide.len,
                     sweep: None,
