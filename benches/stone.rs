@@ -311,6 +311,7 @@ fn curved_stones() {
     let dome = Arc::new(Surface::Hemisphere(Hemisphere { radius: 100.0 }));
     for (name, t) in [
         ("2 mm flat", flat(2.0)),
+        ("2 mm ball", tool(ToolKind::Ball, 2.0)),
         (
             "60° V-bit",
             tool(

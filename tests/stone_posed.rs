@@ -50,8 +50,9 @@ fn developed(s: Surface, thickness: f64, res: f64) -> Stone {
     Stone::developed(Arc::new(s), thickness, res, 1 << 30).unwrap()
 }
 
+/// Run the moves; the rapids among them never cut (a level cut's last pose is its own).
 fn run(stone: &mut Stone, t: &Tool, moves: Vec<Move>) {
-    simulate_blocks(
+    let (report, _) = simulate_blocks(
         stone,
         std::slice::from_ref(t),
         &[block(moves)],
@@ -59,6 +60,7 @@ fn run(stone: &mut Stone, t: &Tool, moves: Vec<Move>) {
         &QUIET,
     )
     .unwrap();
+    assert!(report.rapid_cuts.is_empty(), "{:?}", report.rapid_cuts);
 }
 
 /// The column holding `p`.

@@ -17,16 +17,16 @@
 //! bisecting the two ends. The tool goes on for ever along its axis, as on a flat stone.
 //!
 //! **Level cuts slide.** Most of a carving is level — the tip at one depth below the surface —
-//! and for a flat tool or a V-bit the poses of a level move are not samples but the ends of
+//! and for a flat tool, a ball or a V-bit the poses of a level move are not samples but the ends of
 //! slides: the tool moves straight across its axis from one pose to the next with its axis kept,
 //! and what a slide sweeps (`0 ≤ u ≤ len`, `h ≥ 0`, `|w| ≤` the tool's section at height h,
-//! with u along the slide and w across it) is linear in the column's parameter, so it too is
-//! cut exactly. The poses are as far apart as the surface allows: the slide's middle within
+//! with u along the slide and w across it) is linear in the column's parameter (a quadratic for
+//! the ball's bottom), so it too is cut exactly. The poses are as far apart as the surface allows: the slide's middle within
 //! res/20 of the tool's true path, its axis within res/20 / depth of the next pose's (so the
 //! upright tool strays at most res/20 inside the stone), and no slide longer than twice the
 //! tool's diameter. On a flat stone a level cut is then exact, as on the flat simulation.
 //!
-//! **Between samples.** Elsewhere (ramps, plunges, ball and bull-nose tools) what lies between
+//! **Between samples.** Elsewhere (ramps, plunges, bull-nose tools) what lies between
 //! two poses s apart is within res/20 of the exact swept surface, measured along that surface's
 //! normal: a section of radius ρ swept by discs s apart is scalloped s²/8ρ, so s ≤ √(8ρ·res/20)
 //! for the tool's section at the surface (the groove's edge) and, for a ball or a bull nose,
@@ -177,7 +177,7 @@ pub(crate) fn run(
             moves.push((bi, mi, matches!(m, Move::Rapid(_))));
             let res = stone.grid.res;
             let depth = (-pos.z).min(-end.z).max(0.0);
-            let slides = matches!(profile, Profile::Flat { .. } | Profile::Cone { .. });
+            let slides = !matches!(profile, Profile::Bull { .. });
             if slides && pos.z == end.z && pos.z < 0.0 {
                 // A level cut: the tool slides between poses, as far apart as the surface's
                 // bend allows.
@@ -191,8 +191,14 @@ pub(crate) fn run(
                         poses.push(pose);
                     }
                 }
-                // The tool at the end, unless the next move starts there with a pose of its own.
-                if let (Some(&last), None) = (points.last(), b.moves.get(mi + 1)) {
+                // The tool at the end, unless the next move goes on cutting at this depth from
+                // here, with a pose of its own (a rapid or a retract is not charged with it).
+                let goes_on = match b.moves.get(mi + 1) {
+                    Some(Move::Linear(p)) => p.z == end.z,
+                    Some(Move::Arc { to, .. }) => to.z == end.z,
+                    _ => false,
+                };
+                if let (Some(&last), false) = (points.last(), goes_on) {
                     poses.extend(pose_at(dev.as_ref(), last, profile, thickness, res, tag));
                 }
             } else {
@@ -591,8 +597,9 @@ fn interval(pose: &Pose, ray: Ray, len: f64) -> Option<(f64, f64)> {
 /// The part of the segment inside the tool sliding across its axis, past its start: with h the
 /// height above the tip, u the distance along the slide and w across it, `0 ≤ u ≤ len`,
 /// `h ≥ 0` and `|w| ≤` the tool's section at h — all linear in s for a flat tool
-/// (`|w| ≤ R`) and a cone (`|w| ≤ a + h/k`, and R). Together with the tool at either end this
-/// is the swept volume (the section across a slide is the tool's at that height).
+/// (`|w| ≤ R`) and a cone (`|w| ≤ a + h/k`, and R), a quadratic for a ball's bottom. Together
+/// with the tool at either end this is the swept volume (the section across a slide is the
+/// tool's at that height).
 fn slide_span(pose: &Pose, slide: &Slide, ray: Ray, len: f64) -> Span {
     let w = ray.origin - pose.tip;
     let u = ray.dir;
@@ -601,21 +608,31 @@ fn slide_span(pose: &Pose, slide: &Slide, ray: Ray, len: f64) -> Span {
     let (a0, ad) = lin(slide.along);
     let (s0, sd) = lin(slide.side);
     let r = pose.profile.radius();
-    let mut span = Span { lo: 0.0, hi: len }
+    let span = Span { lo: 0.0, hi: len }
         .and(at_least(hd, h0))
         .and(at_least(ad, a0))
         .and(at_least(-ad, slide.len - a0))
         .and(at_least(-sd, r - s0))
         .and(at_least(sd, r + s0));
-    if let Profile::Cone { a, k, .. } = pose.profile {
-        // |side| ≤ a + h/k.
-        span = span
-            .and(at_least(hd / k - sd, a + h0 / k - s0))
-            .and(at_least(hd / k + sd, a + h0 / k + s0));
-    }
     match pose.profile {
-        Profile::Flat { .. } | Profile::Cone { .. } => span,
-        _ => Span::NONE,
+        Profile::Flat { .. } => span,
+        // |side| ≤ a + h/k.
+        Profile::Cone { a, k, .. } => span
+            .and(at_least(hd / k - sd, a + h0 / k - s0))
+            .and(at_least(hd / k + sd, a + h0 / k + s0)),
+        // Above the ball's centre the section is the whole width; below it, side² + (R − h)²
+        // ≤ R² (the ball's centre sliding along a line: a cylinder about it).
+        Profile::Ball { r } => {
+            let above = span.and(at_least(hd, h0 - r));
+            let (c0, cd) = (r - h0, -hd);
+            let [round, _] = quadratic(
+                sd * sd + cd * cd,
+                s0 * sd + c0 * cd,
+                s0 * s0 + c0 * c0 - r * r,
+            );
+            above.hull(round.and(span))
+        }
+        Profile::Bull { .. } => Span::NONE,
     }
 }
 
@@ -821,6 +838,7 @@ mod tests {
         };
         for p in [
             Profile::Flat { r: 1.5 },
+            Profile::Ball { r: 1.5 },
             Profile::Cone {
                 r: 3.0,
                 a: 0.1,
