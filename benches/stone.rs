@@ -15,14 +15,21 @@ use mgr::toolpath::ir::{Block, Move, Stock, Tool, ToolKind, Toolpath};
 const RES: f64 = 0.1;
 const RUNS: usize = 5;
 
-/// Best wall time of the simulation alone (a fresh stone each run, made untimed).
+/// Best wall time of the simulation alone (a fresh block each run, made untimed).
 fn best(tp: &Toolpath) -> (f64, SimReport, Stone) {
+    best_on(tp, &|| {
+        Stone::new(&tp.stock, RES, 4 << 30).expect("a stone")
+    })
+}
+
+/// Best wall time of the simulation alone on fresh stones from `make`.
+fn best_on(tp: &Toolpath, make: &dyn Fn() -> Stone) -> (f64, SimReport, Stone) {
     let mut best = f64::INFINITY;
     let mut last = None;
     for _ in 0..RUNS {
         // One stone at a time, so that the peak memory is one job's.
         drop(last.take());
-        let mut stone = Stone::new(&tp.stock, RES, 4 << 30).expect("a stone");
+        let mut stone = make();
         let t = Instant::now();
         let report = simulate(&mut stone, tp, &SimOptions { progress: false }).expect("a run");
         best = best.min(t.elapsed().as_secs_f64());
@@ -41,6 +48,19 @@ fn peak_memory() -> String {
                 .map(|l| l["VmHWM:".len()..].trim().to_string())
         })
         .unwrap_or_else(|| "unknown".into())
+}
+
+/// A 2 mm flat, ball and sharp 60° V-bit.
+fn three_tools() -> [(&'static str, Tool); 3] {
+    let v = ToolKind::V {
+        angle: 60f64.to_radians(),
+        tip: 0.0,
+    };
+    [
+        ("2 mm flat", flat(2.0)),
+        ("2 mm ball", tool(ToolKind::Ball, 2.0)),
+        ("2 mm 60° V-bit", tool(v, 2.0)),
+    ]
 }
 
 fn flat(d: f64) -> Tool {
@@ -237,25 +257,12 @@ fn main() {
         }
     }
     // The same with a ball and a V-bit: every column's depth computed, not only a flat bottom.
-    for (name, t) in [
-        ("flat", flat(2.0)),
-        ("ball", tool(ToolKind::Ball, 2.0)),
-        (
-            "60° V-bit",
-            tool(
-                ToolKind::V {
-                    angle: 60f64.to_radians(),
-                    tip: 0.0,
-                },
-                2.0,
-            ),
-        ),
-    ] {
+    for (name, t) in three_tools() {
         let tp = engraving(&strokes, 1.0, t);
         let (t, r, stone) = best(&tp);
         report(
             &format!(
-                "engraving {:.1} m of short segments, 2 mm {name}",
+                "engraving {:.1} m of short segments, {name}",
                 stroke_length(&strokes) / 1e3
             ),
             t,
@@ -309,32 +316,11 @@ fn curved_stones() {
         })
         .collect();
     let dome = Arc::new(Surface::Hemisphere(Hemisphere { radius: 100.0 }));
-    for (name, t) in [
-        ("2 mm flat", flat(2.0)),
-        ("2 mm ball", tool(ToolKind::Ball, 2.0)),
-        (
-            "60° V-bit",
-            tool(
-                ToolKind::V {
-                    angle: 60f64.to_radians(),
-                    tip: 0.0,
-                },
-                2.0,
-            ),
-        ),
-    ] {
+    for (name, t) in three_tools() {
         let tp = engraving(&circles, 1.0, t);
-        let mut best = f64::INFINITY;
-        let mut last = None;
-        for _ in 0..RUNS {
-            drop(last.take());
-            let mut stone = Stone::developed(dome.clone(), 20.0, RES, 4 << 30).expect("a stone");
-            let t = Instant::now();
-            let r = simulate(&mut stone, &tp, &SimOptions { progress: false }).expect("a run");
-            best = best.min(t.elapsed().as_secs_f64());
-            last = Some((r, stone));
-        }
-        let (r, stone) = last.expect("a run");
+        let (best, r, stone) = best_on(&tp, &|| {
+            Stone::developed(dome.clone(), 20.0, RES, 4 << 30).expect("a stone")
+        });
         report(
             &format!(
                 "dome of radius 100 mm, {:.1} m of circles along the normals, {name}",

@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 
 mod common;
 
-use common::program::{ok, run};
+use common::program::{numbers, ok, run};
 use mgr::eval::Value;
 use mgr::place::cases::{buruciye_dome, mahperi_crown, mahperi_square, mama_hatun_squinch};
 use mgr::place::Tool;
@@ -18,20 +18,6 @@ fn number(src: &str) -> f64 {
     match ok(src).value {
         Some(Value::Num(n)) => n.v,
         other => panic!("{src}: not a number: {other:?}"),
-    }
-}
-
-/// The program's last value, a list of numbers.
-fn numbers(src: &str) -> Vec<f64> {
-    match ok(src).value {
-        Some(Value::List(items)) => items
-            .iter()
-            .map(|v| match v {
-                Value::Num(n) => n.v,
-                other => panic!("{src}: not a number: {other:?}"),
-            })
-            .collect(),
-        other => panic!("{src}: not a list: {other:?}"),
     }
 }
 

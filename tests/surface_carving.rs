@@ -2,34 +2,10 @@
 //! archstone; the voxel stone along their normals read back unfolded; the 5-axis cutter
 //! locations and the archstone's G-code; every diagnostic (snapshotted as the user sees it).
 
-use mgr::diag::SourceFile;
-use mgr::eval::{run_source, Loader, Outcome, Value};
+mod common;
 
-fn run(src: &str) -> Outcome {
-    run_source(&SourceFile::new("test.mgr", src), Loader::default())
-}
-
-fn ok(src: &str) -> Outcome {
-    let out = run(src);
-    let rendered: String = out.diagnostics.iter().map(|d| d.render_plain()).collect();
-    assert!(!out.has_errors(), "{src}\n{rendered}");
-    out
-}
-
-/// The program's last value as numbers (a number, or a list of them).
-fn numbers(src: &str) -> Vec<f64> {
-    match ok(src).value {
-        Some(Value::Num(n)) => vec![n.v],
-        Some(Value::List(items)) => items
-            .iter()
-            .map(|v| match v {
-                Value::Num(n) => n.v,
-                other => panic!("{src}: not a number: {other:?}"),
-            })
-            .collect(),
-        other => panic!("{src}: not a number: {other:?}"),
-    }
-}
+use common::program::{numbers, ok, run};
+use mgr::eval::Value;
 
 const TOOLS: &str = r#"use placement
 let v = vbit(90deg, 6mm, flute: 10mm, feed: 800, plunge: 200)

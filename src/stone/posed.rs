@@ -161,12 +161,7 @@ pub(crate) fn run(
         };
         for (mi, m) in b.moves.iter().enumerate() {
             let end = m.end();
-            let finite = end.is_finite()
-                && match m {
-                    Move::Arc { center, .. } => center.is_finite(),
-                    _ => true,
-                };
-            if !finite {
+            if !m.is_finite() {
                 continue;
             }
             if !pos.is_finite() {

@@ -1029,12 +1029,7 @@ fn run(
         };
         for (mi, m) in b.moves.iter().enumerate() {
             chunk_moves += 1;
-            let finite = m.end().is_finite()
-                && match m {
-                    Move::Arc { center, .. } => center.is_finite(),
-                    _ => true,
-                };
-            if !finite {
+            if !m.is_finite() {
                 continue;
             }
             if !pos.is_finite() {

@@ -128,6 +128,15 @@ impl Move {
         }
     }
 
+    /// Whether every coordinate of the move (an arc's centre too) is finite.
+    pub fn is_finite(&self) -> bool {
+        self.end().is_finite()
+            && match self {
+                Move::Arc { center, .. } => center.is_finite(),
+                _ => true,
+            }
+    }
+
     /// Points along the move from `from`, both ends included, in `pieces(shape)` equal steps
     /// (at least one). An arc is read as G-code reads it: the radius is the start's, and the
     /// same start and end make a full circle; z changes evenly along it.
