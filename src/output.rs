@@ -521,7 +521,7 @@ pub fn write_stone(
 ) -> Result<Vec<PathBuf>, Diagnostic> {
     use crate::stone::export;
     let picture = stone_picture(stone);
-    let files: Vec<(String, Vec<u8>)> = vec![
+    let mut files: Vec<(String, Vec<u8>)> = vec![
         (
             format!("{name}.png"),
             export::hillshade_png(stone, &export::ShadeOptions::default())?,
@@ -541,7 +541,6 @@ pub fn write_stone(
             export::height_map_json(stone).into_bytes(),
         ),
     ];
-    let mut files = files;
     if let Some(dev) = &stone.development {
         // A curved stone is also seen in space, shaded, as its placed layout is.
         files.push((

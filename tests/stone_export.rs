@@ -641,8 +641,8 @@ fn the_mapped_stl_is_the_same_on_every_run_and_says_it_is_mapped() {
     let s = carved();
     let map = cylinder(40.0);
     let opts = StlOptions::default();
-    let bytes = export::stl_mapped(&s, &opts, 1.5, &map);
-    assert_eq!(bytes, export::stl_mapped(&s, &opts, 1.5, &map));
+    let bytes = export::stl_mapped_within(&s, &opts, 0.01, &map);
+    assert_eq!(bytes, export::stl_mapped_within(&s, &opts, 0.01, &map));
     assert!(String::from_utf8_lossy(&bytes[..80]).contains("mapped"));
     let stl = read_stl(&bytes);
     assert_closed(&stl);

@@ -1,4 +1,5 @@
-//! Plane geometry: tolerance, similarity transformations, intersections of lines and circles.
+//! Plane geometry: tolerance, similarity transformations, intersections of lines and circles;
+//! golden-section search and intervals of a line's parameter for the simulations.
 //!
 //! Points and vectors are both `glam::DVec2`; the language keeps them apart as different value
 //! types (a point minus a point is a vector, there is no point plus point), the geometry code
@@ -6,6 +7,7 @@
 
 pub mod golden;
 pub mod intersect;
+pub mod interval;
 pub mod tol;
 pub mod transform;
 

@@ -94,22 +94,26 @@ impl Development for Surface {
         .max(1.0)
     }
 
-    fn volume_element(&self, p: DVec2, z: f64) -> f64 {
+    fn volume_element(&self, p: DVec2) -> [f64; 3] {
         match self {
-            Surface::Cylinder(c) => (c.radius + z) / c.radius,
+            // (R + z) / R.
+            Surface::Cylinder(c) => [1.0, 1.0 / c.radius, 0.0],
+            // ((R + z) / R)² over the azimuthal map's stretch across the meridians.
             Surface::Hemisphere(h) => {
-                let k = (h.radius + z) / h.radius;
-                k * k / a_over_sin(p.length() / h.radius)
+                let g = 1.0 / a_over_sin(p.length() / h.radius);
+                let r = h.radius;
+                [g, 2.0 * g / r, g / (r * r)]
             }
+            // (r − z) / r on the curved part: the stone is on the curve's outside.
             Surface::Squinch(s) => {
                 let on_curve = p.y > s.flat && p.y < s.profile_length() && s.curve > 0.0;
                 if on_curve {
-                    (s.curve - z) / s.curve
+                    [1.0, -1.0 / s.curve, 0.0]
                 } else {
-                    1.0
+                    [1.0, 0.0, 0.0]
                 }
             }
-            Surface::Archstone(_) => 1.0,
+            Surface::Archstone(_) => [1.0, 0.0, 0.0],
         }
     }
 

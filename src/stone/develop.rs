@@ -19,7 +19,7 @@ use std::sync::Arc;
 
 use glam::{DVec2, DVec3};
 
-use super::{human_bytes, Grid, Run, Stone, BYTES_PER_COLUMN};
+use super::{Grid, Run, Stone};
 use crate::diag::Diagnostic;
 use crate::toolpath::ir::Stock;
 
@@ -41,8 +41,10 @@ pub trait Development: Send + Sync + std::fmt::Debug {
     /// An upper bound on how far apart in space two points at offset `z` are, per unit of
     /// layout distance between them.
     fn stretch(&self, z: f64) -> f64;
-    /// The ratio of the volume element at `(p, z)` to `dx dy dz` in layout coordinates.
-    fn volume_element(&self, p: DVec2, z: f64) -> f64;
+    /// The ratio of the volume element at `(p, z)` to `dx dy dz` in layout coordinates, as the
+    /// coefficients `[c0, c1, c2]` of `c0 + c1·z + c2·z²` (offset surfaces of the stones' kinds
+    /// scale areas by at most a quadratic in z).
+    fn volume_element(&self, p: DVec2) -> [f64; 3];
     /// The smallest radius of curvature of the free side where it is concave (where a tool
     /// whose tip is above the surface can still reach the stone beside it); `f64::INFINITY`
     /// for a convex or flat surface.
@@ -54,6 +56,37 @@ pub trait Development: Send + Sync + std::fmt::Debug {
     fn max_thickness(&self) -> f64;
 }
 
+/// The block a curved stone's development fills: its unfolded bounding box, `thickness` deep;
+/// refused when the thickness is not a positive length or the normals would meet inside it.
+pub fn stock_of(dev: &dyn Development, thickness: f64) -> Result<Stock, Diagnostic> {
+    if !(thickness.is_finite() && thickness > 0.0) {
+        return Err(Diagnostic::error(
+            "mgr::stone::thickness",
+            format!("a stone's thickness must be a positive length, not {thickness} mm"),
+        ));
+    }
+    let most = dev.max_thickness();
+    if thickness >= most {
+        return Err(Diagnostic::error(
+            "mgr::stone::thickness",
+            format!(
+                "{} cannot be {thickness} mm thick: its normals meet {most} mm behind the surface",
+                dev.describe()
+            ),
+        )
+        .with_help(format!("make it thinner than {most} mm")));
+    }
+    let (lo, hi) = dev.bounds();
+    let size = hi - lo;
+    Ok(Stock::Block {
+        width: size.x,
+        depth: size.y,
+        thickness,
+        // Brackets, not parentheses: the material is named in G-code comments.
+        material: dev.describe().replace('(', "[").replace(')', "]"),
+    })
+}
+
 impl Stone {
     /// The voxel stone of a curved stone `thickness` deep behind its surface, at `res` (mm).
     pub fn developed(
@@ -62,31 +95,8 @@ impl Stone {
         res: f64,
         limit: u64,
     ) -> Result<Stone, Diagnostic> {
-        if !(thickness.is_finite() && thickness > 0.0) {
-            return Err(Diagnostic::error(
-                "mgr::stone::thickness",
-                format!("a stone's thickness must be a positive length, not {thickness} mm"),
-            ));
-        }
-        let most = dev.max_thickness();
-        if thickness >= most {
-            return Err(Diagnostic::error(
-                "mgr::stone::thickness",
-                format!(
-                    "{} cannot be {thickness} mm thick: its normals meet {most} mm behind the surface",
-                    dev.describe()
-                ),
-            )
-            .with_help(format!("make it thinner than {most} mm")));
-        }
-        let (lo, hi) = dev.bounds();
-        let size = hi - lo;
-        let stock = Stock::Block {
-            width: size.x,
-            depth: size.y,
-            thickness,
-            material: dev.describe(),
-        };
+        let stock = stock_of(dev.as_ref(), thickness)?;
+        let lo = dev.bounds().0;
         // The same checks, messages and grid size as a flat stock of the bounding box.
         let mut stone = Stone::new(&stock, res, limit)?;
         stone.grid.origin = lo;
@@ -114,13 +124,6 @@ impl Stone {
         Ok(stone)
     }
 
-    /// The memory the development of a stone at `res` needs, for messages.
-    pub fn developed_memory(dev: &dyn Development, res: f64) -> String {
-        let (lo, hi) = dev.bounds();
-        let n = ((hi - lo) / res).ceil();
-        human_bytes((n.x.max(1.0) * n.y.max(1.0)) as u64 * BYTES_PER_COLUMN)
-    }
-
     /// Whether this stone's grid is a curved stone's development.
     pub fn is_developed(&self) -> bool {
         self.development.is_some()
@@ -138,33 +141,36 @@ impl Stone {
     }
 }
 
-/// Volume of a developed stone's runs (mm³): each run integrated along its normal with the
-/// volume element (Simpson's rule, exact for the quadratic elements of cylinders, spheres and
-/// swept profiles).
+/// Volume of a developed stone's runs (mm³): each run's volume element integrated exactly along
+/// its normal.
 pub(super) fn developed_volume(
     dev: &dyn Development,
     grid: &Grid,
     top: &[Run],
     lower: &BTreeMap<usize, Vec<Run>>,
 ) -> f64 {
-    let run_volume = |p: DVec2, r: Run| -> f64 {
+    let run_volume = |[c0, c1, c2]: [f64; 3], r: Run| -> f64 {
         if r.is_empty() {
             return 0.0;
         }
         let (a, b) = (r.lo as f64, r.hi as f64);
-        let m = 0.5 * (a + b);
-        (b - a) / 6.0
-            * (dev.volume_element(p, a) + 4.0 * dev.volume_element(p, m) + dev.volume_element(p, b))
+        c0 * (b - a) + c1 * (b * b - a * a) / 2.0 + c2 * (b * b * b - a * a * a) / 3.0
     };
     let mut v = 0.0;
     for iy in 0..grid.ny {
         for ix in 0..grid.nx {
             let i = grid.index(ix, iy);
-            let p = grid.center(ix, iy);
-            v += run_volume(p, top[i]);
-            if let Some(rest) = lower.get(&i) {
-                v += rest.iter().map(|r| run_volume(p, *r)).sum::<f64>();
+            let rest = lower.get(&i);
+            if top[i].is_empty() && rest.is_none() {
+                continue;
             }
+            let c = dev.volume_element(grid.center(ix, iy));
+            v += run_volume(c, top[i]);
+            v += rest
+                .into_iter()
+                .flatten()
+                .map(|r| run_volume(c, *r))
+                .sum::<f64>();
         }
     }
     v * grid.cell_area()

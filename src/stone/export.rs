@@ -45,11 +45,12 @@
 //!
 //! A stone whose grid is the development of a curved surface (x, y on the unfolded layout, z
 //! along the surface's normal) is exported through a map from the development into space
-//! ([`mapped_mesh`], [`stl_mapped`]). The flat mesh's big triangles would chord through the
-//! curved surface, so it is first [`refine`]d until no edge is longer than a given length; the
-//! refinement is conforming, so the mapped mesh is as closed as the flat one. On a surface of
-//! radius R, a face with edges up to e then stays within the chord error R − √(R² − (e/2)²) of
-//! the surface, its vertices on it.
+//! ([`mapped_mesh`], [`mapped_mesh_within`], [`stl_mapped_within`]). The flat mesh's big
+//! triangles would chord through the curved surface, so it is first [`refine`]d — until no edge
+//! is longer than a given length, or (what `emit` writes) until the map bends no edge more than
+//! a chord tolerance; the refinement is conforming, so the mapped mesh is as closed as the flat
+//! one. On a surface of radius R, a face with edges up to e stays within the chord error
+//! R − √(R² − (e/2)²) of the surface, its vertices on it.
 
 use std::fmt::Write as _;
 
@@ -932,22 +933,6 @@ pub fn stl_mapped_within(
     let m = mapped_mesh_within(stone, opts, chord, map);
     let header = format!(
         "mgr stone mapped from its development, mm, chords within {chord} mm, {} triangles",
-        m.triangles.len()
-    );
-    stl_bytes(&m.triangles, &header)
-}
-
-/// The stone carried into space by `map` as a binary STL (mm): see [`mapped_mesh`].
-pub fn stl_mapped(
-    stone: &Stone,
-    opts: &StlOptions,
-    max_edge: f64,
-    map: &dyn Fn(DVec3) -> DVec3,
-) -> Vec<u8> {
-    let m = mapped_mesh(stone, opts, max_edge, map);
-    // The header holds 80 bytes: the edge length and the count, not the parts.
-    let header = format!(
-        "mgr stone mapped from its development, mm, edges <= {max_edge:.3} mm, {} triangles",
         m.triangles.len()
     );
     stl_bytes(&m.triangles, &header)

@@ -151,7 +151,7 @@ pub struct Stone {
 }
 
 /// Bytes one column costs.
-pub(crate) const BYTES_PER_COLUMN: u64 = std::mem::size_of::<Run>() as u64;
+const BYTES_PER_COLUMN: u64 = std::mem::size_of::<Run>() as u64;
 
 impl Stone {
     /// The memory a stock at a resolution needs, in bytes (before any cut splits a column).

@@ -50,6 +50,7 @@ use super::develop::Development;
 use super::sim::{profiles, Profile, SimOptions, SimReport};
 use super::{remove_from, Run, Stone};
 use crate::diag::Diagnostic;
+use crate::geom::interval::{at_least, quadratic, Span};
 use crate::toolpath::ir::{Block, Move, Tool};
 
 /// Poses per chunk (bounds the memory a long job takes).
@@ -96,6 +97,25 @@ impl Pose {
 
     fn hi(&self) -> DVec2 {
         self.at + DVec2::splat(self.reach)
+    }
+
+    /// Make the pose slide to the next one, and reach the columns the slide can.
+    fn slide_to(&mut self, next: &Pose) {
+        let v = next.tip - self.tip;
+        let across = v - v.dot(self.axis) * self.axis;
+        let len = across.length();
+        if len.is_nan() || len <= 1e-12 {
+            return;
+        }
+        let along = across / len;
+        self.sweep = Some(Slide {
+            along,
+            side: self.axis.cross(along),
+            len,
+        });
+        let half = 0.5 * (next.at - self.at).length();
+        self.at = 0.5 * (self.at + next.at);
+        self.reach = self.reach.max(next.reach) + half;
     }
 }
 
@@ -178,24 +198,26 @@ pub(crate) fn run(
                 // bend allows.
                 let points =
                     sliding_samples(dev.as_ref(), pos, m, res / 20.0, 4.0 * profile.radius());
-                for w in points.windows(2) {
-                    if let Some(mut pose) =
-                        pose_at(dev.as_ref(), w[0], profile, thickness, res, tag)
-                    {
-                        pose.slide_to(dev.as_ref(), w[1]);
-                        poses.push(pose);
-                    }
-                }
-                // The tool at the end, unless the next move goes on cutting at this depth from
-                // here, with a pose of its own (a rapid or a retract is not charged with it).
+                let mut here: Vec<Pose> = points
+                    .iter()
+                    .filter_map(|&p| pose_at(dev.as_ref(), p, profile, thickness, res, tag))
+                    .collect();
+                // Each pose slides to the next; the last is the tool at the end, kept unless the
+                // next move goes on cutting at this depth from here with a pose of its own (a
+                // rapid or a retract is not charged with this move's cut).
                 let goes_on = match b.moves.get(mi + 1) {
                     Some(Move::Linear(p)) => p.z == end.z,
                     Some(Move::Arc { to, .. }) => to.z == end.z,
                     _ => false,
                 };
-                if let (Some(&last), false) = (points.last(), goes_on) {
-                    poses.extend(pose_at(dev.as_ref(), last, profile, thickness, res, tag));
+                for k in 1..here.len() {
+                    let next = here[k];
+                    here[k - 1].slide_to(&next);
                 }
+                if goes_on && here.len() > 1 {
+                    here.pop();
+                }
+                poses.extend(here);
             } else {
                 let stretch = dev.stretch(pos.z.max(end.z));
                 for p in samples(pos, m, step(&profile, res, depth, stretch)) {
@@ -204,8 +226,9 @@ pub(crate) fn run(
             }
             pos = end;
             if poses.len() >= CHUNK_POSES {
+                // The bar counts the moves cut so far (those in the chunk, before it is cleared).
+                progress.inc(moves.len());
                 flush(&mut poses, &mut moves, stone, &mut rays, &mut report);
-                progress.inc(mi + 1);
             }
         }
     }
@@ -296,30 +319,6 @@ fn sliding_samples(
         out.push(at(i));
     }
     out
-}
-
-impl Pose {
-    /// Make the pose slide to development point `to` (the next pose), and reach the columns
-    /// the slide can.
-    fn slide_to(&mut self, dev: &dyn Development, to: DVec3) {
-        let q = to.truncate();
-        let end = dev.point(q) + to.z * dev.normal(q);
-        let v = end - self.tip;
-        let across = v - v.dot(self.axis) * self.axis;
-        let len = across.length();
-        if len.is_nan() || len <= 1e-12 {
-            return;
-        }
-        let along = across / len;
-        self.sweep = Some(Slide {
-            along,
-            side: self.axis.cross(along),
-            len,
-        });
-        let half = 0.5 * (q - self.at).length();
-        self.at = 0.5 * (self.at + q);
-        self.reach += half;
-    }
 }
 
 /// The tool at development point `p`, or `None` when it cannot reach the stone.
@@ -478,106 +477,6 @@ fn apply(
 
 // ---------------------------------------------------------------------------------------------
 // A line against a posed tool
-
-/// An interval of the line parameter; empty when `lo > hi`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Span {
-    lo: f64,
-    hi: f64,
-}
-
-impl Span {
-    const ALL: Span = Span {
-        lo: f64::NEG_INFINITY,
-        hi: f64::INFINITY,
-    };
-    const NONE: Span = Span {
-        lo: f64::INFINITY,
-        hi: f64::NEG_INFINITY,
-    };
-
-    fn is_empty(self) -> bool {
-        self.lo
-            .partial_cmp(&self.hi)
-            .is_none_or(std::cmp::Ordering::is_gt)
-    }
-
-    fn and(self, o: Span) -> Span {
-        Span {
-            lo: self.lo.max(o.lo),
-            hi: self.hi.min(o.hi),
-        }
-    }
-
-    /// The smallest span holding both (the union, where both pieces are of one convex set).
-    fn hull(self, o: Span) -> Span {
-        match (self.is_empty(), o.is_empty()) {
-            (true, _) => o,
-            (_, true) => self,
-            _ => Span {
-                lo: self.lo.min(o.lo),
-                hi: self.hi.max(o.hi),
-            },
-        }
-    }
-}
-
-/// `{s : k·s + m ≥ 0}`.
-fn at_least(k: f64, m: f64) -> Span {
-    if k.abs() < 1e-14 {
-        if m >= 0.0 {
-            Span::ALL
-        } else {
-            Span::NONE
-        }
-    } else if k > 0.0 {
-        Span {
-            lo: -m / k,
-            hi: f64::INFINITY,
-        }
-    } else {
-        Span {
-            lo: f64::NEG_INFINITY,
-            hi: -m / k,
-        }
-    }
-}
-
-/// `{s : a·s² + 2b·s + c ≤ 0}`: at most two spans.
-fn quadratic(a: f64, b: f64, c: f64) -> [Span; 2] {
-    if a.abs() < 1e-14 {
-        // Linear: 2b s + c ≤ 0.
-        return [at_least(-2.0 * b, -c), Span::NONE];
-    }
-    let disc = b * b - a * c;
-    if disc < 0.0 {
-        return if a > 0.0 {
-            [Span::NONE; 2]
-        } else {
-            [Span::ALL, Span::NONE]
-        };
-    }
-    // Roots without cancellation.
-    let q = -(b + b.signum() * disc.sqrt());
-    let (mut r1, mut r2) = if q == 0.0 { (0.0, 0.0) } else { (q / a, c / q) };
-    if r1 > r2 {
-        std::mem::swap(&mut r1, &mut r2);
-    }
-    if a > 0.0 {
-        [Span { lo: r1, hi: r2 }, Span::NONE]
-    } else {
-        [
-            Span {
-                lo: f64::NEG_INFINITY,
-                hi: r1,
-            },
-            Span {
-                lo: r2,
-                hi: f64::INFINITY,
-            },
-        ]
-    }
-}
 
 /// The part of a column's segment (`s` from 0 to `len`) inside the posed tool, or swept by it
 /// sliding to the next pose, if any.
@@ -888,16 +787,5 @@ mod tests {
                 }
             }
         }
-    }
-
-    #[test]
-    fn quadratics_give_their_spans() {
-        let [s, t] = quadratic(1.0, 0.0, -4.0);
-        assert_eq!((s.lo, s.hi), (-2.0, 2.0));
-        assert!(t.is_empty());
-        let [s, t] = quadratic(-1.0, 0.0, 4.0);
-        assert_eq!((s.hi, t.lo), (-2.0, 2.0));
-        assert!(quadratic(1.0, 0.0, 1.0)[0].is_empty());
-        assert_eq!(quadratic(0.0, 1.0, -2.0)[0].hi, 1.0);
     }
 }

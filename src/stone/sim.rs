@@ -452,29 +452,14 @@ fn capsule_row(a: DVec2, b: DVec2, r: f64, y: f64) -> Option<(f64, f64)> {
         // u = x − a.x with |n · (u, y − a.y)| ≤ r and 0 ≤ d · (u, y − a.y) ≤ l².
         let n = DVec2::new(-d.y, d.x) / l;
         let dy = y - a.y;
-        let mut range = (f64::NEG_INFINITY, f64::INFINITY);
-        clip_linear(n.x, dy * n.y, -r, r, &mut range);
-        clip_linear(d.x, dy * d.y, 0.0, l * l, &mut range);
-        if range.0 <= range.1 {
-            lo = lo.min(a.x + range.0);
-            hi = hi.max(a.x + range.1);
+        use crate::geom::interval::within;
+        let range = within(n.x, dy * n.y, -r, r).and(within(d.x, dy * d.y, 0.0, l * l));
+        if !range.is_empty() {
+            lo = lo.min(a.x + range.lo);
+            hi = hi.max(a.x + range.hi);
         }
     }
     (lo <= hi).then_some((lo - PAD, hi + PAD))
-}
-
-/// Narrow `range` (of u) to where `lo ≤ k u + c ≤ hi`.
-fn clip_linear(k: f64, c: f64, lo: f64, hi: f64, range: &mut (f64, f64)) {
-    if k == 0.0 {
-        if !(lo <= c && c <= hi) {
-            *range = (f64::INFINITY, f64::NEG_INFINITY);
-        }
-        return;
-    }
-    let (u0, u1) = ((lo - c) / k, (hi - c) / k);
-    let (u0, u1) = if k > 0.0 { (u0, u1) } else { (u1, u0) };
-    range.0 = range.0.max(u0);
-    range.1 = range.1.min(u1);
 }
 
 /// An arc in the plane z = const, counter-clockwise from `u0` through `sweep` radians.

@@ -65,7 +65,7 @@ pub fn write(tp: &Toolpath, dev: &dyn Development, name: &str) -> String {
                     rate = None;
                 }
                 _ => {
-                    let plunge = (end.truncate() - at.truncate()).length() < 1e-9 && end.z < at.z;
+                    let plunge = matches!(m, Move::Linear(_)) && super::ir::is_plunge(at, end);
                     let f = tool.map(|t| if plunge { t.plunge } else { t.feed });
                     if let Some(f) = f {
                         if rate != Some(f) {

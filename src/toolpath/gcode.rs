@@ -127,7 +127,7 @@ impl Writer {
                 Move::Linear(p) => {
                     self.out.push_str("G1");
                     self.xyz(p);
-                    let plunging = p.z < from.z && p.x == from.x && p.y == from.y;
+                    let plunging = super::ir::is_plunge(*from, p);
                     self.feed(if plunging { tool.plunge } else { tool.feed });
                 }
                 Move::Arc { to, center, ccw } => {

@@ -184,6 +184,13 @@ impl Move {
     }
 }
 
+/// Whether a straight cutting move from `from` to `to` is a plunge — straight down, no motion in
+/// the plane — which runs at the tool's plunge rate instead of its feed (the writers, the
+/// reader and the cutter locations agree on it).
+pub fn is_plunge(from: DVec3, to: DVec3) -> bool {
+    to.z < from.z && to.x == from.x && to.y == from.y
+}
+
 /// What a move is, for choosing how finely to sample it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Piece {

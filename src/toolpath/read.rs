@@ -759,8 +759,7 @@ impl<'a> Reader<'a> {
                 self.cutting_block(line, first_word)?
             };
             if m != Motion::Rapid {
-                let plunge =
-                    m == Motion::Linear && to.x == from.x && to.y == from.y && to.z < from.z;
+                let plunge = m == Motion::Linear && super::ir::is_plunge(from, to);
                 let slot = if plunge {
                     &mut self.seen_plunge[t]
                 } else {

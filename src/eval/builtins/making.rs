@@ -870,31 +870,8 @@ fn carved_stone_arg(
                 "thickness",
                 SURFACE_THICKNESS.min(0.5 * s.max_thickness()),
             )?;
-            if thickness >= s.max_thickness() {
-                return Err(a
-                    .error(
-                        t,
-                        RANGE,
-                        format!(
-                            "{} cannot be {} thick: its normals meet {} behind the surface",
-                            s.describe(),
-                            Number::length(thickness),
-                            Number::length(s.max_thickness())
-                        ),
-                    )
-                    .with_help(format!(
-                        "make it thinner than {}",
-                        Number::length(s.max_thickness())
-                    )));
-            }
-            let (lo, hi) = s.bounds();
-            let stock = Stock::Block {
-                width: hi.x - lo.x,
-                depth: hi.y - lo.y,
-                thickness,
-                // Brackets, not parentheses: the material is named in G-code comments.
-                material: s.describe().replace('(', "[").replace(')', "]"),
-            };
+            let stock = crate::stone::develop::stock_of(s, thickness)
+                .map_err(|d| d.with_label(a.span(t), "`thickness`"))?;
             return Ok((stock, Some(s.clone())));
         }
     }
