@@ -96,3 +96,55 @@ fn running_twice_gives_byte_identical_files() {
         }
     }
 }
+
+/// A pixel dark enough to be drawn in black or shaded in shadow: grey reference lines (#999999)
+/// and white paper are not.
+fn is_dark(p: tiny_skia::PremultipliedColorU8) -> bool {
+    let luma = 299 * p.red() as u32 + 587 * p.green() as u32 + 114 * p.blue() as u32;
+    p.alpha() > 0 && luma < 1000 * 0x60
+}
+
+/// How many pixels of a PNG are dark.
+fn dark_pixels(png: &[u8]) -> usize {
+    match tiny_skia::Pixmap::decode_png(png) {
+        Ok(pixmap) => pixmap.pixels().iter().filter(|p| is_dark(**p)).count(),
+        Err(_) => 0,
+    }
+}
+
+#[test]
+fn every_picture_draws_something() {
+    let mut blank = Vec::new();
+    let mut pngs: Vec<PathBuf> = std::fs::read_dir("examples/out")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .collect();
+    pngs.sort();
+    assert!(!pngs.is_empty(), "examples/out holds no pictures");
+    for png in pngs {
+        let dark = dark_pixels(&std::fs::read(&png).unwrap());
+        if dark == 0 {
+            blank.push(png.display().to_string());
+        }
+    }
+    assert!(
+        blank.is_empty(),
+        "pictures with nothing drawn in them: {blank:?}"
+    );
+}
+
+#[test]
+fn a_picture_in_grey_alone_counts_as_blank() {
+    let mut grey = tiny_skia::Pixmap::new(8, 8).unwrap();
+    grey.fill(tiny_skia::Color::from_rgba8(0x99, 0x99, 0x99, 0xff));
+    assert_eq!(dark_pixels(&grey.encode_png().unwrap()), 0);
+    let mut black = grey.clone();
+    black.fill_rect(
+        tiny_skia::Rect::from_xywh(0.0, 0.0, 1.0, 1.0).unwrap(),
+        &tiny_skia::Paint::default(),
+        tiny_skia::Transform::identity(),
+        None,
+    );
+    assert_eq!(dark_pixels(&black.encode_png().unwrap()), 1);
+}
