@@ -85,7 +85,7 @@ pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
                 Ok((Drawing::Picture(toolpath_picture(tp)), job_listing(tp)))
             }
             crate::making::Making::SurfaceJob(j) => Ok((
-                Drawing::Picture(toolpath_picture(&j.toolpath)),
+                Drawing::Picture(toolpath_picture_over(&j.toolpath, j.surface.outline())),
                 format!(
                     "on {}, in its unfolded state; depths along its normal\n{}",
                     j.surface.describe(),
@@ -344,13 +344,23 @@ pub fn render_file(
 /// The cutting moves of a job seen from above, one palette colour per phase, over the stone's
 /// outline in grey.
 pub fn toolpath_picture(tp: &crate::toolpath::ir::Toolpath) -> Picture {
+    let crate::toolpath::ir::Stock::Block { width, depth, .. } = &tp.stock;
+    toolpath_picture_over(
+        tp,
+        crate::shape::element::rectangle(glam::DVec2::ZERO, glam::DVec2::new(*width, *depth)),
+    )
+}
+
+/// The cutting moves of a job over `outline` in grey: a curved stone's job is drawn in its
+/// unfolded state, over the stone's unfolded outline (its stock block is only a size, placed
+/// nowhere in those coordinates).
+pub fn toolpath_picture_over(
+    tp: &crate::toolpath::ir::Toolpath,
+    outline: Vec<crate::shape::Element>,
+) -> Picture {
     use crate::shape::Element;
     let mut p = Picture::new();
-    let crate::toolpath::ir::Stock::Block { width, depth, .. } = &tp.stock;
-    p.push(
-        Style::Reference,
-        crate::shape::element::rectangle(glam::DVec2::ZERO, glam::DVec2::new(*width, *depth)),
-    );
+    p.push(Style::Reference, outline);
     let cuts = eval::builtins::making::cut_geometry(tp);
     let mut phases: Vec<u32> = cuts.iter().map(|(ph, _)| *ph).collect();
     phases.sort_unstable();
