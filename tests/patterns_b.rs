@@ -124,11 +124,11 @@ fn pattern_xix_star_twelve_pointed_figure_and_six_hexagons() {
 }
 
 #[test]
-fn pattern_xv_rotation_nine_zs_and_the_central_triangles() {
-    // Six Zs kept around the centre and three more inside the central hexagon; its six
-    // triangles are the only ones left.
+fn pattern_xv_rotation_six_zs_and_no_triangle() {
+    // Six Zs kept around the centre; the neighbours' subtractions erase the central hexagon's
+    // edges (they are the neighbours' edges too), so none of the 42 triangles is left.
     let out = run("pattern-15-rotation");
-    assert_eq!(counts(&out), [9, 6]);
+    assert_eq!(counts(&out), [6, 0]);
 }
 
 #[test]
