@@ -38,18 +38,33 @@ fn printed_numbers(out: &Outcome, key: &str) -> Vec<f64> {
 }
 
 #[test]
-fn both_processes_of_patterns_one_and_two_give_the_same_initial_shape() {
+fn both_processes_of_patterns_one_and_two_give_the_same_initial_shape_at_the_agreeing_radius() {
     let a = run_example("pattern-1-2-process-a");
     let b = run_example("pattern-1-2-process-b");
-    let (fa, fb) = (final_shape(&a), final_shape(&b));
+    let fa = final_shape(&a);
+    let [by_text, agreeing] = final_shapes(&b);
     assert!(!fa.is_empty());
     assert!(
-        fa.same_as(&fb),
-        "process A:\n{}\nprocess B:\n{}",
+        fa.same_as(&agreeing),
+        "process A:\n{}\nprocess B at 7r/9:\n{}",
         fa.listing(),
-        fb.listing()
+        agreeing.listing()
     );
-    assert_eq!(fa.listing(), fb.listing());
+    assert_eq!(fa.listing(), agreeing.listing());
+    // The text's radius, r(√3 − 1), gives wider bands: a different shape.
+    assert!(!fa.same_as(&by_text), "the text's radius should not reach process A's shape");
+    assert_eq!(by_text.elements().len(), fa.elements().len(), "the same layout of lines");
+}
+
+/// The two shapes a program ends with (`[a, b]`).
+fn final_shapes(out: &Outcome) -> [std::sync::Arc<Shape>; 2] {
+    match &out.value {
+        Some(Value::List(items)) => match items.as_slice() {
+            [Value::Shape(a), Value::Shape(b)] => [a.clone(), b.clone()],
+            other => panic!("the program should end with two shapes, found {other:?}"),
+        },
+        other => panic!("the program should end with two shapes, found {other:?}"),
+    }
 }
 
 #[test]
