@@ -48,6 +48,7 @@ pub fn check(path: &Path, color: bool) -> ExitCode {
 }
 
 pub fn run(path: &Path, out: &Path, color: bool) -> ExitCode {
+    crate::stone::sim::set_progress_reporter(&show_progress);
     let file = match load(path) {
         Ok(f) => f,
         Err(d) => return exit(report(&[d], color)),
@@ -227,10 +228,20 @@ pub fn repl(file: Option<&Path>, out: &Path) -> ExitCode {
 /// What `mgr sim` is asked to do.
 pub struct SimRequest<'a> {
     pub gcode: &'a Path,
-    /// `WxDxT` in millimetres.
+    /// `WxDxT` in millimetres, or `auto`.
     pub stock: &'a str,
-    /// `N=KIND:DIAMETER[:EXTRA]`, one per tool.
+    /// `N=KIND:DIAMETER[:EXTRA]` per tool, `*=...` for every tool not listed.
     pub tools: &'a [String],
+    /// A LinuxCNC tool table, and whether its diameters are in inches.
+    pub tool_table: Option<&'a Path>,
+    pub tool_table_inch: bool,
+    pub reader: crate::toolpath::read::Reader,
+    /// `corner`, `centre` or `X,Y`: where the program's zero is on the block.
+    pub origin: &'a str,
+    /// The program's z at the block's top.
+    pub top: f64,
+    /// Cuts beyond the block are errors.
+    pub strict: bool,
     pub resolution: f64,
     /// Memory the stone may take, in MiB.
     pub memory_limit_mib: u64,
@@ -249,30 +260,189 @@ fn spec_error(what: &str, spec: &str, why: String) -> Diagnostic {
 /// `mgr sim`: simulate G-code (ours or another CAM program's) on a block and write what the
 /// tools left.
 pub fn sim(req: &SimRequest, color: bool) -> ExitCode {
+    crate::stone::sim::set_progress_reporter(&show_progress);
     match sim_inner(req) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(warnings) => exit(report(&warnings, color)),
         Err(d) => exit(report(&[d], color)),
     }
 }
 
-fn sim_inner(req: &SimRequest) -> Result<(), Diagnostic> {
-    use crate::stone::{export, read, sim, Stone};
-    use crate::toolpath::read as gread;
-    let stock =
-        gread::parse_stock_spec(req.stock).map_err(|why| spec_error("stock", req.stock, why))?;
-    let mut tools = Vec::new();
-    for t in req.tools {
-        tools.push(gread::parse_tool_spec(t).map_err(|why| spec_error("tool", t, why))?);
+/// The progress bar of long simulations: on a terminal only, shown once a run has taken a
+/// second.
+fn show_progress(p: crate::stone::sim::SimProgress) {
+    use crate::stone::sim::SimProgress;
+    use std::io::IsTerminal;
+    use std::sync::Mutex;
+    use std::time::{Duration, Instant};
+    static BAR: Mutex<Option<(indicatif::ProgressBar, Instant, bool)>> = Mutex::new(None);
+    let Ok(mut bar) = BAR.lock() else { return };
+    match p {
+        SimProgress::Start { total } => {
+            if !std::io::stderr().is_terminal() {
+                return;
+            }
+            let b = indicatif::ProgressBar::with_draw_target(
+                Some(total as u64),
+                indicatif::ProgressDrawTarget::hidden(),
+            );
+            if let Ok(style) = indicatif::ProgressStyle::with_template(
+                "cutting the stone {bar:30} {pos}/{len} moves, about {eta} left",
+            ) {
+                b.set_style(style.progress_chars("=> "));
+            }
+            *bar = Some((b, Instant::now(), false));
+        }
+        SimProgress::Advance { moves } => {
+            if let Some((b, start, shown)) = bar.as_mut() {
+                b.inc(moves as u64);
+                if !*shown && start.elapsed() > Duration::from_secs(1) {
+                    b.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+                    *shown = true;
+                }
+            }
+        }
+        SimProgress::Finish => {
+            if let Some((b, _, _)) = bar.take() {
+                b.finish_and_clear();
+            }
+        }
+    }
+}
+
+/// Standard output that ends quietly when the reader has gone (`mgr sim … | head -1`).
+struct Out {
+    closed: bool,
+}
+
+impl Out {
+    fn line(&mut self, s: &str) {
+        use std::io::Write;
+        if self.closed {
+            return;
+        }
+        let mut o = std::io::stdout().lock();
+        if writeln!(o, "{s}").and_then(|()| o.flush()).is_err() {
+            self.closed = true;
+        }
+    }
+}
+
+fn plural(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+fn sim_inner(req: &SimRequest) -> Result<Vec<Diagnostic>, Diagnostic> {
+    use crate::stone::{export, read, sim};
+    use crate::toolpath::read::{self as gread, place, ReadBy};
+    let auto_stock = req.stock.trim().eq_ignore_ascii_case("auto");
+    let given_stock = if auto_stock {
+        None
+    } else {
+        Some(
+            gread::parse_stock_spec(req.stock)
+                .map_err(|why| spec_error("stock", req.stock, why))?,
+        )
+    };
+    let origin =
+        place::parse_origin(req.origin).map_err(|why| spec_error("origin", req.origin, why))?;
+    if !req.top.is_finite() {
+        return Err(spec_error(
+            "top",
+            &req.top.to_string(),
+            "it must be a number of mm".into(),
+        ));
+    }
+    let mut tools =
+        gread::parse_tools(req.tools).map_err(|(s, why)| spec_error("tool", &s, why))?;
+    if let Some(p) = req.tool_table {
+        let file = load(p)?;
+        let table = gread::parse_tool_table(&file.text, req.tool_table_inch)
+            .map_err(|why| spec_error("tool table", &file.name, why))?;
+        for (n, t) in table {
+            // A `--tool` for the same number wins over the table.
+            if !tools.listed.iter().any(|(m, _)| *m == n) {
+                tools.listed.push((n, t));
+            }
+        }
+    }
+    if tools.listed.is_empty() && tools.others.is_none() {
+        return Err(Diagnostic::error(
+            "mgr::sim::spec",
+            "no tools: give each tool the file uses with `--tool N=KIND:DIAMETER`",
+        )
+        .with_help("`--tool '*=flat:3'` gives every tool not listed; `--tool-table FILE` reads a LinuxCNC tool table"));
     }
     let file = load(req.gcode)?;
-    let path = gread::read_gcode_named(&file.name, &file.text, &tools, stock.clone())?;
-    let mut stone = Stone::new(
+    let placeholder = given_stock
+        .clone()
+        .unwrap_or(crate::toolpath::ir::Stock::Block {
+            width: 1.0,
+            depth: 1.0,
+            thickness: 1.0,
+            material: "unnamed material".into(),
+        });
+    let (read, by, why) =
+        gread::read_with(req.reader, &file.name, &file.text, &tools, placeholder)?;
+    let mut warnings = Vec::new();
+    if let Some(d) = why {
+        eprintln!(
+            "read by LinuxCNC's interpreter: the native reader stops at {}",
+            d.message
+        );
+    }
+    let path = read.toolpath;
+    if path.move_count() == 0 {
+        warnings.push(
+            Diagnostic::warning(
+                "mgr::sim::empty",
+                format!("`{}` has no moves: there is nothing to simulate", file.name),
+            )
+            .with_help("an empty file, or comments only"),
+        );
+    }
+    let (stock, zero) = match given_stock {
+        Some(s) => {
+            let zero = origin.offset(&s);
+            (s, zero)
+        }
+        None => match place::auto_stock(&path, req.top) {
+            Some((s, zero)) => {
+                eprintln!(
+                    "stock auto: {}, the program's zero {} mm from its front-left corner, its top at the program's z = {}",
+                    s.describe(),
+                    format_args!("{}, {}", zero.x, zero.y),
+                    req.top
+                );
+                (s, zero)
+            }
+            None => {
+                return Err(Diagnostic::error(
+                    "mgr::sim::spec",
+                    format!(
+                        "`--stock auto`: no move of `{}` cuts below the top (z = {})",
+                        file.name, req.top
+                    ),
+                )
+                .with_help("give the block as `--stock WxDxT`, or the program's z at the block's top with `--top`"))
+            }
+        },
+    };
+    let mut path = place::translated(&path, zero.extend(-req.top));
+    path.stock = stock.clone();
+    let (stone, report, beyond) = sim::simulate_on_block(
         &stock,
         req.resolution,
         req.memory_limit_mib.saturating_mul(1 << 20),
+        &path,
+        &sim::SimOptions::reporting(),
     )
-    .map_err(|d| d.with_help("pass a coarser `--resolution` or a larger `--memory-limit` (MiB)"))?;
-    let report = sim::simulate(&mut stone, &path, &sim::SimOptions { progress: true })?;
+    .map_err(|d| {
+        if d.code == "mgr::stone::memory" {
+            d.with_help("pass a coarser `--resolution` or a larger `--memory-limit` (MiB)")
+        } else {
+            d
+        }
+    })?;
     let write = |p: &Path, bytes: &[u8]| {
         std::fs::write(p, bytes).map_err(|e| {
             Diagnostic::error(
@@ -305,22 +475,101 @@ fn sim_inner(req: &SimRequest) -> Result<(), Diagnostic> {
     if let Some(p) = req.stl {
         write(p, &export::stl(&stone))?;
     }
-    if !report.rapid_cuts.is_empty() {
-        eprintln!(
-            "warning: {} rapid move{} cut the stone",
-            report.rapid_cuts.len(),
-            if report.rapid_cuts.len() == 1 {
-                ""
+    // Cuts beyond the block: never silent.
+    let at = |&(bi, mi): &(usize, usize)| {
+        let n = read
+            .lines
+            .get(bi)
+            .and_then(|l| l.get(mi))
+            .copied()
+            .unwrap_or(0);
+        match by {
+            ReadBy::Native => format!("line {n}"),
+            ReadBy::Linuxcnc => format!("canonical call {n}"),
+        }
+    };
+    let kinds = [
+        (
+            "mgr::sim::outside-block",
+            &beyond.leaving,
+            "cutting move",
+            "leaves the block's sides",
+            Some(beyond.outside_volume),
+            "beyond the sides",
+        ),
+        (
+            "mgr::sim::through-bottom",
+            &beyond.below,
+            "cutting move",
+            "cuts through the block's bottom",
+            Some(beyond.below_volume),
+            "below the bottom",
+        ),
+        (
+            "mgr::sim::rapid-cut",
+            &report.rapid_cuts,
+            "rapid move",
+            "cuts the stone",
+            None,
+            "",
+        ),
+    ];
+    let mut json_beyond = Vec::new();
+    for (code, moves, what, does, volume, where_) in kinds {
+        let key = code.trim_start_matches("mgr::sim::").replace('-', "_");
+        let first = moves.first().map(at);
+        json_beyond.push(format!(
+            "\"{key}\": {{\"count\": {}, \"first\": {}{}}}",
+            moves.len(),
+            first
+                .as_ref()
+                .map_or("null".to_string(), |f| format!("\"{f}\"")),
+            volume.map_or(String::new(), |v| format!(
+                ", \"volume\": {}",
+                crate::shape::listing_num(v)
+            ))
+        ));
+        let Some(first) = first else { continue };
+        let msg = format!(
+            "{} {} (the first at {first}){}",
+            plural(moves.len(), what, &format!("{what}s")),
+            if moves.len() == 1 {
+                does.to_string()
             } else {
-                "s"
-            }
+                does.replace("leaves", "leave").replace("cuts", "cut")
+            },
+            volume.map_or(String::new(), |v| format!(
+                ": {v:.1} mm^3 swept {where_}, lost to the simulation"
+            ))
         );
+        let help =
+            "place the program with `--origin` and `--top`, give a larger block, or `--stock auto`";
+        warnings.push(if req.strict {
+            Diagnostic::error(code, msg).with_help(help)
+        } else {
+            Diagnostic::warning(code, msg)
+                .with_help(format!("{help}; `--strict` makes this an error"))
+        });
     }
+    let mut out = Out { closed: false };
+    let reader = match by {
+        ReadBy::Native => "native",
+        ReadBy::Linuxcnc => "linuxcnc",
+    };
     if req.json {
-        println!("{}", output::stone_json(&stone));
+        let stone_json = output::stone_json(&stone);
+        let body = stone_json
+            .trim_end()
+            .strip_suffix('}')
+            .unwrap_or(&stone_json);
+        out.line(&format!(
+            "{body}, \"reader\": \"{reader}\", \"moves\": {}, \"beyond_block\": {{{}}}}}",
+            report.moves,
+            json_beyond.join(", ")
+        ));
     } else {
         let levels = read::levels(&stone);
-        println!(
+        out.line(&format!(
             "{} moves on {} ({} x {} columns of {} mm): removed {:.1} mm^3, {} level{}",
             report.moves,
             stock.describe(),
@@ -330,10 +579,10 @@ fn sim_inner(req: &SimRequest) -> Result<(), Diagnostic> {
             stone.removed_volume(),
             levels.len(),
             if levels.len() == 1 { "" } else { "s" }
-        );
+        ));
         for l in levels {
-            println!("  z = {:.3} mm: {:.1} mm^2", l.z, l.area);
+            out.line(&format!("  z = {:.3} mm: {:.1} mm^2", l.z, l.area));
         }
     }
-    Ok(())
+    Ok(warnings)
 }

@@ -74,17 +74,46 @@ enum Command {
         list: bool,
     },
     /// Simulate G-code on a block and read the carved stone: removed volume, levels, islands;
-    /// optionally a height map (.npy + .json), a shaded PNG and an STL mesh.
+    /// optionally a height map (.npy + .json), a shaded PNG and an STL mesh. Cuts beyond the
+    /// block are reported (warnings, or errors with --strict).
     Sim {
-        /// The G-code file (LinuxCNC or GRBL; G0 G1 G2 G3, G17, G20/G21, G90/G91, F S T M3 M5 M6).
+        /// The G-code file: LinuxCNC's or GRBL's, as CAM post-processors write it (see --reader).
         gcode: PathBuf,
-        /// The block, `WxDxT` in mm; its corner at x = y = 0, its top at z = 0.
+        /// The block, `WxDxT` in mm (its front-left corner at x = y = 0, its top at z = 0 after
+        /// --origin and --top), or `auto`: round the cutting moves with 5 mm to spare.
         #[arg(long)]
         stock: String,
-        /// A tool, `N=KIND:DIAMETER[:EXTRA]`: KIND flat, ball, v (EXTRA: included angle in
-        /// degrees), bull (EXTRA: corner radius), drill (EXTRA: point angle). Repeat per tool.
-        #[arg(long = "tool", required = true)]
+        /// A tool, `N=KIND:DIAMETER[:EXTRA]` in mm: KIND flat, ball, v (EXTRA: included angle,
+        /// default 90°; then a tip diameter, default 0), bull (EXTRA: corner radius, default
+        /// D/4), drill (EXTRA: point angle, default 118°). `*=KIND:D[:EXTRA]` for every tool
+        /// not listed. Repeat per tool.
+        #[arg(long = "tool")]
         tools: Vec<String>,
+        /// A LinuxCNC tool table (`T1 P1 D3 ;comment` a line; the kind from the comment: ball,
+        /// bull, drill, v-bit with `60°`; else flat). A --tool of the same number wins.
+        #[arg(long)]
+        tool_table: Option<PathBuf>,
+        /// The tool table's diameters are in inches (else mm).
+        #[arg(long)]
+        tool_table_inch: bool,
+        /// Which reader: `native` (fast; the words post-processors write), `linuxcnc`
+        /// (LinuxCNC's interpreter `rs274`, Debian package linuxcnc-uspace: O-words,
+        /// parameters, expressions, cutter compensation, all of it), `auto` (native, and
+        /// LinuxCNC's when the file needs it and rs274 is installed). G28/G30 go home to X0 Y0
+        /// at the safe height (the highest rapid) unless G28.1/G30.1 set another; G53 is the
+        /// program's frame with no work offset; tool lengths are taken as touched off.
+        #[arg(long, value_enum, default_value_t = ReaderArg::Auto)]
+        reader: ReaderArg,
+        /// Where the program's zero is on the block: `corner` (its front-left corner),
+        /// `centre`, or `X,Y` in mm from that corner.
+        #[arg(long, default_value = "corner")]
+        origin: String,
+        /// The program's z at the block's top.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        top: f64,
+        /// Cuts beyond the block (sides, bottom) and rapids that cut are errors: exit 1.
+        #[arg(long)]
+        strict: bool,
         /// Column width in mm.
         #[arg(long, default_value_t = 0.1)]
         resolution: f64,
@@ -103,7 +132,8 @@ enum Command {
         /// Write a binary STL mesh of the carved stone here.
         #[arg(long)]
         stl: Option<PathBuf>,
-        /// Print one JSON object: removed volume, levels, island counts.
+        /// Print one JSON object: removed volume, levels, island counts, the reader, cuts
+        /// beyond the block.
         #[arg(long)]
         json: bool,
     },
@@ -115,6 +145,13 @@ enum Command {
         #[arg(long, short, default_value = "repl-out")]
         out: PathBuf,
     },
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ReaderArg {
+    Auto,
+    Native,
+    Linuxcnc,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -166,6 +203,12 @@ fn main() -> ExitCode {
                 gcode,
                 stock,
                 tools,
+                tool_table,
+                tool_table_inch,
+                reader,
+                origin,
+                top,
+                strict,
                 resolution,
                 memory_limit,
                 heightmap,
@@ -178,6 +221,16 @@ fn main() -> ExitCode {
                     gcode: &gcode,
                     stock: &stock,
                     tools: &tools,
+                    tool_table: tool_table.as_deref(),
+                    tool_table_inch,
+                    reader: match reader {
+                        ReaderArg::Auto => mgr::toolpath::read::Reader::Auto,
+                        ReaderArg::Native => mgr::toolpath::read::Reader::Native,
+                        ReaderArg::Linuxcnc => mgr::toolpath::read::Reader::Linuxcnc,
+                    },
+                    origin: &origin,
+                    top,
+                    strict,
                     resolution,
                     memory_limit_mib: memory_limit,
                     heightmap: heightmap.as_deref(),
@@ -192,8 +245,9 @@ fn main() -> ExitCode {
     match worker.map(|h| h.join()) {
         Ok(Ok(code)) => code,
         _ => {
+            // Never a usage error's 2: an internal failure has its own status.
             eprintln!("mgr: internal error: the evaluator stopped unexpectedly");
-            ExitCode::from(2)
+            ExitCode::from(70)
         }
     }
 }

@@ -196,16 +196,18 @@ fn sim_reads_other_cam_programs_g_code_and_measures_the_stone() {
 fn sim_names_the_line_and_word_it_cannot_read() {
     let (code, _, err) = mgr(&[
         "sim",
-        "tests/fixtures/gcode/canned-cycle.ngc",
+        "tests/fixtures/gcode/cutter-comp.ngc",
         "--stock",
         "40x40x10",
         "--tool",
         "1=flat:2",
+        "--reader",
+        "native",
     ]);
     assert_eq!(code, 1);
     assert!(err.contains("mgr::gcode::unsupported"), "{err}");
-    assert!(err.contains("canned-cycle.ngc:5"), "{err}");
-    assert!(err.contains("G83"), "{err}");
+    assert!(err.contains("cutter-comp.ngc:5"), "{err}");
+    assert!(err.contains("G41"), "{err}");
 }
 
 #[test]

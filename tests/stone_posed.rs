@@ -13,7 +13,7 @@ use mgr::stone::Stone;
 use mgr::toolpath::ir::{Block, Move, Stock, Tool, ToolKind};
 
 const SAFE: f64 = 5.0;
-const QUIET: SimOptions = SimOptions { progress: false };
+const QUIET: SimOptions = SimOptions { progress: None };
 
 fn tool(kind: ToolKind, d: f64) -> Tool {
     Tool {

@@ -84,7 +84,7 @@ fn path(points: &[(f64, f64)], z: f64) -> Vec<Move> {
 }
 
 fn quiet() -> SimOptions {
-    SimOptions { progress: false }
+    SimOptions { progress: None }
 }
 
 fn run(tp: &Toolpath, res: f64) -> (Stone, SimReport) {

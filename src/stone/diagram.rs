@@ -94,7 +94,7 @@ pub fn engraving_diagram(
         std::slice::from_ref(tool),
         std::slice::from_ref(&block),
         DVec3::new(cx, 0.0, safe),
-        &sim::SimOptions { progress: false },
+        &sim::SimOptions::quiet(),
     )?;
 
     // The section line across the middle of the construction line.

@@ -145,21 +145,35 @@ pub fn levels(stone: &Stone) -> Vec<Level> {
     }
     // Area: every column whose top falls in a kept cluster (highest first, disjoint ranges).
     let half = (0.5 * LEVEL_TOL) as f32;
-    let mut cells = vec![0usize; clusters.len()];
+    // A column's area is its footprint within the block: at a coarse resolution the last
+    // row and column of the grid may reach past the block's edge.
+    let (width, depth) = match (&stone.development, &stone.stock) {
+        (None, crate::toolpath::ir::Stock::Block { width, depth, .. }) => (*width, *depth),
+        _ => (f64::INFINITY, f64::INFINITY),
+    };
+    let span = |k: usize, len: f64| {
+        let end = (k + 1) as f64 * g.res;
+        if end <= len * (1.0 + 1e-9) {
+            g.res
+        } else {
+            (len - k as f64 * g.res).clamp(0.0, g.res)
+        }
+    };
+    let mut areas = vec![0.0f64; clusters.len()];
     for i in 0..g.len() {
         let Some(z) = top(stone, i) else { continue };
         // First cluster whose lower end (widened) is at or below z.
         let k = clusters.partition_point(|cl| cl.1 - half > z);
         if k < clusters.len() && z <= clusters[k].0 + half {
-            cells[k] += 1;
+            areas[k] += span(i % nx, width) * span(i / nx, depth);
         }
     }
     clusters
         .iter()
-        .zip(cells)
-        .map(|(cl, n)| Level {
+        .zip(areas)
+        .map(|(cl, area)| Level {
             z: cl.3 as f64,
-            area: n as f64 * g.cell_area(),
+            area,
         })
         .collect()
 }

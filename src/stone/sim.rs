@@ -43,16 +43,15 @@
 //! computed by the same code either way, so a parallel run gives the same bytes as a sequential
 //! one. Per band the moves are applied in order, so "did this rapid cut stone?" is answered
 //! against the state the stone really had at that moment. Moves are taken a chunk at a time
-//! (a bounded amount of work and memory), which is also when the progress bar moves; small
+//! (a bounded amount of work and memory), which is also when progress is reported; small
 //! chunks are run on the calling thread.
 //!
 //! Rapids cut too (a real machine would) and are reported. Moves with a non-finite coordinate
 //! are skipped (counted, not cut, and the tool stays where it was).
 
 use std::cmp::Ordering;
-use std::io::IsTerminal;
 use std::ops::Range;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
@@ -61,16 +60,54 @@ use super::{Grid, Run, Stone};
 use crate::diag::Diagnostic;
 use crate::toolpath::ir::{Block, Move, Tool, ToolKind, Toolpath};
 
-/// How to run a simulation.
+/// How far a simulation has got, for whoever shows it (the command line draws a bar).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SimProgress {
+    /// A run of `total` moves begins.
+    Start {
+        total: usize,
+    },
+    /// `moves` more are done.
+    Advance {
+        moves: usize,
+    },
+    Finish,
+}
+
+/// Where progress goes: a function that lives as long as the program (the front end's).
+pub type ProgressReporter = &'static (dyn Fn(SimProgress) + Sync);
+
+static REPORTER: std::sync::OnceLock<ProgressReporter> = std::sync::OnceLock::new();
+
+/// The front end says where progress goes, once; simulations that report use it.
+pub fn set_progress_reporter(f: ProgressReporter) {
+    let _ = REPORTER.set(f);
+}
+
+/// How to run a simulation.
+#[derive(Clone, Copy)]
 pub struct SimOptions {
-    /// Show a progress bar on stderr (only on a terminal, and only once a run has taken a second).
-    pub progress: bool,
+    /// Where progress is reported (nowhere when `None`).
+    pub progress: Option<ProgressReporter>,
+}
+
+impl SimOptions {
+    /// Progress to the reporter the front end set, if any.
+    pub fn reporting() -> SimOptions {
+        SimOptions {
+            progress: REPORTER.get().copied(),
+        }
+    }
+
+    /// No progress reported.
+    pub fn quiet() -> SimOptions {
+        SimOptions { progress: None }
+    }
 }
 
 impl Default for SimOptions {
     fn default() -> SimOptions {
-        SimOptions { progress: true }
+        SimOptions::reporting()
     }
 }
 
@@ -885,47 +922,28 @@ impl Chunk {
     }
 }
 
-/// A progress bar that stays hidden for the first second, and is never made off a terminal.
+/// Progress of one run, reported a chunk of moves at a time.
 pub(crate) struct Progress {
-    bar: Option<indicatif::ProgressBar>,
-    shown: bool,
-    start: Instant,
+    to: Option<ProgressReporter>,
 }
 
 impl Progress {
-    pub(crate) fn new(enabled: bool, total: usize) -> Progress {
-        let bar = (enabled && std::io::stderr().is_terminal()).then(|| {
-            let bar = indicatif::ProgressBar::with_draw_target(
-                Some(total as u64),
-                indicatif::ProgressDrawTarget::hidden(),
-            );
-            if let Ok(style) = indicatif::ProgressStyle::with_template(
-                "cutting the stone {bar:30} {pos}/{len} moves, about {eta} left",
-            ) {
-                bar.set_style(style.progress_chars("=> "));
-            }
-            bar
-        });
-        Progress {
-            bar,
-            shown: false,
-            start: Instant::now(),
+    pub(crate) fn new(to: Option<ProgressReporter>, total: usize) -> Progress {
+        if let Some(f) = to {
+            f(SimProgress::Start { total });
         }
+        Progress { to }
     }
 
     pub(crate) fn inc(&mut self, n: usize) {
-        if let Some(bar) = &self.bar {
-            bar.inc(n as u64);
-            if !self.shown && self.start.elapsed() > Duration::from_secs(1) {
-                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-                self.shown = true;
-            }
+        if let Some(f) = self.to {
+            f(SimProgress::Advance { moves: n });
         }
     }
 
     pub(crate) fn finish(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
+        if let Some(f) = self.to {
+            f(SimProgress::Finish);
         }
     }
 }
@@ -1040,6 +1058,128 @@ fn run(
     report.removed_volume = before - stone.solid_volume();
     report.seconds = t0.elapsed().as_secs_f64();
     Ok((report, pos))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cuts beyond the block
+
+/// What a job cut beyond its block.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Beyond {
+    /// Cutting moves whose tool leaves the block's sides below its top: (block, move).
+    pub leaving: Vec<(usize, usize)>,
+    /// Cutting moves whose tip goes below the block's bottom.
+    pub below: Vec<(usize, usize)>,
+    /// Volume the tools swept beyond the block's sides (mm³): what a large enough block
+    /// would have lost there.
+    pub outside_volume: f64,
+    /// Volume swept below the block's bottom, within its sides (mm³).
+    pub below_volume: f64,
+}
+
+/// Simulate a job on a block, and what it cut beyond it: the moves that leave the block, and
+/// the volume there, from one run on a block grown to hold every cut (its columns aligned with
+/// the block's, so the block's columns are the same bytes as a run on the block alone).
+pub fn simulate_on_block(
+    stock: &crate::toolpath::ir::Stock,
+    res: f64,
+    limit: u64,
+    path: &Toolpath,
+    opts: &SimOptions,
+) -> Result<(Stone, SimReport, Beyond), Diagnostic> {
+    let crate::toolpath::ir::Stock::Block {
+        width,
+        depth,
+        thickness,
+        material,
+    } = stock;
+    let block = Stone::new(stock, res, limit)?;
+    let mut beyond = Beyond::default();
+    // Which cutting moves leave the block (the tool's footprint, below the top).
+    let mut at = DVec3::new(0.0, 0.0, path.safe_z);
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for (bi, b) in path.blocks.iter().enumerate() {
+        let r = path.tools.get(b.tool).map_or(0.0, |t| t.diameter / 2.0);
+        for (mi, m) in b.moves.iter().enumerate() {
+            if !m.is_finite() {
+                continue;
+            }
+            let (l, h) = crate::toolpath::read::place::move_box(at, m);
+            at = m.end();
+            if l.z >= 0.0 {
+                continue;
+            }
+            let (l, h) = (l - DVec3::new(r, r, 0.0), h + DVec3::new(r, r, 0.0));
+            lo = lo.min(l);
+            hi = hi.max(h);
+            if matches!(m, Move::Rapid(_)) {
+                continue;
+            }
+            if l.x < 0.0 || l.y < 0.0 || h.x > *width || h.y > *depth {
+                beyond.leaving.push((bi, mi));
+            }
+            if l.z < -thickness {
+                beyond.below.push((bi, mi));
+            }
+        }
+    }
+    let g = block.grid;
+    let cells = |v: f64| (v.max(0.0) / res).ceil() as usize;
+    let (left, front) = (cells(-lo.x), cells(-lo.y));
+    let (right, back) = (
+        cells(hi.x - g.nx as f64 * res),
+        cells(hi.y - g.ny as f64 * res),
+    );
+    let extra = (-thickness - lo.z).max(0.0);
+    if left + front + right + back == 0 && extra == 0.0 {
+        let mut stone = block;
+        let report = simulate(&mut stone, path, opts)?;
+        return Ok((stone, report, beyond));
+    }
+    let grown = crate::toolpath::ir::Stock::Block {
+        width: (g.nx + left + right) as f64 * res,
+        depth: (g.ny + front + back) as f64 * res,
+        thickness: thickness + extra + 1.0,
+        material: material.clone(),
+    };
+    let mut halo = Stone::new(&grown, res, limit)?;
+    let by = DVec2::new(left as f64 * res, front as f64 * res);
+    let shifted = path.shifted(by);
+    // The same start as on the block alone.
+    let start = by.extend(path.safe_z);
+    let (mut report, _) = simulate_blocks(&mut halo, &shifted.tools, &shifted.blocks, start, opts)?;
+    // The block: the grown stone's columns over it, cut to its thickness.
+    let mut stone = block;
+    let (t, bottom) = (-*thickness as f32, -(thickness + extra + 1.0) as f32);
+    let mut below_solid = 0.0f64;
+    for iy in 0..g.ny {
+        for ix in 0..g.nx {
+            let i = g.index(ix, iy);
+            let runs: Vec<Run> = halo.runs(ix + left, iy + front).collect();
+            let mut kept = runs.iter().filter_map(|r| {
+                let c = Run {
+                    lo: r.lo.max(t),
+                    hi: r.hi.min(0.0),
+                };
+                (c.lo < c.hi).then_some(c)
+            });
+            stone.top[i] = kept.next().unwrap_or(Run::EMPTY);
+            let rest: Vec<Run> = kept.collect();
+            if !rest.is_empty() {
+                stone.lower.insert(i, rest);
+            }
+            below_solid += runs
+                .iter()
+                .map(|r| (r.hi.min(t) - r.lo.max(bottom)).max(0.0) as f64)
+                .sum::<f64>();
+        }
+    }
+    let area = g.cell_area();
+    beyond.below_volume = (g.len() as f64 * (t - bottom) as f64 - below_solid) * area;
+    let block_removed = stone.removed_volume();
+    beyond.outside_volume = (report.removed_volume - block_removed - beyond.below_volume).max(0.0);
+    report.removed_volume = block_removed;
+    Ok((stone, report, beyond))
 }
 
 #[cfg(test)]

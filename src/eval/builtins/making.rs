@@ -715,7 +715,7 @@ fn carve_job(i: &mut Interp, a: &Args) -> R {
                             .map_err(|d| relabel(d, a, 3))?,
                     ),
                 };
-                let opts = crate::stone::sim::SimOptions { progress: true };
+                let opts = crate::stone::sim::SimOptions::reporting();
                 let (_, end) = crate::stone::sim::simulate_blocks(
                     carved,
                     &tools,

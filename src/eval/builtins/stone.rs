@@ -96,7 +96,7 @@ fn simulate(_: &mut Interp, a: &Args) -> R {
     };
     let mut stone = super::making::fresh_stone(&tp.stock, surface.as_ref(), res)
         .map_err(|d| d.with_label(a.span(1), "at this resolution"))?;
-    sim::simulate(&mut stone, tp, &sim::SimOptions { progress: true })
+    sim::simulate(&mut stone, tp, &sim::SimOptions::reporting())
         .map_err(|d| d.with_label(a.span(0), "simulating this job"))?;
     Ok(Value::Making(Rc::new(Making::Carved(stone))))
 }
