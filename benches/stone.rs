@@ -31,7 +31,7 @@ fn best_on(tp: &Toolpath, make: &dyn Fn() -> Stone) -> (f64, SimReport, Stone) {
         drop(last.take());
         let mut stone = make();
         let t = Instant::now();
-        let report = simulate(&mut stone, tp, &SimOptions { progress: false }).expect("a run");
+        let report = simulate(&mut stone, tp, &SimOptions { progress: None }).expect("a run");
         best = best.min(t.elapsed().as_secs_f64());
         last = Some((report, stone));
     }
@@ -344,7 +344,7 @@ fn curved_stones() {
     let tile = Arc::new(Surface::Archstone(Archstone::square(300.0)));
     let mut stone = Stone::developed(tile, 20.0, RES, 4 << 30).expect("a stone");
     let t = Instant::now();
-    let r = simulate(&mut stone, &tp, &SimOptions { progress: false }).expect("a run");
+    let r = simulate(&mut stone, &tp, &SimOptions { progress: None }).expect("a run");
     report(
         "a flat archstone along its normal, the 10 m of straight lines (one run)",
         t.elapsed().as_secs_f64(),

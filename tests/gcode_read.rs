@@ -334,13 +334,16 @@ fn error_of(text: &str) -> mgr::diag::Diagnostic {
 fn every_unsupported_word_names_its_line() {
     let cases = [
         ("G41", "mgr::gcode::unsupported"),
-        ("G83 X1 Y1 Z-3 R1 Q1", "mgr::gcode::unsupported"),
+        ("G42 D1", "mgr::gcode::unsupported"),
+        ("G84 X1 Y1 Z-3 R1", "mgr::gcode::unsupported"),
         ("O100 sub", "mgr::gcode::unsupported"),
         ("#1=5", "mgr::gcode::unsupported"),
         ("G0 A10", "mgr::gcode::unsupported"),
-        ("G18", "mgr::gcode::unsupported"),
-        ("G4 P1", "mgr::gcode::unsupported"),
-        ("G43 H1", "mgr::gcode::unsupported"),
+        ("G1 X#1", "mgr::gcode::unsupported"),
+        ("G1 X[1+2]", "mgr::gcode::unsupported"),
+        ("G0 @1 ^30", "mgr::gcode::unsupported"),
+        ("G95", "mgr::gcode::unsupported"),
+        ("G18 G81 X1 Z-1 R1", "mgr::gcode::unsupported"),
         ("M98 P100", "mgr::gcode::unsupported"),
         ("G1 X1.2.3", "mgr::gcode::syntax"),
         ("G1 X", "mgr::gcode::syntax"),
@@ -348,6 +351,15 @@ fn every_unsupported_word_names_its_line() {
         ("G1 X1 X2", "mgr::gcode::syntax"),
         ("G0 G1 X1", "mgr::gcode::syntax"),
         ("G1 X1 (no end", "mgr::gcode::syntax"),
+        ("G1 X1 (a (nested) comment)", "mgr::gcode::syntax"),
+        ("G4", "mgr::gcode::syntax"),
+        ("G81 X1 Y1 Z-1", "mgr::gcode::syntax"),
+        ("G83 X1 Y1 Z-1 R1", "mgr::gcode::syntax"),
+        (
+            "G10 L2 P1 X1\nG0 X1\nG18 G2 X5 Z-1 I2 K0",
+            "mgr::gcode::arc",
+        ),
+        ("G17 G2 X5 Y0 I2 K1", "mgr::gcode::syntax"),
         ("G80\nX1", "mgr::gcode::syntax"),
         ("G1 X1 I2", "mgr::gcode::syntax"),
         ("T1.5", "mgr::gcode::syntax"),
@@ -516,4 +528,304 @@ fn stock_specs_read_and_bad_ones_say_why() {
         parse_stock_spec("300x300").unwrap_err(),
         "expected the stock as WIDTHxDEPTHxTHICKNESS in mm, e.g. 300x300x18, not '300x300'"
     );
+}
+
+// ---------------------------------------------------------------------------------------------
+// Other programs' G-code: LinuxCNC's samples through both readers, post-processors' styles.
+
+mod common;
+
+use mgr::stone::{sim, Stone};
+use mgr::toolpath::read::{read_with, ReadBy, Reader, Tools};
+
+/// LinuxCNC's milling samples, read from the installed package at test time (they are GPL:
+/// never copied here).
+const SAMPLES: &[&str] = &[
+    "3D_Chips",
+    "arcspiral",
+    "daisy",
+    "flowsnake",
+    "spiral",
+    "tort",
+    "hole-circle",
+    "g881",
+    "comp",
+    "polar",
+    "skeleton",
+];
+
+/// Where linuxcnc-uspace puts its sample programs; `None` (the test skipped) when rs274 or
+/// they are missing, a failure when CI requires them.
+fn samples_dir() -> Option<std::path::PathBuf> {
+    common::rs274::find()?;
+    let dir = std::path::PathBuf::from("/usr/share/linuxcnc/ncfiles");
+    if SAMPLES
+        .iter()
+        .all(|s| dir.join(format!("{s}.ngc")).is_file())
+    {
+        return Some(dir);
+    }
+    if std::env::var_os("MGR_REQUIRE_RS274").is_some() {
+        panic!(
+            "MGR_REQUIRE_RS274 is set but LinuxCNC's sample programs are not in {}",
+            dir.display()
+        );
+    }
+    eprintln!("SKIPPED: LinuxCNC's sample programs are not installed");
+    None
+}
+
+fn any_flat(d: f64) -> Tools {
+    Tools {
+        listed: Vec::new(),
+        others: Some(flat(d)),
+    }
+}
+
+fn read_as(reader: Reader, name: &str, text: &str, tools: &Tools) -> (Toolpath, ReadBy) {
+    match read_with(reader, name, text, tools, stock()) {
+        Ok((r, by, _)) => (r.toolpath, by),
+        Err(e) => panic!("{name}: {}", e.render_plain()),
+    }
+}
+
+fn same_moves(name: &str, a: &Toolpath, b: &Toolpath, tol: f64) {
+    let (ma, mb) = (moves(a), moves(b));
+    assert_eq!(ma.len(), mb.len(), "{name}: move counts");
+    for (k, (x, y)) in ma.iter().zip(&mb).enumerate() {
+        assert!(
+            same_move(x, y, tol),
+            "{name}: move {k}: {x:?} against {y:?}"
+        );
+    }
+}
+
+/// The canonical calls of rs274 written back as plain moves (G0 G1, arcs with absolute
+/// centres) in millimetres: LinuxCNC's expansion of the program, for the native reader. Units
+/// and planes are read from the call's words, the rest through `common::rs274::calls`.
+fn plain_expansion(canon: &str) -> String {
+    let mut out = String::from("G21 G90 G90.1\n");
+    let mut unit = 1.0;
+    let mut off = DVec3::ZERO;
+    let mut g92 = DVec3::ZERO;
+    let mut plane = 0;
+    let f = |v: f64| format!("{v:.6}");
+    for line in canon.lines() {
+        if line.contains("USE_LENGTH_UNITS") {
+            unit = if line.contains("INCHES") { 25.4 } else { 1.0 };
+        }
+        if line.contains("SELECT_PLANE") {
+            plane = if line.contains("XZ") {
+                1
+            } else if line.contains("YZ") {
+                2
+            } else {
+                0
+            };
+        }
+        let Some((name, args)) = common::rs274::calls(line).into_iter().next() else {
+            continue;
+        };
+        match name.as_str() {
+            "SET_G5X_OFFSET" if args.len() >= 4 => {
+                off = DVec3::new(args[1], args[2], args[3]) * unit
+            }
+            "SET_G92_OFFSET" if args.len() >= 3 => {
+                g92 = DVec3::new(args[0], args[1], args[2]) * unit
+            }
+            "SELECT_TOOL" => out.push_str(&format!("T{}\n", args[0])),
+            "CHANGE_TOOL" => out.push_str("M6\n"),
+            "STRAIGHT_TRAVERSE" | "STRAIGHT_FEED" => {
+                let p = DVec3::new(args[0], args[1], args[2]) * unit + off + g92;
+                if name == "STRAIGHT_TRAVERSE" && args[2] >= 3000.0 {
+                    // The home rs274 was given: the safe height.
+                    out.push_str(&format!("G0 X{} Y{}\nG91 G28 Z0\nG90\n", f(p.x), f(p.y)));
+                    continue;
+                }
+                let g = if name == "STRAIGHT_TRAVERSE" {
+                    "G0"
+                } else {
+                    "G1"
+                };
+                out.push_str(&format!("{g} X{} Y{} Z{}\n", f(p.x), f(p.y), f(p.z)));
+            }
+            "ARC_FEED" => {
+                let o = off + g92;
+                // First and second axis of the plane, the third, and the centre's letters.
+                let ([a, b, c], [ca, cb], code) = [
+                    ([0, 1, 2], ["I", "J"], "G17"),
+                    ([2, 0, 1], ["K", "I"], "G18"),
+                    ([1, 2, 0], ["J", "K"], "G19"),
+                ][plane];
+                let axis = ["X", "Y", "Z"];
+                let g = if args[4] > 0.0 { "G3" } else { "G2" };
+                let turns = args[4].abs().round() as i64;
+                out.push_str(&format!(
+                    "{code} {g} {}{} {}{} {}{} {ca}{} {cb}{}{}\n",
+                    axis[a],
+                    f(args[0] * unit + o[a]),
+                    axis[b],
+                    f(args[1] * unit + o[b]),
+                    axis[c],
+                    f(args[5] * unit + o[c]),
+                    f(args[2] * unit + o[a]),
+                    f(args[3] * unit + o[b]),
+                    if turns > 1 {
+                        format!(" P{turns}")
+                    } else {
+                        String::new()
+                    }
+                ));
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+fn volume(tp: &Toolpath, res: f64) -> f64 {
+    let mut s = Stone::new(&tp.stock, res, 1 << 30).unwrap();
+    sim::simulate(&mut s, tp, &sim::SimOptions { progress: None }).unwrap();
+    s.removed_volume()
+}
+
+/// Centre the job on a block that holds it all.
+fn on_block(tp: &Toolpath) -> Toolpath {
+    use mgr::toolpath::read::place;
+    let (stock, zero) = place::auto_stock(tp, 0.0).expect("it cuts");
+    let mut t = place::translated(tp, zero.extend(0.0));
+    t.stock = stock;
+    t
+}
+
+#[test]
+fn linuxcnc_samples_read_alike_by_both_readers_and_by_rs274s_expansion() {
+    let Some(dir) = samples_dir() else { return };
+    let rs = common::rs274::find().unwrap();
+    let tools = any_flat(3.0);
+    let tmp = std::env::temp_dir().join(format!("mgr-samples-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let mut table = String::new();
+    for n in 1..=99 {
+        table.push_str(&format!("T{n} P{n} D{:.6} Z0 ;\n", 3.0 / 25.4));
+    }
+    std::fs::write(tmp.join("tools.tbl"), table).unwrap();
+    let mut summary = String::new();
+    for name in SAMPLES {
+        let path = dir.join(format!("{name}.ngc"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        let (by_lcnc, _) = read_as(Reader::Linuxcnc, name, &text, &tools);
+        let (by_auto, by) = read_as(Reader::Auto, name, &text, &tools);
+        // Both readers agree where the native one reads the file (to rs274's 4 decimals).
+        if by == ReadBy::Native {
+            same_moves(name, &by_auto, &by_lcnc, 3e-3);
+        } else {
+            same_moves(name, &by_auto, &by_lcnc, 0.0);
+        }
+        // rs274's expansion into plain moves, read natively, is the same job.
+        let canon = common::rs274::run(&rs, &tmp, &tmp.join("tools.tbl"), None, &path);
+        let plain = plain_expansion(&canon);
+        let (by_plain, _) = read_as(Reader::Native, "expansion", &plain, &tools);
+        same_moves(name, &by_plain, &by_lcnc, 3e-3);
+        let n = by_lcnc.move_count();
+        if n == 0 {
+            summary.push_str(&format!("{name}: no moves\n"));
+            continue;
+        }
+        let Some(_) = mgr::toolpath::read::place::cutting_extent(&by_lcnc, 0.0) else {
+            summary.push_str(&format!("{name}: {n} moves, none below z = 0\n"));
+            continue;
+        };
+        // Simulated alike: the native (or expanded) reading against LinuxCNC's.
+        let (a, b) = (on_block(&by_lcnc), on_block(&by_plain));
+        let (va, vb) = (volume(&a, 0.5), volume(&b, 0.5));
+        assert!(
+            (va - vb).abs() <= 1e-3 * va.max(1.0),
+            "{name}: {va} mm^3 by LinuxCNC's reading, {vb} by its expansion"
+        );
+        summary.push_str(&format!(
+            "{name}: {n} moves, read {} by auto\n",
+            if by == ReadBy::Native {
+                "natively"
+            } else {
+                "by LinuxCNC"
+            }
+        ));
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+    insta::assert_snapshot!(summary);
+}
+
+/// The four post-processors' files cut the same closed path 1 mm deep with a 3 mm flat end
+/// mill round x 5..35, y 5..15: Fusion 360's with round ends (a stadium), the others a
+/// rectangle. Swept band areas: 2 r L for the stadium (its radius 5 ≥ r), 2 r L + π r² − 4 r²
+/// for the rectangle (round outer corners, sharp inner ones).
+#[test]
+fn post_processors_files_read_and_cut_what_they_say() {
+    let r: f64 = 1.5;
+    let stadium = 2.0 * r * (60.0 + std::f64::consts::TAU * 5.0);
+    let rectangle = 2.0 * r * 80.0 + std::f64::consts::PI * r * r - 4.0 * r * r;
+    let tools = Tools::of(&[(1, flat(3.0))]);
+    let rs = mgr::toolpath::read::find_rs274().is_some() || common::rs274::find().is_some();
+    for (file, want) in [
+        ("fusion360.ngc", stadium),
+        ("vcarve.tap", rectangle),
+        ("estlcam.nc", rectangle),
+        ("freecad.ngc", rectangle),
+    ] {
+        let path = format!("tests/fixtures/gcode/posts/{file}");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let (tp, by) = read_as(Reader::Native, file, &text, &tools);
+        assert_eq!(by, ReadBy::Native);
+        let v = volume(&tp, 0.05);
+        assert!(
+            (v - want).abs() <= 0.01 * want,
+            "{file}: removed {v:.2} mm^3, the band is {want:.2}"
+        );
+        // LinuxCNC's interpreter reads them as the same moves.
+        if rs {
+            let (lc, _) = read_as(Reader::Linuxcnc, file, &text, &tools);
+            same_moves(file, &tp, &lc, 1e-4);
+        }
+    }
+}
+
+/// Drilling cycles expand as LinuxCNC's interpreter expands them.
+#[test]
+fn drilling_cycles_match_linuxcnc() {
+    let text = "G21 G90\nG0 Z5\nG0 X0 Y0\nG81 X1 Y1 Z-2 R1 F100\nX3 Y1\nG99 X5 Z-3\nG98 G83 X7 Z-3 R2 Q1\nG80\nG0 Z1\nG73 X9 Z-2 R0.5 Q0.8\nG91 G81 X2 Z-1 R-0.5 L3\nG90 G85 X20 Y5 Z-1 R1\nG89 X22 Z-1 R1 P1\nG82 X24 Z-1 R1 P0.5\nM2\n";
+    let tools = Tools::of(&[(1, flat(1.0))]);
+    let (native, _) = read_as(Reader::Native, "cycles", text, &tools);
+    // LinuxCNC's expansion of the first eleven lines has 64 motions (see the canonical output
+    // of rs274); the last three cycles add 4 + 4 + 3.
+    assert!(native.move_count() > 40, "{}", native.move_count());
+    if common::rs274::find().is_none() {
+        return;
+    }
+    let (lc, _) = read_as(Reader::Linuxcnc, "cycles", text, &tools);
+    same_moves("cycles", &native, &lc, 1e-4);
+}
+
+/// Work offsets, G92, G53, homes, arcs in G18 and G19 and turns: as LinuxCNC reads them.
+#[test]
+fn offsets_homes_and_planes_match_linuxcnc() {
+    let text = "G21 G90\nG0 Z5\nT1 M6\nG10 L2 P2 X10 Y5\nG55 G0 X0 Y0\nG1 Z-1 F100\nG18 G2 X4 Z-1 I2 K0\nG19 G3 Y4 Z-1 J2 K0\nG17 G2 X0 Y0 I-2 J-2 P2\nG0 Z5\nG92 X0 Y0\nG1 X3 Z-0.5\nG92.1\nG53 G0 Z3\nG28 G91 Z0\nG90\nG54 G0 X1\nG10 L20 P1 X0\nG1 X2 Z-1\nG28.1\nG0 Z4\nG28\nT0 M6\nG0 X1\nM30\n";
+    let tools = Tools::of(&[(1, flat(1.0))]);
+    let (native, _) = read_as(Reader::Native, "offsets", text, &tools);
+    assert!(native.move_count() > 20, "{}", native.move_count());
+    if common::rs274::find().is_none() {
+        return;
+    }
+    let (lc, _) = read_as(Reader::Linuxcnc, "offsets", text, &tools);
+    same_moves("offsets", &native, &lc, 1e-4);
+}
+
+#[test]
+fn a_very_long_line_is_shown_cut() {
+    let e = error_of(&format!("G21 G90\nG0 Z5 {} #1\n", "N1 ".repeat(22_000)));
+    let shown = e.render(false);
+    assert!(shown.contains('…'), "{shown}");
+    assert!(shown.len() < 4_000, "{}", shown.len());
+    let e = error_of(&format!("G21\nG1 X1 {}Q(\n", " ".repeat(65_536)));
+    assert!(e.render(false).len() < 4_000);
 }

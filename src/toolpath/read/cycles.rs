@@ -1,6 +1,6 @@
 //! Drilling cycles G73 G81 G82 G83 G85 G89 in the XY plane, expanded into rapids and feeds as
 //! LinuxCNC's interpreter expands them: the initial level kept from where the cycles began
-//! (G98 returns to it, G99 to R), R Z Q sticky across lines, X Y R incremental in G91 (Z then
+//! (G98 returns to it, G99 to R), R Z Q sticky across the lines of one cycle, X Y R incremental in G91 (Z then
 //! from R), L repeats. Pecks retract by 0.010 in (G73) or to R and back to 0.010 in above the
 //! last depth (G83). Dwells take no time in a simulation.
 
@@ -13,12 +13,16 @@ use super::source::{Line, Problem};
 const PECK_CLEARANCE: f64 = 0.254;
 
 impl Native {
-    /// A cycle motion mode begins (from another mode).
+    /// A cycle motion mode begins (from another mode): R, Z and Q are sticky only within one
+    /// cycle, as in LinuxCNC.
     pub(super) fn cycle_started(&mut self, _m: Mode) {
         if self.cycle.initial.is_none() {
             self.cycle.initial = Some(self.pos);
         }
         self.cycle.fresh = true;
+        self.cycle.r = None;
+        self.cycle.z = None;
+        self.cycle.q = None;
     }
 
     /// One cycle line: a hole (or L of them) at the line's X Y.

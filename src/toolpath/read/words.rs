@@ -145,14 +145,16 @@ pub fn split(line: &Line, words: &mut Vec<Word>) -> Result<(), Problem> {
                 }
                 let value = match fast_number(&b[num_start..i]) {
                     Some(v) if v.abs() <= MAX_NUMBER => v,
-                    _ => return Err(Problem::syntax(
-                        (start, i),
-                        "`{word}` is not a number mgr can use".into(),
-                        "malformed or out of range",
-                    )
-                    .with_help(format!(
+                    _ => {
+                        return Err(Problem::syntax(
+                            (start, i),
+                            "`{word}` is not a number mgr can use".into(),
+                            "malformed or out of range",
+                        )
+                        .with_help(format!(
                         "numbers are decimals like 12.5 or -0.25, at most {MAX_NUMBER:e} in size"
-                    ))),
+                    )))
+                    }
                 };
                 words.push(Word {
                     letter,
