@@ -70,6 +70,17 @@ struct View {
     height: usize,
 }
 
+/// How deep the view draws the stone below its top: a curved stone's development models only a
+/// shell, but the stone behind it is solid down to where its normals meet (a column's axis, a
+/// dome's centre), so it is drawn that deep — a column engaged in a wall is a solid column cut
+/// by the wall, not a slit tube. A flat stone is its stock.
+fn drawn_depth(stone: &Stone) -> f64 {
+    match &stone.development {
+        Some(d) if d.max_thickness().is_finite() => d.max_thickness(),
+        _ => stone.stock.thickness(),
+    }
+}
+
 impl View {
     fn new(stone: &Stone, toward: DVec3, size: u32) -> Result<View, Diagnostic> {
         if size == 0 || size > MAX_SIDE {
@@ -101,7 +112,7 @@ impl View {
             toward,
             xs: samples(g.nx, step),
             ys: samples(g.ny, step),
-            bottom: -stone.stock.thickness(),
+            bottom: -drawn_depth(stone),
             scale: 0.0,
             left: 0.0,
             top: 0.0,
@@ -577,6 +588,13 @@ mod tests {
     fn dome() -> Stone {
         let surface = Surface::Hemisphere(Hemisphere { radius: 50.0 });
         Stone::developed(Arc::new(surface), 10.0, 0.5, 1 << 30).unwrap()
+    }
+
+    #[test]
+    fn a_curved_stone_is_drawn_solid_to_where_its_normals_meet() {
+        // The dome's shell is 10 mm thick; behind it the stone is solid to the centre.
+        assert_eq!(drawn_depth(&dome()), 50.0);
+        assert_eq!(drawn_depth(&block(20.0, 10.0, 4.0, 0.5)), 4.0);
     }
 
     #[test]
