@@ -52,8 +52,15 @@ fn both_processes_of_patterns_one_and_two_give_the_same_initial_shape_at_the_agr
     );
     assert_eq!(fa.listing(), agreeing.listing());
     // The text's radius, r(√3 − 1), gives wider bands: a different shape.
-    assert!(!fa.same_as(&by_text), "the text's radius should not reach process A's shape");
-    assert_eq!(by_text.elements().len(), fa.elements().len(), "the same layout of lines");
+    assert!(
+        !fa.same_as(&by_text),
+        "the text's radius should not reach process A's shape"
+    );
+    assert_eq!(
+        by_text.elements().len(),
+        fa.elements().len(),
+        "the same layout of lines"
+    );
 }
 
 /// The two shapes a program ends with (`[a, b]`).
