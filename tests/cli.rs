@@ -253,3 +253,167 @@ fn sim_wants_every_tool_the_program_uses_and_good_specs() {
     assert_eq!(code, 1);
     assert!(err.contains("mgr::sim::spec"), "{err}");
 }
+
+fn sim_json_number(out: &str, key: &str) -> f64 {
+    out.split(&format!("\"{key}\": "))
+        .nth(1)
+        .and_then(|r| r.split([',', '}']).next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no {key} in {out}"))
+}
+
+/// A groove 2 mm wide from x = -5: 5 mm of it and its round end, 11.57 mm³ at 1 mm deep,
+/// lie beyond the block's side.
+#[test]
+fn sim_reports_cuts_beyond_the_block_and_strict_makes_them_errors() {
+    let args = [
+        "sim",
+        "tests/fixtures/gcode/straddle.ngc",
+        "--stock",
+        "40x40x10",
+        "--tool",
+        "1=flat:2",
+    ];
+    let (code, out, err) = mgr(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("mgr::sim::outside-block"), "{err}");
+    assert!(
+        err.contains("2 cutting moves leave the block's sides (the first at line 6)"),
+        "{err}"
+    );
+    assert!(out.contains("moves on block 40 x 40 x 10"), "{out}");
+    let (code, out, _) = mgr(&[&args[..], &["--json"]].concat());
+    assert_eq!(code, 0);
+    let outside = out.split("\"outside_block\": ").nth(1).unwrap();
+    assert!(
+        outside.starts_with("{\"count\": 2, \"first\": \"line 6\""),
+        "{out}"
+    );
+    let v = sim_json_number(outside, "volume");
+    let want = 5.0 * 2.0 + std::f64::consts::PI / 2.0;
+    assert!((v - want).abs() < 0.3, "{v} against {want}");
+    // In the block, the groove's 20 mm and its round end.
+    let removed = sim_json_number(&out, "removed_volume");
+    assert!(
+        (removed - (40.0 + std::f64::consts::PI / 2.0)).abs() < 0.5,
+        "{removed}"
+    );
+    let (code, _, err) = mgr(&[&args[..], &["--strict"]].concat());
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("mgr::sim::outside-block"), "{err}");
+    // Placed with its zero 10 mm in, it fits.
+    let (code, _, err) = mgr(&[&args[..], &["--origin", "10,0", "--strict"]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("outside"), "{err}");
+    // Its top 9.5 mm lower than the program's zero: the groove goes through the bottom.
+    let (code, _, err) = mgr(&[&args[..], &["--origin", "10,0", "--top", "9.5"]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("mgr::sim::through-bottom"), "{err}");
+}
+
+#[test]
+fn sim_chooses_a_block_round_the_cuts_and_a_tool_for_every_number() {
+    let (code, out, err) = mgr(&[
+        "sim",
+        "tests/fixtures/gcode/straddle.ngc",
+        "--stock",
+        "auto",
+        "--tool",
+        "*=flat:2",
+        "--strict",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    // 25 + 2 mm of groove and 5 mm to spare each side; 1 + 5 mm deep.
+    assert!(err.contains("stock auto: block 37 x 12 x 6 mm"), "{err}");
+    assert!(out.contains("moves on block 37 x 12 x 6"), "{out}");
+}
+
+#[test]
+fn sim_of_an_empty_file_warns() {
+    let (code, out, err) = mgr(&[
+        "sim",
+        "tests/fixtures/gcode/empty.ngc",
+        "--stock",
+        "10x10x5",
+        "--tool",
+        "1=flat:2",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("mgr::sim::empty"), "{err}");
+    assert!(out.starts_with("0 moves"), "{out}");
+}
+
+#[test]
+fn sim_ends_quietly_when_its_output_is_closed() {
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mgr"))
+        .args([
+            "sim",
+            "tests/fixtures/gcode/groove.ngc",
+            "--stock",
+            "40x40x10",
+            "--tool",
+            "1=flat:2",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // As `| head -0`: the reader goes before anything is written.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+/// At 20 mm a 50 mm block has three columns (60 mm): the levels still add up to the block.
+#[test]
+fn sim_level_areas_stay_within_the_block_at_coarse_resolutions() {
+    let (code, out, err) = mgr(&[
+        "sim",
+        "tests/fixtures/gcode/groove.ngc",
+        "--stock",
+        "50x50x10",
+        "--tool",
+        "1=flat:2",
+        "--resolution",
+        "20",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let total: f64 = out
+        .lines()
+        .filter_map(|l| {
+            l.split(": ")
+                .nth(1)?
+                .strip_suffix(" mm^2")?
+                .parse::<f64>()
+                .ok()
+        })
+        .sum();
+    assert!(total > 0.0 && total <= 2500.0 + 1e-9, "{out}");
+}
+
+#[test]
+fn sim_hands_what_only_linuxcnc_reads_to_linuxcnc() {
+    let args = [
+        "sim",
+        "tests/fixtures/gcode/cutter-comp.ngc",
+        "--stock",
+        "40x40x10",
+        "--tool",
+        "1=flat:2",
+    ];
+    let (code, out, err) = mgr(&args);
+    if mgr::toolpath::read::find_rs274().is_none() {
+        assert_eq!(code, 1);
+        assert!(err.contains("linuxcnc-uspace"), "{err}");
+        return;
+    }
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("read by LinuxCNC's interpreter"), "{err}");
+    assert!(out.contains("moves on block"), "{out}");
+    let (code, out, _) = mgr(&[&args[..], &["--json", "--reader", "linuxcnc"]].concat());
+    assert_eq!(code, 0);
+    assert!(out.contains("\"reader\": \"linuxcnc\""), "{out}");
+}
