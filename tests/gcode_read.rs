@@ -756,22 +756,25 @@ fn linuxcnc_samples_read_alike_by_both_readers_and_by_rs274s_expansion() {
     insta::assert_snapshot!(summary);
 }
 
-/// The four post-processors' files cut the same closed path 1 mm deep with a 3 mm flat end
-/// mill round x 5..35, y 5..15: Fusion 360's with round ends (a stadium), the others a
-/// rectangle. Swept band areas: 2 r L for the stadium (its radius 5 ≥ r), 2 r L + π r² − 4 r²
-/// for the rectangle (round outer corners, sharp inner ones).
+/// The post-processors' files cut round x 5..35, y 5..15, 1 mm deep, with a 3 mm flat end
+/// mill: Fusion 360's style a stadium (round ends of radius 5, x 15..45), VCarve's and
+/// Estlcam's a rectangle on the tool's centre, FreeCAD's (made by FreeCAD 0.20 itself,
+/// `make_freecad_post.py`) a profile outside the 30 × 10 box. Swept areas: 2 r L for the
+/// stadium (its radius 5 ≥ r); 2 r L + π r² − 4 r² for the centred rectangle (round outer
+/// corners, sharp inner ones); 2 r L + π (2r)² for the outside profile.
 #[test]
 fn post_processors_files_read_and_cut_what_they_say() {
     let r: f64 = 1.5;
     let stadium = 2.0 * r * (60.0 + std::f64::consts::TAU * 5.0);
     let rectangle = 2.0 * r * 80.0 + std::f64::consts::PI * r * r - 4.0 * r * r;
+    let outside = 2.0 * r * 80.0 + std::f64::consts::PI * 4.0 * r * r;
     let tools = Tools::of(&[(1, flat(3.0))]);
     let rs = mgr::toolpath::read::find_rs274().is_some() || common::rs274::find().is_some();
     for (file, want) in [
         ("fusion360.ngc", stadium),
         ("vcarve.tap", rectangle),
         ("estlcam.nc", rectangle),
-        ("freecad.ngc", rectangle),
+        ("freecad.ngc", outside),
     ] {
         let path = format!("tests/fixtures/gcode/posts/{file}");
         let text = std::fs::read_to_string(&path).unwrap();
