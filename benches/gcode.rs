@@ -84,7 +84,9 @@ fn reading() {
     text.push_str("G0 Z5\nM2\n");
     let tools = [parse_tool_spec("1=flat:3").expect("a tool")];
     let stock = parse_stock_spec("110x110x10").expect("a stock");
-    let (t, tp) = best(3, || read_gcode(&text, &tools, stock.clone()).expect("it reads"));
+    let (t, tp) = best(3, || {
+        read_gcode(&text, &tools, stock.clone()).expect("it reads")
+    });
     println!(
         "G-code reading (native): {} lines ({} MB) in {:.1} ms = {:.2} million lines/s ({} moves)",
         n,

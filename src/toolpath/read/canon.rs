@@ -289,12 +289,10 @@ pub fn read_canon(
                     .map_or(g5x, |a| DVec3::new(a[0], a[1], a[2]) * unit)
             }
             "SET_G92_OFFSET" => g92 = xyz(&c.args).map_or(g92, |v| v * unit),
-            "SET_XY_ROTATION" => {
-                if c.args.first().is_some_and(|&r| r != 0.0) {
-                    return Err(linuxcnc_error(format!(
-                        "{name}: a rotated coordinate system (G10 L2 R) is not simulated"
-                    )));
-                }
+            "SET_XY_ROTATION" if c.args.first().is_some_and(|&r| r != 0.0) => {
+                return Err(linuxcnc_error(format!(
+                    "{name}: a rotated coordinate system (G10 L2 R) is not simulated"
+                )));
             }
             "SELECT_PLANE" => {
                 plane = if c.words.contains("XZ") {

@@ -184,7 +184,7 @@ pub fn sort(words: &[Word], line: &str) -> Result<Sorted, Problem> {
                         set(&mut group_words, 5, w)?;
                         s.arc_incremental = Some(code == 911);
                     }
-                    540..=590 | 591..=593 if code % 10 == 0 || code > 590 => {
+                    540..=593 if code % 10 == 0 || code > 590 => {
                         set(&mut group_words, 6, w)?;
                         s.coordinate_system = Some(if code > 590 {
                             (code - 591 + 6) as usize
