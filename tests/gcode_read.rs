@@ -837,3 +837,45 @@ fn a_very_long_line_is_shown_cut() {
     let e = error_of(&format!("G21\nG1 X1 {}Q(\n", " ".repeat(65_536)));
     assert!(e.render(false).len() < 4_000);
 }
+
+/// arcspiral, LinuxCNC's sample with its zero at its centre, on a block with the zero at the
+/// corner: three quarters of its cut fall beyond the block and are reported, and what is
+/// inside plus what is beyond is exactly what the centred job removes.
+#[test]
+fn what_falls_beyond_the_block_is_counted_and_adds_up() {
+    use mgr::toolpath::read::place::Origin;
+    let Some(dir) = samples_dir() else { return };
+    let text = std::fs::read_to_string(dir.join("arcspiral.ngc")).unwrap();
+    let (tp, _) = read_as(Reader::Native, "arcspiral", &text, &any_flat(3.0));
+    let block = parse_stock_spec("110x110x10").unwrap();
+    let run = |origin: Origin| {
+        let zero = origin.offset(&block);
+        let mut t = mgr::toolpath::read::place::translated(&tp, zero.extend(0.0));
+        t.stock = block.clone();
+        sim::simulate_on_block(
+            &block,
+            0.5,
+            1 << 30,
+            &t,
+            &sim::SimOptions { progress: None },
+        )
+        .unwrap()
+    };
+    let (corner, _, beyond) = run(Origin::Corner);
+    let (centred, _, none) = run(Origin::Centre);
+    assert!(none.leaving.is_empty() && none.below.is_empty());
+    assert!(beyond.leaving.len() > 100, "{}", beyond.leaving.len());
+    let (inside, all) = (corner.removed_volume(), centred.removed_volume());
+    assert!(
+        (inside + beyond.outside_volume - all).abs() <= 1e-6 * all,
+        "{inside} + {} against {all}",
+        beyond.outside_volume
+    );
+    let lost = beyond.outside_volume / all;
+    eprintln!(
+        "arcspiral at the corner: {inside:.1} mm^3 inside, {:.1} beyond ({:.0} %)",
+        beyond.outside_volume,
+        lost * 100.0
+    );
+    assert!((0.7..0.8).contains(&lost), "{lost}");
+}
