@@ -756,22 +756,25 @@ fn linuxcnc_samples_read_alike_by_both_readers_and_by_rs274s_expansion() {
     insta::assert_snapshot!(summary);
 }
 
-/// The four post-processors' files cut the same closed path 1 mm deep with a 3 mm flat end
-/// mill round x 5..35, y 5..15: Fusion 360's with round ends (a stadium), the others a
-/// rectangle. Swept band areas: 2 r L for the stadium (its radius 5 ≥ r), 2 r L + π r² − 4 r²
-/// for the rectangle (round outer corners, sharp inner ones).
+/// The post-processors' files cut round x 5..35, y 5..15, 1 mm deep, with a 3 mm flat end
+/// mill: Fusion 360's style a stadium (round ends of radius 5, x 15..45), VCarve's and
+/// Estlcam's a rectangle on the tool's centre, FreeCAD's (made by FreeCAD 0.20 itself,
+/// `make_freecad_post.py`) a profile outside the 30 × 10 box. Swept areas: 2 r L for the
+/// stadium (its radius 5 ≥ r); 2 r L + π r² − 4 r² for the centred rectangle (round outer
+/// corners, sharp inner ones); 2 r L + π (2r)² for the outside profile.
 #[test]
 fn post_processors_files_read_and_cut_what_they_say() {
     let r: f64 = 1.5;
     let stadium = 2.0 * r * (60.0 + std::f64::consts::TAU * 5.0);
     let rectangle = 2.0 * r * 80.0 + std::f64::consts::PI * r * r - 4.0 * r * r;
+    let outside = 2.0 * r * 80.0 + std::f64::consts::PI * 4.0 * r * r;
     let tools = Tools::of(&[(1, flat(3.0))]);
     let rs = mgr::toolpath::read::find_rs274().is_some() || common::rs274::find().is_some();
     for (file, want) in [
         ("fusion360.ngc", stadium),
         ("vcarve.tap", rectangle),
         ("estlcam.nc", rectangle),
-        ("freecad.ngc", rectangle),
+        ("freecad.ngc", outside),
     ] {
         let path = format!("tests/fixtures/gcode/posts/{file}");
         let text = std::fs::read_to_string(&path).unwrap();
@@ -782,10 +785,15 @@ fn post_processors_files_read_and_cut_what_they_say() {
             (v - want).abs() <= 0.01 * want,
             "{file}: removed {v:.2} mm^3, the band is {want:.2}"
         );
-        // LinuxCNC's interpreter reads them as the same moves.
+        // LinuxCNC's interpreter reads them as the same job (it starts at z = 0, not at the
+        // safe height, so a first `G28 G91 Z0` is one rapid more there).
         if rs {
             let (lc, _) = read_as(Reader::Linuxcnc, file, &text, &tools);
-            same_moves(file, &tp, &lc, 1e-4);
+            let vl = volume(&lc, 0.05);
+            assert!(
+                (v - vl).abs() <= 1e-6 * v,
+                "{file}: {v} natively, {vl} by LinuxCNC"
+            );
         }
     }
 }
@@ -828,4 +836,46 @@ fn a_very_long_line_is_shown_cut() {
     assert!(shown.len() < 4_000, "{}", shown.len());
     let e = error_of(&format!("G21\nG1 X1 {}Q(\n", " ".repeat(65_536)));
     assert!(e.render(false).len() < 4_000);
+}
+
+/// arcspiral, LinuxCNC's sample with its zero at its centre, on a block with the zero at the
+/// corner: three quarters of its cut fall beyond the block and are reported, and what is
+/// inside plus what is beyond is exactly what the centred job removes.
+#[test]
+fn what_falls_beyond_the_block_is_counted_and_adds_up() {
+    use mgr::toolpath::read::place::Origin;
+    let Some(dir) = samples_dir() else { return };
+    let text = std::fs::read_to_string(dir.join("arcspiral.ngc")).unwrap();
+    let (tp, _) = read_as(Reader::Native, "arcspiral", &text, &any_flat(3.0));
+    let block = parse_stock_spec("110x110x10").unwrap();
+    let run = |origin: Origin| {
+        let zero = origin.offset(&block);
+        let mut t = mgr::toolpath::read::place::translated(&tp, zero.extend(0.0));
+        t.stock = block.clone();
+        sim::simulate_on_block(
+            &block,
+            0.5,
+            1 << 30,
+            &t,
+            &sim::SimOptions { progress: None },
+        )
+        .unwrap()
+    };
+    let (corner, _, beyond) = run(Origin::Corner);
+    let (centred, _, none) = run(Origin::Centre);
+    assert!(none.leaving.is_empty() && none.below.is_empty());
+    assert!(beyond.leaving.len() > 100, "{}", beyond.leaving.len());
+    let (inside, all) = (corner.removed_volume(), centred.removed_volume());
+    assert!(
+        (inside + beyond.outside_volume - all).abs() <= 1e-6 * all,
+        "{inside} + {} against {all}",
+        beyond.outside_volume
+    );
+    let lost = beyond.outside_volume / all;
+    eprintln!(
+        "arcspiral at the corner: {inside:.1} mm^3 inside, {:.1} beyond ({:.0} %)",
+        beyond.outside_volume,
+        lost * 100.0
+    );
+    assert!((0.7..0.8).contains(&lost), "{lost}");
 }
