@@ -1,5 +1,7 @@
 //! Benchmarks of emergent subshape matching: squares in an N×N grid of 2(N+1) maximal lines
-//! under similarity with reflections. Run with `cargo bench --bench matching`.
+//! under similarity with reflections, on every core rayon finds (set `RAYON_NUM_THREADS` to
+//! compare). Targets: N = 40 in ≤ 30 ms, N = 100 in ≤ 0.4 s on 2 cores. Run with
+//! `cargo bench --bench matching`.
 
 use std::time::Instant;
 
@@ -26,7 +28,8 @@ fn main() {
         DVec2::new(0.0, 1.0),
     ];
     let square = Shape::from_elements((0..4).map(|i| Element::segment(p[i], p[(i + 1) % 4])));
-    for (n, runs) in [(10, 10), (40, 7), (100, 3)] {
+    println!("threads: {}", rayon::current_num_threads());
+    for (n, runs) in [(10, 10), (40, 15), (100, 5)] {
         let design = grid(n);
         let mut best = f64::INFINITY;
         let mut times = Vec::new();

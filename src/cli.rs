@@ -136,7 +136,7 @@ pub fn match_files(
         Ok(m) => m,
         Err(why) => {
             let d = Diagnostic::error(
-                "mgr::rule::indeterminate",
+                why.code(),
                 format!("`{}`: {}", lhs.display(), why.message()),
             )
             .with_help(why.help());
@@ -176,11 +176,18 @@ pub fn match_files(
             group.describe()
         );
         if list {
+            let f = crate::shape::listing_num;
             for (k, (t, s)) in m.transforms.iter().zip(&m.subshape_of).enumerate() {
+                if k == 0 || m.subshape_of[k - 1] != *s {
+                    let n = m.subshape_of.iter().filter(|&&x| x == *s).count();
+                    println!(
+                        "subshape {s}: {n} transformation{}",
+                        if n == 1 { "" } else { "s" }
+                    );
+                }
                 let r = t.to_rows();
-                let f = crate::shape::listing_num;
                 println!(
-                    "{k:>5}  subshape {s:>4}  [[{}, {}, {}], [{}, {}, {}]]",
+                    "{k:>7}  [[{}, {}, {}], [{}, {}, {}]]",
                     f(r[0][0]),
                     f(r[0][1]),
                     f(r[0][2]),

@@ -121,6 +121,10 @@ enum Command {
 enum GroupArg {
     Isometry,
     Similarity,
+    /// Lines and labelled points only.
+    Affine,
+    /// Affine maps fixing the origin; lines and labelled points only.
+    Linear,
 }
 
 fn main() -> ExitCode {
@@ -153,6 +157,8 @@ fn main() -> ExitCode {
                 let kind = match group {
                     GroupArg::Isometry => mgr::rules::GroupKind::Isometry,
                     GroupArg::Similarity => mgr::rules::GroupKind::Similarity,
+                    GroupArg::Affine => mgr::rules::GroupKind::Affine,
+                    GroupArg::Linear => mgr::rules::GroupKind::Linear,
                 };
                 let group = mgr::rules::Group {
                     kind,

@@ -242,7 +242,6 @@ fn vesicas_of_the_six_fold_grid() {
     }
     let grid = Shape::from_elements(es);
     // A vesica: the lens of two unit circles whose centres are one radius apart.
-    let h = 3f64.sqrt() / 2.0;
     let lens = Shape::from_elements([
         Element::arc(DVec2::ZERO, 1.0, -PI / 3.0, PI / 3.0),
         Element::arc(v(1.0, 0.0), 1.0, 2.0 * PI / 3.0, 4.0 * PI / 3.0),
@@ -263,7 +262,6 @@ fn vesicas_of_the_six_fold_grid() {
     assert_eq!(pairs, 12);
     assert_eq!(m.subshapes, pairs);
     assert_eq!(m.transforms.len(), 4 * pairs, "a vesica has 4 symmetries");
-    let _ = h;
 }
 
 #[test]
@@ -328,4 +326,132 @@ fn matches_come_out_in_the_same_order_every_time() {
     );
     // Subshape indices are non-decreasing: all transformations of one subshape together.
     assert!(a.subshape_of.windows(2).all(|w| w[0] <= w[1]));
+}
+
+fn path(pts: &[(f64, f64)]) -> Vec<Element> {
+    pts.windows(2)
+        .map(|w| Element::segment(v(w[0].0, w[0].1), v(w[1].0, w[1].1)))
+        .collect()
+}
+
+#[test]
+fn free_end_tells_two_subshapes_apart() {
+    // A unit square whose bottom runs on past a corner; the design's bottom runs on both ways,
+    // so the square and its mirror image are two different subshapes on the same corners.
+    let mut lhs = path(&[(0.0, 0.0), (1.5, 0.0)]);
+    lhs.extend(path(&[(1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.0, 0.0)]));
+    let mut design = path(&[(-0.5, 0.0), (1.5, 0.0)]);
+    design.extend(path(&[(1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.0, 0.0)]));
+    let m = find_matches(
+        &Shape::from_elements(lhs),
+        &Shape::from_elements(design),
+        &SIM,
+    )
+    .unwrap();
+    assert_eq!((m.subshapes, m.transforms.len()), (2, 2));
+    assert_eq!(m.subshape_of, vec![0, 1]);
+}
+
+fn labelled_point(x: f64, y: f64, l: &str) -> Element {
+    Element::labelled(Geometry::Point(v(x, y)), l)
+}
+
+#[test]
+fn labelled_corner_gives_four_subshapes() {
+    // A square with `x` at one corner has two symmetries (the diagonal through `x`); in a
+    // square with `x` at every corner it matches at each corner: 4 subshapes, 8 maps.
+    let lhs = square(0.0, 0.0, 1.0).sum(&Shape::from_elements([labelled_point(0.0, 0.0, "x")]));
+    let design = square(0.0, 0.0, 1.0).sum(&Shape::from_elements(
+        [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)].map(|(x, y)| labelled_point(x, y, "x")),
+    ));
+    let m = find_matches(&lhs, &design, &SIM).unwrap();
+    assert_eq!((m.subshapes, m.transforms.len()), (4, 8));
+    for k in 0..4 {
+        assert_eq!(m.subshape_of.iter().filter(|&&s| s == k).count(), 2);
+    }
+}
+
+#[test]
+fn tolerance_sized_images_are_never_matches() {
+    // The bottom bends by 1e-6 at its middle: two carriers, and registration points a
+    // tolerance apart. Squares that small are not matches; the bent square is not one either.
+    let design = Shape::from_elements(path(&[
+        (0.0, 0.0),
+        (0.5, 1e-6),
+        (1.0, 0.0),
+        (1.0, 1.0),
+        (0.0, 1.0),
+        (0.0, 0.0),
+    ]));
+    let m = find_matches(&square(0.0, 0.0, 1.0), &design, &SIM).unwrap();
+    assert_eq!((m.subshapes, m.transforms.len()), (0, 0));
+}
+
+/// A 4×4 grid drawn as unit pieces, every end moved by `jitter` (a fraction of the drawing's
+/// size) in a direction from `seed`.
+fn jittered_pieces(n: usize, jitter: f64, seed: u64) -> Shape {
+    let size = (2.0f64).sqrt() * n as f64;
+    let mut state = seed | 1;
+    let mut jit = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        let a = (state % 100_000) as f64 / 100_000.0 * 2.0 * PI;
+        v(a.cos(), a.sin()) * jitter * size
+    };
+    let mut es = Vec::new();
+    for i in 0..=n {
+        for j in 0..n {
+            let (a, b) = (i as f64, j as f64);
+            es.push(Element::segment(v(b, a) + jit(), v(b + 1.0, a) + jit()));
+            es.push(Element::segment(v(a, b) + jit(), v(a, b + 1.0) + jit()));
+        }
+    }
+    Shape::from_elements(es)
+}
+
+#[test]
+fn grid_of_jittered_pieces_keeps_its_thirty_squares() {
+    for (k, jitter) in [3e-8, 5e-8, 7e-8, 1e-7].into_iter().enumerate() {
+        for seed in 0..8u64 {
+            let design = jittered_pieces(4, jitter, 0x9e37_79b9 * (seed + 1) + k as u64);
+            assert_eq!(design.lines().len(), 10, "jitter {jitter}, seed {seed}");
+            let m = find_matches(&square(0.0, 0.0, 1.0), &design, &SIM).unwrap();
+            assert_eq!(
+                (m.subshapes, m.transforms.len()),
+                (30, 240),
+                "jitter {jitter}, seed {seed}"
+            );
+        }
+    }
+}
+
+#[test]
+fn affine_square_matches_every_rectangle_of_a_grid() {
+    // A 3×3 grid of horizontal and vertical lines: C(4,2)² = 36 rectangles, and a square has
+    // 8 affine self-maps.
+    let affine = Group {
+        kind: GroupKind::Affine,
+        reflections: true,
+        scale: None,
+    };
+    let m = find_matches(&square(0.0, 0.0, 1.0), &grid_lines(3), &affine).unwrap();
+    assert_eq!((m.subshapes, m.transforms.len()), (36, 288));
+    let linear = Group {
+        kind: GroupKind::Linear,
+        ..affine
+    };
+    // Fixing the origin: the rectangles with a corner at the origin, each in two ways (the
+    // corner at the origin stays there: identity or the diagonal flip of the square).
+    let m = find_matches(&square(0.0, 0.0, 1.0), &grid_lines(3), &linear).unwrap();
+    assert_eq!((m.subshapes, m.transforms.len()), (9, 18));
+    assert!(
+        m.transforms.iter().all(|t| t.det().abs() >= 1.0),
+        "no map squashes the square"
+    );
+    let circle = Shape::from_elements([Element::circle(v(0.5, 0.5), 0.5)]);
+    assert_eq!(
+        find_matches(&square(0.0, 0.0, 1.0).sum(&circle), &grid_lines(3), &affine).unwrap_err(),
+        Indeterminate::NeedsLines
+    );
 }

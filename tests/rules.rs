@@ -109,7 +109,7 @@ fn rule_mistakes_are_diagnostics() {
         "mgr::eval::out-of-range"
     );
     assert_eq!(
-        error_code("rule r: polygon([(0,0),(1,0),(0,1)]) => empty with group: \"affine\""),
+        error_code("rule r: polygon([(0,0),(1,0),(0,1)]) => empty with group: \"shear\""),
         "mgr::rule::unknown-group"
     );
     assert_eq!(
@@ -150,5 +150,114 @@ fn vector_and_list_helpers() {
     match out.value {
         Some(Value::List(items)) => assert!(items.iter().all(|v| matches!(v, Value::Bool(true)))),
         _ => panic!("a list"),
+    }
+}
+
+mod common;
+
+/// A unit square (10 wide) with `x` at one corner, and a square with `x` at every corner.
+const LABELLED: &str = r#"
+let sq = polygon([(0, 0), (10, 0), (10, 10), (0, 10)])
+let x = label((0, 0), "x")
+let all_x = sq + label((0, 0), "x") + label((10, 0), "x") + label((10, 10), "x") + label((0, 10), "x")
+"#;
+
+#[test]
+fn a_labelled_corner_is_four_subshapes_and_apply_all_rewrites_each() {
+    // The half-diagonal at `x` is symmetric like the left side (the diagonal through `x`).
+    let n = common::program::numbers(&format!(
+        "{LABELLED}
+rule r: sq + x => sq + x + line((0, 0), (5, 5))
+[len(subshapes(r, all_x)), len(matches(r, all_x)), len(apply_all(r, all_x)), len(apply_all(r, all_x, each: \"transformation\"))]"
+    ));
+    // 4 sides + 4 labelled points + 2 diagonals (two half-diagonals on each).
+    assert_eq!(n, vec![4.0, 8.0, 10.0, 10.0]);
+}
+
+#[test]
+fn a_right_side_without_the_left_sides_symmetry_is_warned_about() {
+    // The square's eight symmetries take the half-diagonal to four places.
+    let out = ok("let sq = polygon([(0, 0), (10, 0), (10, 10), (0, 10)])
+rule r: sq => sq + line((0, 0), (5, 5))");
+    let w: Vec<_> = out
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == "mgr::rule::asymmetric")
+        .collect();
+    assert_eq!(
+        w.len(),
+        1,
+        "{:?}",
+        out.diagnostics.iter().map(|d| d.code).collect::<Vec<_>>()
+    );
+    assert!(
+        w[0].message.contains("4 different results"),
+        "{}",
+        w[0].message
+    );
+    // With `x` fixing the corner the rule is symmetric: no warning.
+    let out = ok(&format!(
+        "{LABELLED}\nrule r: sq + x => sq + x + line((0, 0), (5, 5))"
+    ));
+    assert!(out
+        .diagnostics
+        .iter()
+        .all(|d| d.code != "mgr::rule::asymmetric"));
+    // Every transformation at once: the half-diagonals at all four corners, the full two
+    // diagonals.
+    let n = common::program::numbers(
+        "let sq = polygon([(0, 0), (10, 0), (10, 10), (0, 10)])
+rule r: sq => sq + line((0, 0), (5, 5))
+[len(apply_all(r, sq)), len(apply_all(r, sq, each: \"transformation\"))]",
+    );
+    assert_eq!(n, vec![5.0, 6.0]);
+    assert_eq!(
+        error_code("let sq = polygon([(0, 0), (10, 0), (10, 10), (0, 10)])\nrule r: sq => sq\nlet s = apply_all(r, sq, each: \"part\")"),
+        "mgr::eval::out-of-range"
+    );
+}
+
+#[test]
+fn affine_groups_take_lines_only() {
+    assert_eq!(
+        error_code("rule r: circle((0, 0), 5) + line((0, 0), (5, 0)) + line((0, 0), (0, 5)) => empty with group: \"affine\""),
+        "mgr::rule::group-needs-lines"
+    );
+    assert_eq!(
+        error_code(
+            "rule r: polygon([(0, 0), (1, 0), (0, 1)]) => circle((0, 0), 1) with group: \"linear\""
+        ),
+        "mgr::rule::group-needs-lines"
+    );
+    assert_eq!(
+        error_code(
+            "rule r: line((0, 0), (1, 0)) + line((0, 1), (1, 1)) => empty with group: \"affine\""
+        ),
+        "mgr::rule::indeterminate"
+    );
+    // A square under affine maps: every rectangle of a 2×1 grid (two cells and the whole).
+    let n = common::program::numbers(
+        "rule r: polygon([(0, 0), (1, 0), (1, 1), (0, 1)]) => empty with group: \"affine\"
+let g = polygon([(0, 0), (20, 0), (20, 10), (0, 10)]) + line((10, 0), (10, 10))
+[len(subshapes(r, g)), len(matches(r, g))]",
+    );
+    assert_eq!(n, vec![3.0, 24.0]);
+}
+
+#[test]
+fn the_order_of_matches_depends_on_the_shape_alone() {
+    // `a` and `b` are one shape built through different transformations of one subshape.
+    let out = ok("let sq = polygon([(0, 0), (10, 0), (10, 10), (0, 10)])
+let s0 = rotate(sq + translate(sq, vec(10, 0)) + translate(sq, vec(0, 10)), 0.3rad)
+rule r: sq => sq + polygon([(2, 2), (8, 2), (8, 8), (2, 8)])
+rule q: sq => sq
+let a = apply(r, s0)
+let b = apply(r, s0, 7)
+[a == b, matches(q, a)[0] == matches(q, b)[0], matches(q, a)[5] == matches(q, b)[5]]");
+    let Some(Value::List(items)) = out.value else {
+        panic!("no list")
+    };
+    for (i, it) in items.iter().enumerate() {
+        assert!(matches!(it, Value::Bool(true)), "item {i}: {it:?}");
     }
 }

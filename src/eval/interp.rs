@@ -352,14 +352,21 @@ impl Interp {
             )
             .with_help("use `group: \"similarity\"` to let the rule scale"));
         }
+        for (side, e) in [(&lhs, &r.lhs), (&rhs, &r.rhs)] {
+            if let Some(why) = group.needs_lines(side) {
+                return Err(err(
+                    crate::rules::Indeterminate::NeedsLines.code(),
+                    why,
+                    e.span,
+                    "arcs here",
+                )
+                .with_help(crate::rules::group::NEEDS_LINES_HELP));
+            }
+        }
         if let Err(why) = check_determinate(&lhs, &group) {
-            return Err(err(
-                "mgr::rule::indeterminate",
-                why.message(),
-                r.lhs.span,
-                "this left side",
-            )
-            .with_help(why.help()));
+            return Err(
+                err(why.code(), why.message(), r.lhs.span, "this left side").with_help(why.help())
+            );
         }
         let lhs_labels = super::rule_value::labels_of(&lhs);
         for l in super::rule_value::labels_of(&rhs) {
@@ -374,6 +381,9 @@ impl Interp {
                     "labels come from the left side; to introduce a new one declare it: `with labels: [\"{l}\"]`"
                 )));
             }
+        }
+        if let Some(w) = super::rule_value::asymmetry_warning(name, &lhs, &rhs, &group, r.span) {
+            self.warnings.push(w);
         }
         Ok(Value::Rule(Rc::new(super::rule_value::Rule {
             name: name.to_string(),

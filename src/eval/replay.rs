@@ -9,7 +9,6 @@ use std::fmt::Write;
 
 use super::rule_value::{Derivation, Rule};
 use crate::geom::Similarity;
-use crate::rules::GroupKind;
 use crate::shape::{Element, Geometry, Shape};
 
 /// A number with every digit needed to read back the same `f64`.
@@ -79,10 +78,7 @@ fn ident(name: &str, k: usize) -> String {
 }
 
 fn rule_literal(r: &Rule) -> String {
-    let group = match r.group.kind {
-        GroupKind::Isometry => "isometry",
-        GroupKind::Similarity => "similarity",
-    };
+    let group = r.group.kind.name();
     let mut opts = format!("group: \"{group}\", reflections: {}", r.group.reflections);
     if let Some((lo, hi)) = r.group.scale {
         let _ = write!(opts, ", scale: {}..{}", n(lo), n(hi));

@@ -62,11 +62,35 @@ pub fn group_from(kind: &str, span: Span) -> Result<GroupKind, Diagnostic> {
     match kind {
         "isometry" => Ok(GroupKind::Isometry),
         "similarity" => Ok(GroupKind::Similarity),
+        "affine" => Ok(GroupKind::Affine),
+        "linear" => Ok(GroupKind::Linear),
         other => Err(Diagnostic::error(
             "mgr::rule::unknown-group",
             format!("there is no transformation group `{other}`"),
         )
         .with_label(span, "unknown group")
-        .with_help("use \"isometry\" (sizes kept) or \"similarity\" (any size)")),
+        .with_help("use \"isometry\" (sizes kept), \"similarity\" (any size), \"affine\" or \"linear\" (lines only)")),
     }
+}
+
+/// `mgr::rule::asymmetric`: the right side is not invariant under the left side's
+/// symmetries, so the transformations of one subshape give different results.
+pub fn asymmetry_warning(
+    name: &str,
+    lhs: &Shape,
+    rhs: &Shape,
+    group: &crate::rules::Group,
+    span: Span,
+) -> Option<Diagnostic> {
+    let n = crate::rules::results_per_subshape(lhs, rhs, group);
+    (n > 1).then(|| {
+        Diagnostic::warning(
+            "mgr::rule::asymmetric",
+            format!(
+                "rule `{name}`: its left side has symmetries its right side lacks, so one subshape gives {n} different results depending on which of its transformations is applied"
+            ),
+        )
+        .with_label(span, "this rule")
+        .with_help("add a labelled point or an element to the left side that fixes its orientation, or make the right side as symmetric as the left")
+    })
 }

@@ -5,6 +5,7 @@
 //! types (a point minus a point is a vector, there is no point plus point), the geometry code
 //! keeps them apart by naming.
 
+pub mod affine;
 pub mod golden;
 pub mod intersect;
 pub mod interval;

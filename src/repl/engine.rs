@@ -640,11 +640,18 @@ impl Engine {
         if count == 0 {
             return Ok(s);
         }
-        s.push_str("  match  subshape  transformation [[a, b, tx], [c, d, ty]]\n");
+        s.push_str("  match  transformation [[a, b, tx], [c, d, ty]]\n");
         for (k, t) in m.transforms.iter().enumerate().take(MAX_LISTED) {
+            let sub = m.subshape_of[k];
+            if k == 0 || m.subshape_of[k - 1] != sub {
+                let n = m.subshape_of.iter().filter(|&&x| x == sub).count();
+                s.push_str(&format!(
+                    "  subshape {sub}: {n} transformation{}\n",
+                    if n == 1 { "" } else { "s" }
+                ));
+            }
             s.push_str(&format!(
-                "  {k:>5}  {:>8}  {}  {}\n",
-                m.subshape_of[k],
+                "  {k:>5}  {}  {}\n",
                 matrix(t),
                 describe_transform(t)
             ));

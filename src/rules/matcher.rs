@@ -1,128 +1,37 @@
 //! Emergent subshape matching: every transformation `t` of a group with `t(A) ≤ C`.
 //!
-//! A *frame* of `A` — two registration points, or one and a direction — fixes a transformation.
-//! Candidates map the frame onto registration points of `C` of the same kind; each is verified
-//! by interval containment of every element of `t(A)` in `C`. When the frame's two points lie
-//! on one carrier line of `A`, their images lie on one carrier of `C`, so candidates are pairs
-//! of points along each carrier of `C` rather than all pairs of points.
-
-use std::f64::consts::{PI, TAU};
+//! A *frame* of `A` (see [`super::frame`]) fixes a transformation. Candidates map the frame
+//! onto registration points of `C` of the same kind — one generator per kind of frame — and
+//! each is verified by interval containment of every element of `t(A)` in `C`. When the
+//! frame's two points lie on one carrier line of `A`, their images lie on one carrier of `C`,
+//! so candidates are pairs of points along each carrier of `C` rather than all pairs of points.
+//! Which transformations give the same subshape is decided in [`super::classes`].
 
 use std::collections::HashSet;
-use std::hash::BuildHasherDefault;
+use std::f64::consts::{PI, TAU};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 
 use glam::DVec2;
+use rayon::prelude::*;
 
-use super::index::DesignIndex;
-use super::registration::{registration, CellHasher, PointLookup, RegPoint, Registration};
+use super::classes::{order, Found, Item};
+use super::frame::{frame, Frame};
+use super::group::{Group, GroupKind, Indeterminate};
+use super::index::{canonical_angle, covers, DesignIndex};
+use super::registration::{registration, PointLookup, RegPoint, Registration};
+use super::symmetry::{symmetries_in, Symmetry};
 use crate::geom::tol::REL;
-use crate::geom::{Similarity, Tol};
+use crate::geom::{affine, Similarity, Tol};
 use crate::shape::{Geometry, Label, Shape};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum GroupKind {
-    /// Rotations, translations (and reflections): sizes are kept.
-    Isometry,
-    /// Isometries and uniform scalings.
-    Similarity,
-}
+/// An image is a match only when its registration points are this many tolerances apart:
+/// nearer, the tolerance cannot tell its parts apart (the lookups and containment checks
+/// use 4 `eps` of slack each way).
+pub(super) const MIN_IMAGE: f64 = 8.0;
 
-/// The transformations a rule may apply its left side under.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Group {
-    pub kind: GroupKind,
-    pub reflections: bool,
-    /// Allowed scale factors, inclusive (similarity only).
-    pub scale: Option<(f64, f64)>,
-}
-
-impl Default for Group {
-    /// Similarity with reflections: the thesis's default for shape rules.
-    fn default() -> Self {
-        Group {
-            kind: GroupKind::Similarity,
-            reflections: true,
-            scale: None,
-        }
-    }
-}
-
-impl Group {
-    pub fn describe(&self) -> String {
-        let base = match self.kind {
-            GroupKind::Isometry => "isometry",
-            GroupKind::Similarity => "similarity",
-        };
-        let refl = if self.reflections {
-            "with reflections"
-        } else {
-            "without reflections"
-        };
-        match self.scale {
-            Some((lo, hi)) => format!("{base} {refl}, scale {lo}..{hi}"),
-            None => format!("{base} {refl}"),
-        }
-    }
-
-    fn allows_scale(&self, k: f64, rel: f64) -> bool {
-        match self.kind {
-            GroupKind::Isometry => (k - 1.0).abs() <= rel,
-            GroupKind::Similarity => self
-                .scale
-                .is_none_or(|(lo, hi)| k >= lo * (1.0 - rel) && k <= hi * (1.0 + rel)),
-        }
-    }
-}
-
-/// Why a left side has infinitely many matches.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Indeterminate {
-    Empty,
-    OneLine,
-    ParallelLines,
-    ThroughOnePoint,
-    LoneCircle,
-    OnePoint,
-}
-
-impl Indeterminate {
-    pub fn message(self) -> &'static str {
-        match self {
-            Indeterminate::Empty => "the left side is empty: it is part of every shape",
-            Indeterminate::OneLine => {
-                "the left side is one line: it can slide along any line it fits, so it matches in infinitely many ways"
-            }
-            Indeterminate::ParallelLines => {
-                "the left side has only parallel lines: they can slide along their direction, so they match in infinitely many ways"
-            }
-            Indeterminate::ThroughOnePoint => {
-                "the left side's lines all pass through one point: under similarity it can be scaled about that point, so it matches in infinitely many ways"
-            }
-            Indeterminate::LoneCircle => {
-                "the left side is a lone circle (or circles about one centre): it can turn about its centre, so it matches in infinitely many ways"
-            }
-            Indeterminate::OnePoint => {
-                "the left side is a single point: it can turn and scale about it, so it matches in infinitely many ways"
-            }
-        }
-    }
-
-    pub fn help(self) -> &'static str {
-        match self {
-            Indeterminate::Empty => "give the rule a left side with lines, arcs or labelled points",
-            Indeterminate::OneLine | Indeterminate::ParallelLines => {
-                "add a labelled point to fix where it is, or a second line that crosses it"
-            }
-            Indeterminate::ThroughOnePoint => {
-                "use `group: \"isometry\"`, or add a labelled point or a line that misses that point"
-            }
-            Indeterminate::LoneCircle => "add a labelled point on the circle, or a line",
-            Indeterminate::OnePoint => "add a line through it, or a second labelled point",
-        }
-    }
-}
-
-/// The matches of a left side in a design, in canonical order.
+/// The matches of a left side in a design, in canonical order: subshape by subshape, and
+/// within each by the design's registration points the frame lands on.
 #[derive(Debug, Clone)]
 pub struct Matches {
     pub transforms: Vec<Similarity>,
@@ -131,22 +40,21 @@ pub struct Matches {
     pub subshapes: usize,
 }
 
-enum Frame {
-    /// Two registration points on one line carrier of `A`.
-    OnLine { line: usize, a1: usize, a2: usize },
-    /// Two registration points anywhere.
-    Pair { a1: usize, a2: usize },
-    /// One registration point and the direction of a line through or beside it; the scale, if
-    /// the group lets it vary, from a circle about the point.
-    PointDir {
-        a1: usize,
-        line: usize,
-        circle: Option<usize>,
-    },
+impl Matches {
+    /// One transformation per distinct subshape: the first of each, in canonical order.
+    pub fn first_of_each(&self) -> Vec<Similarity> {
+        let mut out = Vec::with_capacity(self.subshapes);
+        for (i, t) in self.transforms.iter().enumerate() {
+            if i == 0 || self.subshape_of[i] != self.subshape_of[i - 1] {
+                out.push(*t);
+            }
+        }
+        out
+    }
 }
 
 /// What one element of `A` must find in `C`.
-enum Need {
+pub(super) enum Need {
     /// Ends, label, weight, and the direction angle of `b − a`.
     Segment(DVec2, DVec2, Option<Label>, f64, f64),
     Arc(DVec2, f64, f64, f64, Option<Label>, f64),
@@ -182,15 +90,21 @@ fn needs(a: &Shape) -> Vec<Need> {
     out
 }
 
-fn verify(t: &Similarity, needs: &[Need], idx: &DesignIndex) -> bool {
+/// Whether `t(A) ≤ C` for the needs of `A`. `similar` says `t` is a similarity, so image
+/// directions follow from its angle (no arctangent per segment).
+fn verify(t: &Similarity, needs: &[Need], idx: &DesignIndex, similar: bool) -> bool {
     let k = t.scale_factor();
-    // Image directions follow from the transformation's angle: no arctangent per segment.
     let phi = t.rotation_angle();
     let refl = t.is_reflection();
     needs.iter().all(|n| match n {
         Need::Segment(p, q, l, w, theta) => {
-            let image = if refl { phi - theta } else { phi + theta };
-            idx.has_segment_at(t.apply(*p), t.apply(*q), fold_angle(image), l, *w)
+            let (p, q) = (t.apply(*p), t.apply(*q));
+            let dir = if similar {
+                fold_angle(if refl { phi - theta } else { phi + theta })
+            } else {
+                canonical_angle(q - p)
+            };
+            idx.has_segment_at(p, q, dir, l, *w)
         }
         Need::Arc(c, r, s, sweep, l, w) => {
             let center = t.apply(*c);
@@ -198,7 +112,7 @@ fn verify(t: &Similarity, needs: &[Need], idx: &DesignIndex) -> bool {
                 (0.0, TAU)
             } else {
                 // The image of the arc's start (or, under a reflection, of its end).
-                let from = if t.is_reflection() { *s + *sweep } else { *s };
+                let from = if refl { *s + *sweep } else { *s };
                 let p = t.apply(*c + *r * DVec2::new(from.cos(), from.sin())) - center;
                 (p.y.atan2(p.x), *sweep)
             };
@@ -218,338 +132,554 @@ fn fold_angle(theta: f64) -> f64 {
     }
 }
 
-/// Choose a frame, or say why the left side is indeterminate for the group.
-fn frame(a: &Shape, reg: &Registration, group: &Group) -> Result<Frame, Indeterminate> {
-    if a.is_empty() {
-        return Err(Indeterminate::Empty);
-    }
-    let pts = &reg.points;
-    if pts.len() >= 2 {
-        // The carrier with the most registration points; its two extreme points.
-        let best = (0..reg.on_line.len())
-            .filter(|&i| reg.on_line[i].len() >= 2)
-            .max_by(|&i, &j| {
-                reg.on_line[i]
-                    .len()
-                    .cmp(&reg.on_line[j].len())
-                    .then(j.cmp(&i))
-            });
-        if let Some(line) = best {
-            let on = &reg.on_line[line];
-            return Ok(Frame::OnLine {
-                line,
-                a1: on[0],
-                a2: on[on.len() - 1],
-            });
-        }
-        let a1 = 0;
-        let a2 = (1..pts.len())
-            .max_by(|&i, &j| {
-                (pts[i].pos - pts[0].pos)
-                    .length()
-                    .total_cmp(&(pts[j].pos - pts[0].pos).length())
-                    .then(j.cmp(&i))
-            })
-            .unwrap_or(1);
-        return Ok(Frame::Pair { a1, a2 });
-    }
-    let has_lines = !a.lines().is_empty();
-    if pts.len() == 1 {
-        let p = pts[0].pos;
-        let circle = a
-            .circles()
-            .iter()
-            .position(|c| (c.center - p).length() <= a.tol().eps);
-        if has_lines && (group.kind == GroupKind::Isometry || circle.is_some()) {
-            return Ok(Frame::PointDir {
-                a1: 0,
-                line: 0,
-                circle,
-            });
-        }
-        return Err(if has_lines {
-            Indeterminate::ThroughOnePoint
-        } else if !a.circles().is_empty() {
-            Indeterminate::LoneCircle
-        } else {
-            Indeterminate::OnePoint
-        });
-    }
-    if has_lines {
-        return Err(if a.lines().len() == 1 {
-            Indeterminate::OneLine
-        } else {
-            Indeterminate::ParallelLines
-        });
-    }
-    Err(Indeterminate::Empty)
-}
-
 /// Check that a left side has finitely many matches under a group.
 pub fn check_determinate(a: &Shape, group: &Group) -> Result<(), Indeterminate> {
     let reg = registration(a, &a.tol());
     frame(a, &reg, group).map(|_| ())
 }
 
-/// Every transformation in `group` that embeds `a` in `c`.
+/// Every transformation in `group` that embeds `a` in `c`, in canonical order, with the
+/// distinct subshape each gives.
 pub fn find_matches(a: &Shape, c: &Shape, group: &Group) -> Result<Matches, Indeterminate> {
-    find_matches_in(a, c, group, false)
+    let syms = symmetries_in(a, group);
+    let search = Search::new(a, c, group, &syms)?;
+    let found = search.run();
+    Ok(order(found, &search.classes(), |it, roots| {
+        search.transform(it, roots)
+    }))
 }
 
-/// `self_search` is set when looking for the symmetries of `a` (in `a` itself).
-fn find_matches_in(
+/// Every transformation in `group` that embeds `a` in `c`, unordered and without the help
+/// of `a`'s symmetries: what the symmetries themselves are found with.
+pub(super) fn embeddings(
     a: &Shape,
     c: &Shape,
     group: &Group,
-    self_search: bool,
-) -> Result<Matches, Indeterminate> {
-    let ta = a.tol();
-    let reg_a = registration(a, &ta);
-    let fr = frame(a, &reg_a, group)?;
-    let tc: Tol = c.bounds().union(a.bounds()).tol();
-    let tc = Tol {
-        eps: tc.eps.max(c.tol().eps),
-    };
-    let reg_c = registration(c, &tc);
-    let idx = DesignIndex::new(c, tc);
-    let all_needs = needs(a);
-    // With a frame on a line of `A`, the segments on that line land on the candidate's carrier
-    // by construction: check them against its runs directly, and the rest through the index.
-    let (on_frame, needs): (Vec<Need>, Vec<Need>) = match fr {
-        Frame::OnLine { line, .. } => {
-            let l = &a.lines()[line];
-            let n = DVec2::new(-l.dir.y, l.dir.x);
-            all_needs.into_iter().partition(|need| match need {
-                Need::Segment(p, q, label, ..) => {
-                    label == &l.label
-                        && n.dot(*p - l.base).abs() <= ta.eps
-                        && n.dot(*q - l.base).abs() <= ta.eps
-                }
-                _ => false,
-            })
+) -> Result<Vec<Similarity>, Indeterminate> {
+    let search = Search::new(a, c, group, &[])?;
+    let found = search.run();
+    Ok(found
+        .items
+        .iter()
+        .map(|it| search.transform(it, std::slice::from_ref(found.root(it.root))))
+        .collect())
+}
+
+/// What the subshape classes are decided with: the symmetries of `A`, points of `A` whose
+/// images fix a transformation, and the design's tolerance.
+pub(super) struct ClassRule<'s> {
+    pub syms: &'s [Symmetry],
+    pub probes: Vec<DVec2>,
+    pub eps: f64,
+    /// The size of a subshape's class when every member was found by expanding one verified
+    /// transformation by the symmetries; such a class is complete and never merged.
+    pub full: Option<usize>,
+    /// Registration points per root key.
+    pub k: usize,
+}
+
+/// One search of `A` in `C`: everything the candidate generators share.
+struct Search<'a> {
+    a: &'a Shape,
+    c: &'a Shape,
+    group: &'a Group,
+    reg_a: Registration,
+    reg_c: Registration,
+    ta: Tol,
+    tc: Tol,
+    idx: DesignIndex<'a>,
+    lookup: PointLookup,
+    fr: Frame,
+    /// The segments of `A` on the frame's carrier, checked against the candidate carrier.
+    on_frame: Vec<Need>,
+    needs: Vec<Need>,
+    reflections: &'static [bool],
+    syms: &'a [Symmetry],
+    /// The symmetries expand each verified transformation (they permute the registration
+    /// points and the frame is a pair of points).
+    expand: bool,
+    /// The smallest distance between two registration points of `A`.
+    feature: f64,
+    done: Done,
+}
+
+impl<'a> Search<'a> {
+    fn new(
+        a: &'a Shape,
+        c: &'a Shape,
+        group: &'a Group,
+        syms: &'a [Symmetry],
+    ) -> Result<Search<'a>, Indeterminate> {
+        let ta = a.tol();
+        let reg_a = registration(a, &ta);
+        let fr = frame(a, &reg_a, group)?;
+        let tc: Tol = c.bounds().union(a.bounds()).tol();
+        let tc = Tol {
+            eps: tc.eps.max(c.tol().eps),
+        };
+        let reg_c = registration(c, &tc);
+        let idx = DesignIndex::new(c, tc);
+        let all_needs = needs(a);
+        // With a frame on a line of `A`, the segments on that line land on the candidate's
+        // carrier by construction: check them against its runs directly, the rest through
+        // the index.
+        let (on_frame, needs): (Vec<Need>, Vec<Need>) = match fr {
+            Frame::OnLine { line, .. } => {
+                let l = &a.lines()[line];
+                let n = DVec2::new(-l.dir.y, l.dir.x);
+                all_needs.into_iter().partition(|need| match need {
+                    Need::Segment(p, q, label, ..) => {
+                        label == &l.label
+                            && n.dot(*p - l.base).abs() <= ta.eps
+                            && n.dot(*q - l.base).abs() <= ta.eps
+                    }
+                    _ => false,
+                })
+            }
+            _ => (Vec::new(), all_needs),
+        };
+        let lookup = PointLookup::new(&reg_c, &tc);
+        let expand =
+            fr.pair().is_some() && !syms.is_empty() && syms.iter().all(|s| s.perm.is_some());
+        let mut feature = f64::INFINITY;
+        for (i, p) in reg_a.points.iter().enumerate() {
+            for q in &reg_a.points[i + 1..] {
+                feature = feature.min((p.pos - q.pos).length());
+            }
         }
-        _ => (Vec::new(), all_needs),
-    };
-    let reflections: &[bool] = if group.reflections {
-        &[false, true]
-    } else {
-        &[false]
-    };
-    let rel = 1e-6;
-    let lookup = PointLookup::new(&reg_c, &tc);
-    let slack = 4.0 * tc.eps;
-    let frame_ok = |t: &Similarity, m: Option<usize>| {
+        for circle in a.circles() {
+            feature = feature.min(circle.radius);
+        }
+        if !feature.is_finite() {
+            feature = (a.bounds().hi - a.bounds().lo).length();
+        }
+        let done = Done::new(reg_c.points.len());
+        Ok(Search {
+            a,
+            c,
+            group,
+            reg_a,
+            reg_c,
+            ta,
+            tc,
+            idx,
+            lookup,
+            fr,
+            on_frame,
+            needs,
+            reflections: if group.reflections {
+                &[false, true]
+            } else {
+                &[false]
+            },
+            syms,
+            expand,
+            feature,
+            done,
+        })
+    }
+
+    fn classes(&self) -> ClassRule<'a> {
+        let pts = &self.reg_a.points;
+        let mut probes: Vec<DVec2> = pts.iter().map(|p| p.pos).collect();
+        if let Frame::PointDir { a1, line, .. } = self.fr {
+            // One registration point: a second probe along the frame's line fixes the map.
+            let size = (self.a.bounds().hi - self.a.bounds().lo)
+                .length()
+                .max(self.feature);
+            probes.push(pts[a1].pos + self.a.lines()[line].dir * size);
+        }
+        ClassRule {
+            syms: self.syms,
+            probes,
+            eps: self.tc.eps,
+            full: self.expand.then_some(self.syms.len() + 1),
+            k: pts.len(),
+        }
+    }
+
+    /// Every candidate of the frame, verified; in parallel over the design where it pays.
+    fn run(&self) -> Found {
+        let parts: Vec<Found> = match self.fr {
+            Frame::OnLine { line, a1, a2 } => self.each(self.reg_c.on_line.len(), |m, out| {
+                self.on_line_candidates(m, line, a1, a2, out)
+            }),
+            Frame::Pair { a1, a2 } => self.each(self.reg_c.points.len(), |c1, out| {
+                self.pair_candidates(c1, a1, a2, out)
+            }),
+            Frame::PointDir { a1, line, circle } => self
+                .each(self.reg_c.points.len(), |c1, out| {
+                    self.point_dir_candidates(c1, a1, line, circle, out)
+                }),
+            Frame::Triple { a, lines } => self.each(self.reg_c.points.len(), |c1, out| {
+                self.triple_candidates(c1, a, lines, out)
+            }),
+            Frame::Origin { a1, a2 } => self.each(self.reg_c.points.len(), |c1, out| {
+                self.origin_candidates(c1, a1, a2, out)
+            }),
+        };
+        Found::concat(parts, self.reg_a.points.len())
+    }
+
+    /// Run `f` on `0..n`, collecting what it finds: sequentially for small designs, else in
+    /// parallel chunks. Which chunk finds a transformation first does not change what is
+    /// found (see [`Done`]), and the order is made canonical afterwards.
+    fn each(&self, n: usize, f: impl Fn(usize, &mut Found) + Sync) -> Vec<Found> {
+        if n < 64 || rayon::current_num_threads() < 2 {
+            let mut out = Found::default();
+            for i in 0..n {
+                f(i, &mut out);
+            }
+            return vec![out];
+        }
+        (0..n)
+            .into_par_iter()
+            .with_min_len(16)
+            .fold(Found::default, |mut out, i| {
+                f(i, &mut out);
+                out
+            })
+            .collect()
+    }
+
+    /// Frame on a carrier of `A`: pairs of points along each carrier `m` of `C`.
+    fn on_line_candidates(&self, m: usize, line: usize, a1: usize, a2: usize, out: &mut Found) {
+        let (ra1, ra2) = (&self.reg_a.points[a1], &self.reg_a.points[a2]);
+        let carrier = &self.c.lines()[m];
+        if carrier.label != self.a.lines()[line].label {
+            return;
+        }
+        let on = &self.reg_c.on_line[m];
+        let ts: Vec<f64> = on
+            .iter()
+            .map(|&k| self.reg_c.points[k].pos.dot(carrier.dir))
+            .collect();
+        let da = (ra2.pos - ra1.pos).length();
+        let slack = 4.0 * self.tc.eps;
+        for (i, &c1) in on.iter().enumerate() {
+            if !ra1.fits_into(&self.reg_c.points[c1]) {
+                continue;
+            }
+            if self.group.kind == GroupKind::Isometry {
+                // Only the points at the frame's length along the carrier.
+                for target in [ts[i] - da, ts[i] + da] {
+                    let lo = ts.partition_point(|&t| t < target - slack);
+                    for j in lo..ts.len() {
+                        if ts[j] > target + slack {
+                            break;
+                        }
+                        if j != i && ra2.fits_into(&self.reg_c.points[on[j]]) {
+                            self.try_pair(c1, on[j], Some(m), out);
+                        }
+                    }
+                }
+            } else {
+                for (j, &c2) in on.iter().enumerate() {
+                    if j != i && ra2.fits_into(&self.reg_c.points[c2]) {
+                        self.try_pair(c1, c2, Some(m), out);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Frame of two points anywhere: every pair of fitting points of `C` from `c1`.
+    fn pair_candidates(&self, c1: usize, a1: usize, a2: usize, out: &mut Found) {
+        let (ra1, ra2) = (&self.reg_a.points[a1], &self.reg_a.points[a2]);
+        if !ra1.fits_into(&self.reg_c.points[c1]) {
+            return;
+        }
+        for c2 in 0..self.reg_c.points.len() {
+            if c2 != c1 && ra2.fits_into(&self.reg_c.points[c2]) {
+                self.try_pair(c1, c2, None, out);
+            }
+        }
+    }
+
+    /// The segments of `A` on the frame's carrier, against the candidate carrier `m`.
+    fn frame_ok(&self, t: &Similarity, m: Option<usize>) -> bool {
         let Some(m) = m else { return true };
-        let carrier = &c.lines()[m];
-        on_frame.iter().all(|need| match need {
+        let carrier = &self.c.lines()[m];
+        let slack = 4.0 * self.tc.eps;
+        self.on_frame.iter().all(|need| match need {
             Need::Segment(p, q, _, w, _) => {
                 let (t0, t1) = (carrier.dir.dot(t.apply(*p)), carrier.dir.dot(t.apply(*q)));
-                super::index::covers(&carrier.runs, t0.min(t1), t0.max(t1), *w, slack)
+                covers(&carrier.runs, t0.min(t1), t0.max(t1), *w, slack)
             }
             _ => true,
         })
-    };
-    // Symmetries of the left side: once one transformation of a subshape is verified, the
-    // others follow as t∘s without verifying them again.
-    let syms = match fr {
-        Frame::OnLine { .. } | Frame::Pair { .. } if !self_search => {
-            symmetries(a, &reg_a, &ta, group)
-        }
-        _ => Vec::new(),
-    };
-    let (fa1, fa2) = match fr {
-        Frame::OnLine { a1, a2, .. } | Frame::Pair { a1, a2 } => (a1, a2),
-        Frame::PointDir { a1, .. } => (a1, usize::MAX),
-    };
-    let k_reg = reg_a.points.len();
-    let mut found = Found {
-        items: Vec::new(),
-        ids: Vec::new(),
-        done: Done::new(reg_c.points.len()),
-    };
-    let try_pair = |c1: usize,
-                    c2: usize,
-                    a1: &RegPoint,
-                    a2: &RegPoint,
-                    m: Option<usize>,
-                    found: &mut Found| {
-        let (p1, p2) = (reg_c.points[c1].pos, reg_c.points[c2].pos);
-        let k = (p2 - p1).length() / (a2.pos - a1.pos).length();
-        if !group.allows_scale(k, rel) {
+    }
+
+    /// The frame's two points onto `c1`, `c2` (on carrier `m` when the frame is on a line):
+    /// verify, record, and expand by the symmetries of `A`.
+    fn try_pair(&self, c1: usize, c2: usize, m: Option<usize>, out: &mut Found) {
+        let Some((fa1, fa2)) = self.fr.pair() else {
+            return;
+        };
+        let (a1, a2) = (self.reg_a.points[fa1].pos, self.reg_a.points[fa2].pos);
+        let (p1, p2) = (self.reg_c.points[c1].pos, self.reg_c.points[c2].pos);
+        let k = (p2 - p1).length() / (a2 - a1).length();
+        if !self.group.allows_scale(k) || k * self.feature <= MIN_IMAGE * self.tc.eps {
             return;
         }
-        for &refl in reflections {
-            if found.done.contains(c1 as u32, c2 as u32, refl) {
+        for &refl in self.reflections {
+            if self.done.contains(c1 as u32, c2 as u32, refl) {
                 continue;
             }
-            let Some(t) = Similarity::from_pairs(a1.pos, a2.pos, p1, p2, refl) else {
+            let Some(t) = Similarity::from_pairs(a1, a2, p1, p2, refl) else {
                 continue;
             };
-            if !(frame_ok(&t, m) && verify(&t, &needs, &idx)) {
+            if !(self.frame_ok(&t, m) && verify(&t, &self.needs, &self.idx, true)) {
                 continue;
             }
-            let start = found.ids.len();
-            for j in 0..k_reg {
-                let id = if j == fa1 {
-                    c1 as u32
-                } else if j == fa2 {
-                    c2 as u32
-                } else {
-                    lookup
-                        .find(t.apply(reg_a.points[j].pos))
-                        .unwrap_or(u32::MAX)
-                };
-                found.ids.push(id);
-            }
-            found.items.push((t, c1 as u32, c2 as u32, refl));
-            if found.ids[start..].contains(&u32::MAX) {
+            // Marked, so that no symmetric image of a later root repeats it.
+            self.done.insert(c1 as u32, c2 as u32, refl);
+            let root = out.push_root(t, self.image_ids(&t, &[(fa1, c1), (fa2, c2)]));
+            out.items.push(Item {
+                tie: [c1 as u32, c2 as u32, refl as u32],
+                root,
+            });
+            if !self.expand || out.root_ids(root).contains(&u32::MAX) {
                 continue;
             }
-            for (sym, perm) in &syms {
-                let u = t.then_after(sym);
-                let (d1, d2) = (found.ids[start + perm[fa1]], found.ids[start + perm[fa2]]);
-                if found.done.insert(d1, d2, u.is_reflection()) {
-                    for &j in perm {
-                        let id = found.ids[start + j];
-                        found.ids.push(id);
-                    }
-                    found.items.push((u, d1, d2, u.is_reflection()));
+            // `t∘s` for each symmetry `s` gives the same subshape and needs no verification;
+            // it is built from its own frame, as a direct verification would build it, so
+            // every transformation comes out the same whichever way it was reached.
+            for sym in self.syms {
+                let Some(perm) = &sym.perm else { continue };
+                let ids = out.root_ids(root);
+                let (d1, d2) = (ids[perm[fa1]], ids[perm[fa2]]);
+                let r = refl != sym.s.is_reflection();
+                if d1 != d2 && self.done.insert(d1, d2, r) {
+                    out.items.push(Item {
+                        tie: [d1, d2, r as u32],
+                        root,
+                    });
                 }
             }
         }
-    };
-    match fr {
-        Frame::OnLine { line, a1, a2 } => {
-            let (ra1, ra2) = (&reg_a.points[a1], &reg_a.points[a2]);
-            let label = &a.lines()[line].label;
-            let da = (ra2.pos - ra1.pos).length();
-            for (m, on) in reg_c.on_line.iter().enumerate() {
-                if &c.lines()[m].label != label {
-                    continue;
-                }
-                let dir = c.lines()[m].dir;
-                let ts: Vec<f64> = on.iter().map(|&k| reg_c.points[k].pos.dot(dir)).collect();
-                for (i, &c1) in on.iter().enumerate() {
-                    if !ra1.fits_into(&reg_c.points[c1]) {
+    }
+
+    /// The design's registration point each of `A`'s lands on under `t` (`u32::MAX` when
+    /// none), with some already known.
+    fn image_ids(&self, t: &Similarity, known: &[(usize, usize)]) -> Vec<u32> {
+        self.reg_a
+            .points
+            .iter()
+            .enumerate()
+            .map(|(j, p)| match known.iter().find(|(a, _)| *a == j) {
+                Some(&(_, c)) => c as u32,
+                None => self.lookup.find(t.apply(p.pos)).unwrap_or(u32::MAX),
+            })
+            .collect()
+    }
+
+    /// The transformation of an item: for a pair frame rebuilt from the frame's images, as a
+    /// verification builds it, so it comes out the same whichever way it was reached; else
+    /// its root's (`roots` holds the root, or all of them).
+    fn transform(&self, it: &Item, roots: &[Similarity]) -> Similarity {
+        let root = roots.get(it.root as usize).or(roots.first());
+        match self.fr.pair() {
+            Some((fa1, fa2)) => {
+                let (a1, a2) = (self.reg_a.points[fa1].pos, self.reg_a.points[fa2].pos);
+                let [c1, c2, refl] = it.tie;
+                let (p1, p2) = (
+                    self.reg_c.points[c1 as usize].pos,
+                    self.reg_c.points[c2 as usize].pos,
+                );
+                Similarity::from_pairs(a1, a2, p1, p2, refl == 1)
+                    .or(root.copied())
+                    .unwrap_or_default()
+            }
+            None => root.copied().unwrap_or_default(),
+        }
+    }
+
+    /// Record a transformation found without expansion (its own subshape until the classes
+    /// are decided).
+    fn record(&self, t: Similarity, tie: [u32; 3], out: &mut Found) {
+        let root = out.push_root(t, self.image_ids(&t, &[]));
+        out.items.push(Item { tie, root });
+    }
+
+    /// One registration point and a line: the point onto `c1`, the line onto a carrier of
+    /// `C` (through `c1` when the line passes through the point).
+    fn point_dir_candidates(
+        &self,
+        c1: usize,
+        a1: usize,
+        line: usize,
+        circle: Option<usize>,
+        out: &mut Found,
+    ) {
+        let ra1: &RegPoint = &self.reg_a.points[a1];
+        let rp = &self.reg_c.points[c1];
+        if !ra1.fits_into(rp) {
+            return;
+        }
+        let l = &self.a.lines()[line];
+        let through = (DVec2::new(-l.dir.y, l.dir.x).dot(ra1.pos - l.base)).abs() <= self.ta.eps;
+        let scales: Vec<f64> = match (self.group.kind, circle) {
+            (GroupKind::Isometry, _) => vec![1.0],
+            (_, Some(ci)) => self
+                .idx
+                .circles_at(rp.pos)
+                .into_iter()
+                .map(|k| self.c.circles()[k].radius / self.a.circles()[ci].radius)
+                .filter(|&k| self.group.allows_scale(k))
+                .collect(),
+            (_, None) => Vec::new(),
+        };
+        let all: Vec<usize>;
+        let candidates = if through {
+            &rp.lines
+        } else {
+            all = (0..self.c.lines().len()).collect();
+            &all
+        };
+        for &m in candidates {
+            let d = self.c.lines()[m].dir;
+            for (si, sign) in [1.0, -1.0].into_iter().enumerate() {
+                for (ki, &k) in scales.iter().enumerate() {
+                    if k * self.feature <= MIN_IMAGE * self.tc.eps {
                         continue;
                     }
-                    if group.kind == GroupKind::Isometry {
-                        // Only the points at the frame's length along the carrier.
-                        for target in [ts[i] - da, ts[i] + da] {
-                            let lo = ts.partition_point(|&t| t < target - 4.0 * tc.eps);
-                            for j in lo..ts.len() {
-                                if ts[j] > target + 4.0 * tc.eps {
-                                    break;
-                                }
-                                if j != i && ra2.fits_into(&reg_c.points[on[j]]) {
-                                    try_pair(c1, on[j], ra1, ra2, Some(m), &mut found);
-                                }
-                            }
-                        }
-                    } else {
-                        for (j, &c2) in on.iter().enumerate() {
-                            if j != i && ra2.fits_into(&reg_c.points[c2]) {
-                                try_pair(c1, c2, ra1, ra2, Some(m), &mut found);
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        Frame::Pair { a1, a2 } => {
-            let (ra1, ra2) = (&reg_a.points[a1], &reg_a.points[a2]);
-            for c1 in 0..reg_c.points.len() {
-                if !ra1.fits_into(&reg_c.points[c1]) {
-                    continue;
-                }
-                for c2 in 0..reg_c.points.len() {
-                    if c2 != c1 && ra2.fits_into(&reg_c.points[c2]) {
-                        try_pair(c1, c2, ra1, ra2, None, &mut found);
-                    }
-                }
-            }
-        }
-        Frame::PointDir { a1, line, circle } => {
-            let ra1 = &reg_a.points[a1];
-            let l = &a.lines()[line];
-            // The image of the line is a carrier of the design: through c1 when the line passes
-            // through the frame point, otherwise any carrier.
-            let through = (DVec2::new(-l.dir.y, l.dir.x).dot(ra1.pos - l.base)).abs() <= ta.eps;
-            let all: Vec<usize> = (0..c.lines().len()).collect();
-            for (c1, rp) in reg_c.points.iter().enumerate() {
-                if !ra1.fits_into(rp) {
-                    continue;
-                }
-                let scales: Vec<f64> = match (group.kind, circle) {
-                    (GroupKind::Isometry, _) => vec![1.0],
-                    (GroupKind::Similarity, Some(ci)) => idx
-                        .circles_at(rp.pos)
-                        .into_iter()
-                        .map(|k| c.circles()[k].radius / a.circles()[ci].radius)
-                        .filter(|&k| group.allows_scale(k, rel))
-                        .collect(),
-                    (GroupKind::Similarity, None) => Vec::new(),
-                };
-                let candidates = if through { &rp.lines } else { &all };
-                for &m in candidates {
-                    let d = c.lines()[m].dir;
-                    for sign in [1.0, -1.0] {
-                        for &k in &scales {
-                            for &refl in reflections {
-                                let a2 = ra1.pos + l.dir;
-                                let c2 = rp.pos + sign * k * d;
-                                if let Some(t) =
-                                    Similarity::from_pairs(ra1.pos, a2, rp.pos, c2, refl)
-                                {
-                                    if verify(&t, &needs, &idx) {
-                                        let ids: Vec<u32> = reg_a
-                                            .points
-                                            .iter()
-                                            .map(|p| {
-                                                lookup.find(t.apply(p.pos)).unwrap_or(u32::MAX)
-                                            })
-                                            .collect();
-                                        found.push(t, c1 as u32, m as u32, refl, &ids);
-                                    }
-                                }
-                            }
+                    for &refl in self.reflections {
+                        let c2 = rp.pos + sign * k * d;
+                        let Some(t) =
+                            Similarity::from_pairs(ra1.pos, ra1.pos + l.dir, rp.pos, c2, refl)
+                        else {
+                            continue;
+                        };
+                        if verify(&t, &self.needs, &self.idx, true) {
+                            let extra = ((ki as u32) << 2) | ((si as u32) << 1) | refl as u32;
+                            self.record(t, [c1 as u32, m as u32, extra], out);
                         }
                     }
                 }
             }
         }
     }
-    Ok(order(found, k_reg, tc.eps))
+
+    /// Affine: the frame's first point onto `c1`, its carriers onto carriers through `c1`
+    /// and its other two points along them (or, without carriers, onto any two points).
+    fn triple_candidates(
+        &self,
+        c1: usize,
+        a: [usize; 3],
+        lines: Option<(usize, usize)>,
+        out: &mut Found,
+    ) {
+        let ra: [&RegPoint; 3] = a.map(|i| &self.reg_a.points[i]);
+        let rc1 = &self.reg_c.points[c1];
+        if !ra[0].fits_into(rc1) {
+            return;
+        }
+        let mut try3 = |c2: usize, c3: usize| {
+            if c2 == c1 || c3 == c1 || c2 == c3 {
+                return;
+            }
+            let pa = ra.map(|p| p.pos);
+            let pc = [c1, c2, c3].map(|i| self.reg_c.points[i].pos);
+            if let Some(t) = affine::from_triples(pa, pc) {
+                if (self.group.reflections || !t.is_reflection())
+                    && self.big_enough(&t, pa)
+                    && verify(&t, &self.needs, &self.idx, false)
+                {
+                    self.record(t, [c1 as u32, c2 as u32, c3 as u32], out);
+                }
+            }
+        };
+        match lines {
+            Some((l1, l2)) => {
+                let (label1, label2) = (&self.a.lines()[l1].label, &self.a.lines()[l2].label);
+                for &m1 in &rc1.lines {
+                    if &self.c.lines()[m1].label != label1 {
+                        continue;
+                    }
+                    for &m2 in &rc1.lines {
+                        if m2 == m1 || &self.c.lines()[m2].label != label2 {
+                            continue;
+                        }
+                        for &c2 in &self.reg_c.on_line[m1] {
+                            if !ra[1].fits_into(&self.reg_c.points[c2]) {
+                                continue;
+                            }
+                            for &c3 in &self.reg_c.on_line[m2] {
+                                if ra[2].fits_into(&self.reg_c.points[c3]) {
+                                    try3(c2, c3);
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            None => {
+                let n = self.reg_c.points.len();
+                for c2 in 0..n {
+                    if !ra[1].fits_into(&self.reg_c.points[c2]) {
+                        continue;
+                    }
+                    for c3 in 0..n {
+                        if ra[2].fits_into(&self.reg_c.points[c3]) {
+                            try3(c2, c3);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Linear: the frame's two points onto `c1` and any other point, the origin fixed.
+    fn origin_candidates(&self, c1: usize, a1: usize, a2: usize, out: &mut Found) {
+        let (ra1, ra2) = (&self.reg_a.points[a1], &self.reg_a.points[a2]);
+        if !ra1.fits_into(&self.reg_c.points[c1]) {
+            return;
+        }
+        for c2 in 0..self.reg_c.points.len() {
+            if c2 == c1 || !ra2.fits_into(&self.reg_c.points[c2]) {
+                continue;
+            }
+            let pa = [DVec2::ZERO, ra1.pos, ra2.pos];
+            let pc = [
+                DVec2::ZERO,
+                self.reg_c.points[c1].pos,
+                self.reg_c.points[c2].pos,
+            ];
+            if let Some(t) = affine::from_triples(pa, pc) {
+                if (self.group.reflections || !t.is_reflection())
+                    && self.big_enough(&t, pa)
+                    && verify(&t, &self.needs, &self.idx, false)
+                {
+                    self.record(t, [c1 as u32, c2 as u32, 0], out);
+                }
+            }
+        }
+    }
+
+    /// Whether the images of `A`'s registration points under an affine `t` stay apart, and
+    /// off one line: a map that squashes `A` flat is no match.
+    fn big_enough(&self, t: &Similarity, frame: [DVec2; 3]) -> bool {
+        let img: Vec<DVec2> = self.reg_a.points.iter().map(|p| t.apply(p.pos)).collect();
+        let min = MIN_IMAGE * self.tc.eps;
+        let [p, q, r] = frame.map(|x| t.apply(x));
+        let longest = (q - p).length().max((r - q).length()).max((p - r).length());
+        (q - p).perp_dot(r - p).abs() > min * longest
+            && img
+                .iter()
+                .enumerate()
+                .all(|(i, p)| img[i + 1..].iter().all(|q| (*p - *q).length() > min))
+    }
 }
 
-fn same_key(a: &[u32], b: &[u32]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y)
-}
-
-/// Whether two transformations are the same within the tolerance (`eps` at the design's size).
-fn same_transform(s: &Similarity, t: &Similarity, eps: f64) -> bool {
-    let k = s.scale_factor().max(t.scale_factor());
-    (s.m - t.m)
-        .abs()
-        .to_cols_array()
-        .iter()
-        .all(|&x| x <= 1e-9 * k)
-        && (s.t - t.t).length() <= eps
-}
-
-/// Transformations found so far, with the design's registration point that each of `A`'s
-/// registration points lands on.
-struct Found {
-    items: Vec<(Similarity, u32, u32, bool)>,
-    ids: Vec<u32>,
-    done: Done,
-}
-
-/// The frames `(c1, c2, reflection)` already accounted for: a bitmap when the design has few
-/// enough registration points (its zeroed pages cost nothing until touched), else a hash set.
+/// The frames `(c1, c2, reflection)` reached by expansion, shared by the parallel chunks: a
+/// bitmap when the design has few enough registration points (its zeroed pages cost nothing
+/// until touched), else a locked set. A frame is only ever skipped because a verified
+/// transformation's symmetric image already took it, so whether a frame is in the result does
+/// not depend on which chunk came first.
 enum Done {
-    Bits { bits: Vec<u64>, n: usize },
-    Set(HashSet<u64, BuildHasherDefault<CellHasher>>),
+    Bits { bits: Vec<AtomicU64>, n: usize },
+    Set(Mutex<HashSet<u64>>),
 }
 
 impl Done {
@@ -557,11 +687,11 @@ impl Done {
         let slots = points.saturating_mul(points).saturating_mul(2);
         if slots <= 1 << 31 {
             Done::Bits {
-                bits: vec![0; slots.div_ceil(64)],
+                bits: (0..slots.div_ceil(64)).map(|_| AtomicU64::new(0)).collect(),
                 n: points,
             }
         } else {
-            Done::Set(HashSet::default())
+            Done::Set(Mutex::new(HashSet::new()))
         }
     }
 
@@ -569,130 +699,35 @@ impl Done {
         (c1 as usize * n + c2 as usize) * 2 + refl as usize
     }
 
+    fn key(c1: u32, c2: u32, refl: bool) -> u64 {
+        ((c1 as u64) << 33) | ((c2 as u64) << 1) | refl as u64
+    }
+
     fn contains(&self, c1: u32, c2: u32, refl: bool) -> bool {
         match self {
             Done::Bits { bits, n } => {
                 let i = Self::slot(*n, c1, c2, refl);
-                bits[i / 64] >> (i % 64) & 1 == 1
+                bits[i / 64].load(Ordering::Relaxed) >> (i % 64) & 1 == 1
             }
-            Done::Set(set) => set.contains(&tie_key(c1, c2, refl)),
+            Done::Set(set) => set
+                .lock()
+                .map(|s| s.contains(&Self::key(c1, c2, refl)))
+                .unwrap_or(false),
         }
     }
 
     /// Mark; `false` when it was marked already.
-    fn insert(&mut self, c1: u32, c2: u32, refl: bool) -> bool {
+    fn insert(&self, c1: u32, c2: u32, refl: bool) -> bool {
         match self {
             Done::Bits { bits, n } => {
                 let i = Self::slot(*n, c1, c2, refl);
-                let fresh = bits[i / 64] >> (i % 64) & 1 == 0;
-                bits[i / 64] |= 1 << (i % 64);
-                fresh
+                let old = bits[i / 64].fetch_or(1 << (i % 64), Ordering::Relaxed);
+                old >> (i % 64) & 1 == 0
             }
-            Done::Set(set) => set.insert(tie_key(c1, c2, refl)),
+            Done::Set(set) => set
+                .lock()
+                .map(|mut s| s.insert(Self::key(c1, c2, refl)))
+                .unwrap_or(true),
         }
-    }
-}
-
-impl Found {
-    fn push(&mut self, t: Similarity, c1: u32, c2: u32, refl: bool, ids: &[u32]) {
-        self.items.push((t, c1, c2, refl));
-        self.ids.extend_from_slice(ids);
-    }
-}
-
-fn tie_key(c1: u32, c2: u32, refl: bool) -> u64 {
-    ((c1 as u64) << 33) | ((c2 as u64) << 1) | refl as u64
-}
-
-/// The symmetries of `a` within the group (other than the identity), each with the permutation
-/// it makes of `a`'s registration points.
-fn symmetries(
-    a: &Shape,
-    reg_a: &Registration,
-    ta: &Tol,
-    group: &Group,
-) -> Vec<(Similarity, Vec<usize>)> {
-    let Ok(m) = find_matches_in(a, a, group, true) else {
-        return Vec::new();
-    };
-    let lookup = PointLookup::new(reg_a, ta);
-    let mut out = Vec::new();
-    for s in m.transforms {
-        if (s.scale_factor() - 1.0).abs() > 1e-6 {
-            continue;
-        }
-        let perm: Option<Vec<usize>> = reg_a
-            .points
-            .iter()
-            .map(|p| lookup.find(s.apply(p.pos)).map(|i| i as usize))
-            .collect();
-        let Some(perm) = perm else {
-            // A symmetry that does not permute the registration points: do without them all.
-            return Vec::new();
-        };
-        if perm.iter().enumerate().all(|(i, &j)| i == j) {
-            continue;
-        }
-        out.push((s, perm));
-    }
-    out
-}
-
-/// Canonical order and subshape classes. Two transformations give the same subshape when they
-/// map `A`'s registration points onto the same set of the design's registration points; the
-/// design's points are numbered, so classes are found by exact integer keys, not float hashing.
-fn order(found: Found, k: usize, eps: f64) -> Matches {
-    let Found {
-        items: found, ids, ..
-    } = found;
-    let mut keys = ids;
-    for chunk in keys.chunks_mut(k.max(1)) {
-        chunk.sort_unstable();
-    }
-    let key = |i: usize| &keys[i * k..(i + 1) * k];
-    let tie =
-        |i: usize| ((found[i].1 as u64) << 33) | ((found[i].2 as u64) << 1) | found[i].3 as u64;
-    let ids: Vec<usize> = if k <= 4 {
-        // Pack the key into one integer: one comparison per step of the sort.
-        let mut packed: Vec<(u128, u64, usize)> = (0..found.len())
-            .map(|i| {
-                let mut p = 0u128;
-                for j in 0..4 {
-                    p = (p << 32) | key(i).get(j).copied().unwrap_or(0) as u128;
-                }
-                (p, tie(i), i)
-            })
-            .collect();
-        packed.sort_unstable();
-        packed.into_iter().map(|(_, _, i)| i).collect()
-    } else {
-        let mut ids: Vec<usize> = (0..found.len()).collect();
-        ids.sort_unstable_by(|&i, &j| key(i).cmp(key(j)).then(tie(i).cmp(&tie(j))));
-        ids
-    };
-    let mut transforms = Vec::with_capacity(found.len());
-    let mut subshape_of = Vec::with_capacity(found.len());
-    let mut subshapes = 0usize;
-    let mut class_start = 0usize;
-    for (n, &i) in ids.iter().enumerate() {
-        if n == 0 || !same_key(key(i), key(ids[n - 1])) {
-            subshapes += 1;
-            class_start = transforms.len();
-        }
-        // Identical transformations found through different frames are one match.
-        let t = found[i].0;
-        if transforms[class_start..]
-            .iter()
-            .any(|s| same_transform(s, &t, eps))
-        {
-            continue;
-        }
-        transforms.push(t);
-        subshape_of.push(subshapes - 1);
-    }
-    Matches {
-        transforms,
-        subshape_of,
-        subshapes,
     }
 }

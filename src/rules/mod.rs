@@ -1,10 +1,16 @@
 //! Shape rules `lhs => rhs`: emergent subshape matching, application, derivations.
 
+mod classes;
+mod frame;
+pub mod group;
 pub mod index;
 pub mod matcher;
 pub mod registration;
+pub mod symmetry;
 
-pub use matcher::{check_determinate, find_matches, Group, GroupKind, Indeterminate, Matches};
+pub use group::{Group, GroupKind, Indeterminate};
+pub use matcher::{check_determinate, find_matches, Matches};
+pub use symmetry::{results_per_subshape, symmetries_in};
 
 use crate::geom::Similarity;
 use crate::shape::Shape;

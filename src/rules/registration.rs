@@ -57,48 +57,46 @@ struct Raw {
     lines: [Option<usize>; 2],
 }
 
+/// The registration points of `shape`, in canonical order: columns of equal x (within the
+/// tolerance) from left to right, each from bottom to top. The order depends on the positions
+/// only up to the tolerance, so two builds of one maximal shape number their points alike.
 pub fn registration(shape: &Shape, tol: &Tol) -> Registration {
+    let mut points = cluster(raw_points(shape, tol), tol);
+    attach_lines(&mut points, shape, tol);
+    let on_line = points_on_lines(&points, shape);
+    Registration { points, on_line }
+}
+
+/// Every intersection of carriers, every centre and every labelled point, before
+/// deduplication.
+fn raw_points(shape: &Shape, tol: &Tol) -> Vec<Raw> {
     let lines = shape.lines();
     let circles = shape.circles();
     let mut raw: Vec<Raw> = Vec::new();
+    let plain = |pos, kind, lines| Raw {
+        pos,
+        kind,
+        label: None,
+        lines,
+    };
     for i in 0..lines.len() {
         for j in i + 1..lines.len() {
             let (a, b) = (&lines[i], &lines[j]);
             if let Some(p) = intersect::line_line(a.base, a.dir, b.base, b.dir, tol) {
-                raw.push(Raw {
-                    pos: p,
-                    kind: kind::LINE_LINE,
-                    label: None,
-                    lines: [Some(i), Some(j)],
-                });
+                raw.push(plain(p, kind::LINE_LINE, [Some(i), Some(j)]));
             }
         }
         for c in circles {
             for p in intersect::line_circle(lines[i].base, lines[i].dir, c.center, c.radius, tol) {
-                raw.push(Raw {
-                    pos: p,
-                    kind: kind::LINE_CIRCLE,
-                    label: None,
-                    lines: [Some(i), None],
-                });
+                raw.push(plain(p, kind::LINE_CIRCLE, [Some(i), None]));
             }
         }
     }
     for (i, c) in circles.iter().enumerate() {
-        raw.push(Raw {
-            pos: c.center,
-            kind: kind::CENTER,
-            label: None,
-            lines: [None, None],
-        });
+        raw.push(plain(c.center, kind::CENTER, [None, None]));
         for d in &circles[i + 1..] {
             for p in intersect::circle_circle(c.center, c.radius, d.center, d.radius, tol) {
-                raw.push(Raw {
-                    pos: p,
-                    kind: kind::CIRCLE_CIRCLE,
-                    label: None,
-                    lines: [None, None],
-                });
+                raw.push(plain(p, kind::CIRCLE_CIRCLE, [None, None]));
             }
         }
     }
@@ -112,7 +110,13 @@ pub fn registration(shape: &Shape, tol: &Tol) -> Registration {
             });
         }
     }
-    // Deduplicate: sort by x, cluster, then by y within each cluster.
+    raw
+}
+
+/// Deduplicate within the tolerance: sort by x, cut into columns where x jumps by more than
+/// `eps`, then sort each column by y and merge runs closer than `eps`. The result stays in
+/// that (column, y) order.
+fn cluster(mut raw: Vec<Raw>, tol: &Tol) -> Vec<RegPoint> {
     raw.sort_by(|a, b| {
         a.pos
             .x
@@ -159,10 +163,14 @@ pub fn registration(shape: &Shape, tol: &Tol) -> Registration {
         }
         start = end;
     }
-    // Labelled points and centres that lie on a line carrier belong to it too.
-    for rp in &mut points {
+    points
+}
+
+/// Labelled points and centres that lie on a line carrier belong to it too.
+fn attach_lines(points: &mut [RegPoint], shape: &Shape, tol: &Tol) {
+    for rp in points {
         if rp.kinds & (kind::LABEL | kind::CENTER | kind::CIRCLE_CIRCLE) != 0 {
-            for (i, l) in lines.iter().enumerate() {
+            for (i, l) in shape.lines().iter().enumerate() {
                 let n = DVec2::new(-l.dir.y, l.dir.x);
                 if (n.dot(rp.pos - l.base)).abs() <= tol.eps {
                     rp.lines.push(i);
@@ -172,12 +180,11 @@ pub fn registration(shape: &Shape, tol: &Tol) -> Registration {
         rp.lines.sort_unstable();
         rp.lines.dedup();
     }
-    points.sort_by(|a, b| {
-        a.pos
-            .x
-            .total_cmp(&b.pos.x)
-            .then(a.pos.y.total_cmp(&b.pos.y))
-    });
+}
+
+/// For each line carrier, the points on it, sorted along it.
+fn points_on_lines(points: &[RegPoint], shape: &Shape) -> Vec<Vec<usize>> {
+    let lines = shape.lines();
     let mut on_line: Vec<Vec<usize>> = vec![Vec::new(); lines.len()];
     for (k, rp) in points.iter().enumerate() {
         for &i in &rp.lines {
@@ -188,7 +195,7 @@ pub fn registration(shape: &Shape, tol: &Tol) -> Registration {
         let d = lines[i].dir;
         v.sort_by(|&a, &b| points[a].pos.dot(d).total_cmp(&points[b].pos.dot(d)));
     }
-    Registration { points, on_line }
+    on_line
 }
 
 /// A fast hasher for small integer keys (grid cells); std's SipHash guards against hostile

@@ -248,6 +248,9 @@ fn reduce_lines(pieces: &mut [LinePiece], op: Op, tol: &Tol) -> Vec<LineCarrier>
             .then(p.tag.cmp(&q.tag))
     };
     pieces.sort_unstable_by(full_cmp);
+    if fold_across_wrap(pieces, tol.angle()) {
+        pieces.sort_unstable_by(full_cmp);
+    }
     let mut out = Vec::new();
     let bundles = runs_by(
         pieces.len(),
@@ -290,6 +293,41 @@ fn reduce_lines(pieces: &mut [LinePiece], op: Op, tol: &Tol) -> Vec<LineCarrier>
         }
     }
     out
+}
+
+/// Directions are folded at angle 0 (mod π), so pieces of one line jittered across the fold
+/// sit at both ends of the sort. When a label's directions chain across the fold, move the
+/// fold into their widest gap: the pieces above that gap turn round (θ − π) to the front.
+/// Returns whether any piece turned. `pieces` is sorted by (label, θ).
+fn fold_across_wrap(pieces: &mut [LinePiece], tol: f64) -> bool {
+    let mut turned = false;
+    let mut start = 0;
+    while start < pieces.len() {
+        let mut end = start + 1;
+        while end < pieces.len() && pieces[end].label == pieces[start].label {
+            end += 1;
+        }
+        let group = &mut pieces[start..end];
+        let wrap = group[0].theta + PI - group[group.len() - 1].theta;
+        if group.len() > 1 && wrap <= tol {
+            let (gap, at) = (1..group.len())
+                .map(|i| (group[i].theta - group[i - 1].theta, i))
+                .fold(
+                    (wrap, group.len()),
+                    |best, g| if g.0 > best.0 { g } else { best },
+                );
+            if gap > tol {
+                for p in &mut group[at..] {
+                    p.theta -= PI;
+                    std::mem::swap(&mut p.a, &mut p.b);
+                    p.c = -p.c;
+                    turned = true;
+                }
+            }
+        }
+        start = end;
+    }
+    turned
 }
 
 fn reduce_circles(pieces: &mut [CirclePiece], op: Op, tol: &Tol) -> Vec<CircleCarrier> {

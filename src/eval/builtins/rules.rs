@@ -72,13 +72,7 @@ fn subshapes(_: &mut Interp, a: &Args) -> R {
 
 /// One transformation per distinct subshape: the first of each, in canonical order.
 pub fn first_of_each(m: &Matches) -> Vec<crate::geom::Similarity> {
-    let mut out = Vec::with_capacity(m.subshapes);
-    for (i, t) in m.transforms.iter().enumerate() {
-        if i == 0 || m.subshape_of[i] != m.subshape_of[i - 1] {
-            out.push(*t);
-        }
-    }
-    out
+    m.first_of_each()
 }
 
 fn no_match(a: &Args, rule: &Rule) -> Diagnostic {
@@ -142,15 +136,37 @@ fn apply(_: &mut Interp, a: &Args) -> R {
     Ok(Value::shape(apply_once(&design, &rule.lhs, &rule.rhs, t)))
 }
 
-/// `apply_all(rule, shape)`: every distinct match at once, on the same shape.
+/// `apply_all(rule, shape, each)`: matches at once, on the same shape. `each: "subshape"`
+/// (the default) applies one transformation per distinct subshape, the first in canonical
+/// order; `each: "transformation"` applies under every transformation.
 fn apply_all(_: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
     let design = a.shape(1)?;
+    let every = if a.has(2) {
+        match a.string(2)?.as_ref() {
+            "subshape" => false,
+            "transformation" => true,
+            other => {
+                return Err(a.error(
+                    2,
+                    RANGE,
+                    format!("`each` is \"subshape\" or \"transformation\", found \"{other}\""),
+                )
+                .with_help("\"subshape\" applies once per distinct part, \"transformation\" under every matching transformation"))
+            }
+        }
+    } else {
+        false
+    };
     let m = matches_of(a, &rule, &design, 1)?;
     if m.transforms.is_empty() {
         return Err(no_match(a, &rule));
     }
-    let ts = first_of_each(&m);
+    let ts = if every {
+        m.transforms.clone()
+    } else {
+        m.first_of_each()
+    };
     Ok(Value::shape(apply_parallel(
         &design, &rule.lhs, &rule.rhs, &ts,
     )))
@@ -286,7 +302,7 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "matches", params: &[req("rule", Ty::Any), req("shape", Ty::Shape)], variadic: false, ret: Ty::List, doc: "the matched part for every transformation that embeds the rule's left side, in canonical order", run: matches },
     Builtin { name: "subshapes", params: &[req("rule", Ty::Any), req("shape", Ty::Shape)], variadic: false, ret: Ty::List, doc: "the distinct parts the rule's left side matches", run: subshapes },
     Builtin { name: "apply", params: &[req("rule", Ty::Any), req("shape", Ty::Shape), opt("k", Ty::Number)], variadic: false, ret: Ty::Shape, doc: "apply match k (default 0): (C − t(lhs)) + t(rhs)", run: apply },
-    Builtin { name: "apply_all", params: &[req("rule", Ty::Any), req("shape", Ty::Shape)], variadic: false, ret: Ty::Shape, doc: "apply every distinct match at once, on the same shape", run: apply_all },
+    Builtin { name: "apply_all", params: &[req("rule", Ty::Any), req("shape", Ty::Shape), opt("each", Ty::Str)], variadic: false, ret: Ty::Shape, doc: "apply matches at once, on the same shape: `each` \"subshape\" (default: the first transformation of each distinct subshape) or \"transformation\" (every one)", run: apply_all },
     Builtin { name: "repeat", params: &[req("rule", Ty::Any), req("shape", Ty::Shape), opt("limit", Ty::Number)], variadic: false, ret: Ty::Shape, doc: "apply the first match until there is none (at most `limit` steps, default 100)", run: repeat },
     Builtin { name: "apply_random", params: &[req("rule", Ty::Any), req("shape", Ty::Shape), req("seed", Ty::Number)], variadic: false, ret: Ty::Shape, doc: "apply a match chosen by the seed (the same seed, the same match)", run: apply_random },
     Builtin { name: "derive", params: &[req("shape", Ty::Shape), req("rules", Ty::List), opt("mode", Ty::Str), opt("seed", Ty::Number)], variadic: false, ret: Ty::Any, doc: "apply the rules in order, one step each, recording the derivation; `mode` \"first\" or \"random\"", run: derive },
