@@ -158,6 +158,10 @@ enum ReaderArg {
 enum GroupArg {
     Isometry,
     Similarity,
+    /// Lines and labelled points only.
+    Affine,
+    /// Affine maps fixing the origin; lines and labelled points only.
+    Linear,
 }
 
 fn main() -> ExitCode {
@@ -190,6 +194,8 @@ fn main() -> ExitCode {
                 let kind = match group {
                     GroupArg::Isometry => mgr::rules::GroupKind::Isometry,
                     GroupArg::Similarity => mgr::rules::GroupKind::Similarity,
+                    GroupArg::Affine => mgr::rules::GroupKind::Affine,
+                    GroupArg::Linear => mgr::rules::GroupKind::Linear,
                 };
                 let group = mgr::rules::Group {
                     kind,
