@@ -52,10 +52,8 @@ pub fn run(path: &Path, out: &Path, color: bool) -> ExitCode {
         Ok(f) => f,
         Err(d) => return exit(report(&[d], color)),
     };
-    let outcome = eval::run_source(&file, Loader::default());
-    for line in &outcome.printed {
-        println!("{line}");
-    }
+    let outcome =
+        eval::run_source_printing(&file, Loader::default(), Some(Box::new(std::io::stdout())));
     if report(&outcome.diagnostics, color) {
         return ExitCode::FAILURE;
     }
@@ -130,6 +128,11 @@ pub fn match_files(
             "mgr::rule::empty-design",
             format!("`{}` is empty: there is nothing to match", design.display()),
         );
+        return exit(report(&[d], color));
+    }
+    if let Err(why) = crate::rules::budget::check(&a, &c) {
+        let d = Diagnostic::error(crate::eval::builtins::rules::TOO_LARGE, why)
+            .with_help("match in a smaller part of the design, or with a smaller left side");
         return exit(report(&[d], color));
     }
     let m = match crate::rules::find_matches(&a, &c, &group) {
@@ -266,12 +269,23 @@ fn sim_inner(req: &SimRequest) -> Result<(), Diagnostic> {
     }
     let file = load(req.gcode)?;
     let path = gread::read_gcode_named(&file.name, &file.text, &tools, stock.clone())?;
-    let mut stone = Stone::new(
+    let limit = req.memory_limit_mib.saturating_mul(1 << 20);
+    let reads = crate::stone::Reads {
+        json: req.json,
+        height_map: req.heightmap.is_some(),
+        png: req.png.is_some(),
+        stl: req.stl.is_some(),
+    };
+    let raise = "pass a coarser `--resolution` or a larger `--memory-limit` (MiB)";
+    Stone::check_peak(
         &stock,
         req.resolution,
-        req.memory_limit_mib.saturating_mul(1 << 20),
+        reads,
+        crate::memory::live() as u64,
+        limit,
     )
-    .map_err(|d| d.with_help("pass a coarser `--resolution` or a larger `--memory-limit` (MiB)"))?;
+    .map_err(|d| d.with_help(raise))?;
+    let mut stone = Stone::new(&stock, req.resolution, limit).map_err(|d| d.with_help(raise))?;
     let report = sim::simulate(&mut stone, &path, &sim::SimOptions { progress: true })?;
     let write = |p: &Path, bytes: &[u8]| {
         std::fs::write(p, bytes).map_err(|e| {

@@ -256,3 +256,34 @@ impl Diagnostics {
         self.items.iter().map(Diagnostic::render_plain).collect()
     }
 }
+
+/// The most diagnostics one run reports; the rest are counted in one more line.
+pub const MAX_SHOWN: usize = 100;
+/// The code of the line that counts what was left out.
+pub const CODE_MORE: &str = "mgr::diag::more";
+
+/// The first [`MAX_SHOWN`] diagnostics, then one that counts the rest (and `left_out` more
+/// that were never made): a file with a million mistakes is reported as fast as one with a
+/// hundred.
+pub fn cap(mut diags: Vec<Diagnostic>, left_out: usize) -> Vec<Diagnostic> {
+    let more = diags.len().saturating_sub(MAX_SHOWN) + left_out;
+    // Already capped (a parse's diagnostics, then the run's): keep the count it has.
+    if more == 0 || diags.iter().any(|d| d.code == CODE_MORE) {
+        return diags;
+    }
+    let errors = left_out > 0 || diags.iter().skip(MAX_SHOWN).any(Diagnostic::is_error);
+    diags.truncate(MAX_SHOWN);
+    let message = format!(
+        "and {more} more problem{}",
+        if more == 1 { "" } else { "s" }
+    );
+    let d = if errors {
+        Diagnostic::error(CODE_MORE, message)
+    } else {
+        Diagnostic::warning(CODE_MORE, message)
+    };
+    diags.push(d.with_help(format!(
+        "only the first {MAX_SHOWN} are shown: fix them and check again to see the rest"
+    )));
+    diags
+}

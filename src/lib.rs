@@ -10,6 +10,7 @@ pub mod eval;
 pub mod geom;
 pub mod io;
 pub mod making;
+pub mod memory;
 pub mod output;
 pub mod place;
 pub mod render;
@@ -19,3 +20,7 @@ pub mod shape;
 pub mod stone;
 pub mod syntax;
 pub mod toolpath;
+
+/// Every allocation is counted, so evaluation can stop at its memory budget (see `memory`).
+#[global_allocator]
+static ALLOCATOR: memory::Counting = memory::Counting;

@@ -33,6 +33,9 @@ enum Command {
         /// The folder to write into (created if missing).
         #[arg(long, short, default_value = "out")]
         out: PathBuf,
+        /// Memory evaluation may hold, in MiB (default: three quarters of the machine's).
+        #[arg(long, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(16..=1 << 40))]
+        memory_limit: Option<u64>,
     },
     /// Draw a program's emitted shape, or an SVG drawing in maximal form, as SVG or PNG.
     Render {
@@ -45,7 +48,7 @@ enum Command {
         #[arg(long)]
         name: Option<String>,
         /// Width of the longer side of a PNG, in pixels.
-        #[arg(long, default_value_t = 800)]
+        #[arg(long, default_value_t = 800, allow_hyphen_values = true, value_parser = clap::value_parser!(u32).range(1..=16384))]
         size: u32,
     },
     /// List the builtin functions with their parameters.
@@ -79,18 +82,18 @@ enum Command {
         /// The G-code file (LinuxCNC or GRBL; G0 G1 G2 G3, G17, G20/G21, G90/G91, F S T M3 M5 M6).
         gcode: PathBuf,
         /// The block, `WxDxT` in mm; its corner at x = y = 0, its top at z = 0.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         stock: String,
         /// A tool, `N=KIND:DIAMETER[:EXTRA]`: KIND flat, ball, v (EXTRA: included angle in
         /// degrees), bull (EXTRA: corner radius), drill (EXTRA: point angle). Repeat per tool.
         #[arg(long = "tool", required = true)]
         tools: Vec<String>,
         /// Column width in mm.
-        #[arg(long, default_value_t = 0.1)]
+        #[arg(long, default_value_t = 0.1, allow_hyphen_values = true, value_parser = positive_mm)]
         resolution: f64,
-        /// Memory the stone may take, in MiB.
-        #[arg(long, default_value_t = 4096)]
-        memory_limit: u64,
+        /// Memory the simulation may take, in MiB (default: three quarters of the machine's).
+        #[arg(long, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(16..=1 << 40))]
+        memory_limit: Option<u64>,
         /// Write the height map here (.npy, float32, rows along y) with a .json beside it.
         #[arg(long)]
         heightmap: Option<PathBuf>,
@@ -98,7 +101,7 @@ enum Command {
         #[arg(long)]
         png: Option<PathBuf>,
         /// Draw contour lines on the render every so many mm of depth.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true, value_parser = positive_mm)]
         contours: Option<f64>,
         /// Write a binary STL mesh of the carved stone here.
         #[arg(long)]
@@ -123,15 +126,60 @@ enum GroupArg {
     Similarity,
 }
 
+/// A length in mm that is a positive, finite number.
+fn positive_mm(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("{v} is not a positive length in mm")),
+        Err(_) => Err(format!("`{s}` is not a number")),
+    }
+}
+
+/// Parse the command line; a bad value is a coded diagnostic and exit 1 (help, version and a
+/// malformed command keep clap's own output).
+fn parse_args() -> Result<Cli, ExitCode> {
+    use clap::error::ErrorKind;
+    match Cli::try_parse() {
+        Ok(c) => Ok(c),
+        Err(e)
+            if matches!(
+                e.kind(),
+                ErrorKind::InvalidValue | ErrorKind::ValueValidation
+            ) =>
+        {
+            let message = e.render().to_string();
+            let first = message.lines().next().unwrap_or("a bad value");
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            let d = mgr::diag::Diagnostic::error("mgr::cli::bad-value", first.to_string())
+                .with_help("see `mgr help` for each option's values");
+            cli::report(&[d], std::io::stderr().is_terminal());
+            Err(ExitCode::FAILURE)
+        }
+        Err(e) => e.exit(),
+    }
+}
+
 fn main() -> ExitCode {
-    let args = Cli::parse();
+    let args = match parse_args() {
+        Ok(a) => a,
+        Err(code) => return code,
+    };
     let color = std::io::stderr().is_terminal();
     // Evaluation recurses on the program's nesting: give it a generous stack of its own.
     let worker = std::thread::Builder::new()
         .stack_size(256 * 1024 * 1024)
         .spawn(move || match args.command {
             Command::Check { file } => cli::check(&file, color),
-            Command::Run { file, out } => cli::run(&file, &out, color),
+            Command::Run {
+                file,
+                out,
+                memory_limit,
+            } => {
+                if let Some(mib) = memory_limit {
+                    mgr::memory::set_limit((mib as usize).saturating_mul(1 << 20));
+                }
+                cli::run(&file, &out, color)
+            }
             Command::Render {
                 file,
                 output,
@@ -179,7 +227,7 @@ fn main() -> ExitCode {
                     stock: &stock,
                     tools: &tools,
                     resolution,
-                    memory_limit_mib: memory_limit,
+                    memory_limit_mib: memory_limit.unwrap_or((mgr::memory::limit() >> 20) as u64),
                     heightmap: heightmap.as_deref(),
                     png: png.as_deref(),
                     contours,

@@ -28,6 +28,8 @@ struct Checker<'a> {
     loader: &'a Loader,
     /// Modules whose names are being collected (guards against cycles).
     visiting: Vec<String>,
+    /// Undefined names past the shown diagnostics, only counted.
+    left_out: usize,
 }
 
 /// Check a program; the diagnostics are attached to `file`.
@@ -52,9 +54,11 @@ pub fn check_with(
         file,
         loader,
         visiting: Vec::new(),
+        left_out: 0,
     };
     c.stmts(&program.stmts);
-    c.diags.into_iter().map(|d| d.in_file(file)).collect()
+    let diags = c.diags.into_iter().map(|d| d.in_file(file)).collect();
+    crate::diag::cap(diags, c.left_out)
 }
 
 /// Edit distance, for "did you mean" suggestions.
@@ -187,6 +191,7 @@ impl Checker<'_> {
                         file: &file,
                         loader: self.loader,
                         visiting: std::mem::take(&mut self.visiting),
+                        left_out: 0,
                     };
                     let inner = sub.module_names(target);
                     self.visiting = sub.visiting;
@@ -235,6 +240,12 @@ impl Checker<'_> {
     }
 
     fn undefined(&mut self, name: &str, span: Span) {
+        // A suggestion compares the name with every name in scope: past the diagnostics that
+        // are shown, only count (thousands of undefined names made checking quadratic).
+        if self.diags.len() >= crate::diag::MAX_SHOWN {
+            self.left_out += 1;
+            return;
+        }
         let mut candidates: Vec<String> =
             self.scopes.iter().flat_map(|s| s.keys().cloned()).collect();
         candidates.extend(builtins::list().iter().map(|b| b.name.to_string()));

@@ -3,10 +3,13 @@
 //! Scopes are linked maps shared by closures; a function body runs in a child of the scope it
 //! was defined in. Every error is a [`Diagnostic`] with the span of the expression that caused
 //! it, attached to the file that expression came from. Evaluation is bounded — call depth,
-//! steps, list sizes — so no program can hang or overflow the stack.
+//! steps (builtins charge steps in proportion to their work), list sizes, memory (see
+//! `crate::memory`, checked after every step) — so no program can hang, overflow the stack or
+//! exhaust memory.
 
 use std::cell::RefCell;
 use std::collections::HashMap;
+use std::io::Write;
 use std::rc::Rc;
 use std::sync::Arc;
 
@@ -101,12 +104,19 @@ pub struct Emit {
 
 pub struct Interp {
     pub emits: Vec<Emit>,
+    /// What `print` printed, when it is not streamed.
     pub printed: Vec<String>,
+    /// Where `print` writes as it runs (the command line); `None` keeps lines in `printed`.
+    pub stream: Option<Box<dyn std::io::Write>>,
+    /// Inside an imported module: its prints are its own, not the importer's.
+    muted: usize,
     pub warnings: Vec<Diagnostic>,
     pub loader: Loader,
     files: Vec<Arc<SourceFile>>,
     depth: usize,
     steps: u64,
+    /// The step limit ([`MAX_STEPS`] unless set lower, e.g. by tests that run many programs).
+    max_steps: u64,
     modules: HashMap<String, Env>,
     loading: Vec<String>,
     /// The user-function calls in progress: name, call span, and the caller's file — so that a
@@ -125,14 +135,37 @@ impl Interp {
         Interp {
             emits: Vec::new(),
             printed: Vec::new(),
+            stream: None,
+            muted: 0,
             warnings: Vec::new(),
             loader,
             files: Vec::new(),
             depth: 0,
             steps: 0,
+            max_steps: MAX_STEPS,
             modules: HashMap::new(),
             loading: Vec::new(),
             calls: Vec::new(),
+        }
+    }
+
+    /// Lower the step limit (never above [`MAX_STEPS`]).
+    pub fn set_step_limit(&mut self, steps: u64) {
+        self.max_steps = steps.min(MAX_STEPS);
+    }
+
+    /// A line `print` gives: written at once when streaming, kept otherwise; dropped while a
+    /// module is imported.
+    pub fn print_line(&mut self, line: String) {
+        if self.muted > 0 {
+            return;
+        }
+        match &mut self.stream {
+            // A closed pipe (`mgr run p.mgr | head`) only stops the printing.
+            Some(out) => {
+                let _ = writeln!(out, "{line}");
+            }
+            None => self.printed.push(line),
         }
     }
 
@@ -316,7 +349,18 @@ impl Interp {
                     let items = match &v {
                         Value::List(l) => l.iter().cloned().collect::<Vec<_>>(),
                         Value::Str(_) => vec![v.clone()],
-                        _ => Vec::new(),
+                        other => {
+                            return Err(err(
+                                CODE_TYPE,
+                                format!(
+                                    "`labels` is a string or a list of strings, found {}",
+                                    other.type_name()
+                                ),
+                                opt.value.span,
+                                "not a list of labels",
+                            )
+                            .with_help("e.g. `with labels: [\"a\", \"b\"]`"))
+                        }
                     };
                     for it in items {
                         match it {
@@ -510,10 +554,11 @@ impl Interp {
         let env = super::root_env();
         self.loading.push(src.key.clone());
         // A module's own `emit`s and `print`s are its outputs when run by itself, not the importer's.
-        let (emitted, printed) = (self.emits.len(), self.printed.len());
+        let emitted = self.emits.len();
+        self.muted += 1;
         let result = self.run_program(&program, &src.file, &env);
+        self.muted -= 1;
         self.emits.truncate(emitted);
-        self.printed.truncate(printed);
         self.loading.pop();
         result?;
         self.modules.insert(src.key, env.clone());
@@ -521,11 +566,33 @@ impl Interp {
     }
 
     fn step(&mut self, span: Span) -> R<()> {
-        self.steps += 1;
-        if self.steps > MAX_STEPS {
+        self.charge(1, span)
+    }
+
+    /// Count `n` steps of work (a builtin charges in proportion to what it does), and stop
+    /// when the step limit or the memory budget is passed.
+    pub fn charge(&mut self, n: u64, span: Span) -> R<()> {
+        self.steps = self.steps.saturating_add(n);
+        if crate::memory::over() {
+            return Err(err(
+                crate::memory::CODE,
+                format!(
+                    "the program holds {} of memory, over the limit of {}",
+                    crate::stone::human_bytes(crate::memory::live() as u64),
+                    crate::stone::human_bytes(crate::memory::limit() as u64)
+                ),
+                span,
+                "still evaluating here",
+            )
+            .with_help(crate::memory::raise_help()));
+        }
+        if self.steps > self.max_steps {
             return Err(err(
                 "mgr::eval::too-many-steps",
-                format!("the program took more than {MAX_STEPS} evaluation steps"),
+                format!(
+                    "the program took more than {} evaluation steps",
+                    self.max_steps
+                ),
                 span,
                 "still evaluating here",
             )
@@ -729,6 +796,8 @@ impl Interp {
             ));
         }
         let n = count.max(0.0).ceil() as usize;
+        crate::memory::reserve("this range", n.saturating_mul(std::mem::size_of::<Value>()))
+            .map_err(|d| d.with_label(start.span.to(end.span), "this range"))?;
         Ok(Value::list(
             (0..n)
                 .map(|k| Value::Num(Number::scalar(lo + k as f64)))
@@ -796,6 +865,9 @@ impl Interp {
         match f {
             Value::Builtin(b) => {
                 let args = bind_builtin(b, args, span)?;
+                // Every builtin reads its arguments at least once: charge their size, so that
+                // no builtin does unbounded work unseen (heavier ones charge more themselves).
+                self.charge(args.work(), span)?;
                 (b.run)(self, &args).map_err(|d| d.in_file(&self.file()))
             }
             Value::Func(c) => self.call_closure(c, args, span),

@@ -64,11 +64,21 @@ pub fn check_source(file: &Arc<SourceFile>, loader: &Loader) -> Vec<Diagnostic> 
         return diags;
     }
     diags.extend(check::check(&program, file, loader));
-    diags
+    crate::diag::cap(diags, 0)
 }
 
 /// Parse, check and evaluate a program.
 pub fn run_source(file: &Arc<SourceFile>, loader: Loader) -> Outcome {
+    run_source_printing(file, loader, None)
+}
+
+/// [`run_source`], writing what `print` prints to `stream` as it runs (when given) instead of
+/// keeping it: a program may print more than it could hold.
+pub fn run_source_printing(
+    file: &Arc<SourceFile>,
+    loader: Loader,
+    stream: Option<Box<dyn std::io::Write>>,
+) -> Outcome {
     let (program, mut diagnostics) = crate::syntax::parse(file);
     if !diagnostics.iter().any(Diagnostic::is_error) {
         diagnostics.extend(check::check(&program, file, &loader));
@@ -77,11 +87,12 @@ pub fn run_source(file: &Arc<SourceFile>, loader: Loader) -> Outcome {
         return Outcome {
             emits: Vec::new(),
             printed: Vec::new(),
-            diagnostics,
+            diagnostics: crate::diag::cap(diagnostics, 0),
             value: None,
         };
     }
     let mut interp = Interp::new(loader);
+    interp.stream = stream;
     let env = root_env();
     let result = interp.run_program(&program, file, &env);
     diagnostics.append(&mut interp.warnings);

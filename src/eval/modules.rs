@@ -90,6 +90,16 @@ impl Loader {
                 let path = self.dir_of(importer).join(&lit.value);
                 if path.is_file() {
                     read(&path)
+                } else if path.exists() {
+                    // A device (`/dev/zero`) or a folder: there is something, but no text.
+                    Err(Diagnostic::error(
+                        "mgr::module::unreadable",
+                        format!(
+                            "`{}` is not a regular file (a folder, a device or a pipe)",
+                            lit.value
+                        ),
+                    )
+                    .with_help("`use \"...\"` reads a `.mgr` program file"))
                 } else {
                     Err(Diagnostic::error(
                         "mgr::module::not-found",
@@ -103,6 +113,8 @@ impl Loader {
 }
 
 fn read(path: &Path) -> Result<ModuleSource, Diagnostic> {
+    let len = std::fs::metadata(path).map_or(0, |m| m.len());
+    crate::memory::reserve(&format!("reading `{}`", path.display()), len as usize)?;
     let text = std::fs::read_to_string(path).map_err(|e| {
         Diagnostic::error(
             "mgr::module::unreadable",

@@ -239,7 +239,42 @@ pub fn values_equal(a: &Value, b: &Value) -> Option<bool> {
     })
 }
 
+/// Code of an arithmetic result that is not a finite number.
+pub const CODE_NOT_FINITE: &str = "mgr::eval::not-finite";
+
+/// The one check where numbers leave arithmetic: an infinite or undefined result stops here,
+/// naming the operation, instead of flowing on into shapes and G-code.
+pub fn finite(op: BinOp, r: Value, span: Span) -> R<Value> {
+    let (ok, nan) = match &r {
+        Value::Num(n) => (n.v.is_finite(), n.v.is_nan()),
+        Value::Point(p) | Value::Vector(p) => (p.is_finite(), p.is_nan()),
+        _ => (true, false),
+    };
+    if ok {
+        return Ok(r);
+    }
+    let (msg, help) = if nan {
+        (
+            format!("`{}` has no numeric result here", op.symbol()),
+            "e.g. a negative number to a fractional power, or infinity minus infinity",
+        )
+    } else {
+        (
+            format!("`{}` gives a number too large to represent", op.symbol()),
+            "numbers must stay within about ±1.8e308; make the operands smaller",
+        )
+    };
+    Err(Diagnostic::error(CODE_NOT_FINITE, msg)
+        .with_label(span, "not a finite number")
+        .with_help(help))
+}
+
 pub fn binary(op: BinOp, a: Value, b: Value, span: Span) -> R<Value> {
+    let r = binary_unchecked(op, a, b, span)?;
+    finite(op, r, span)
+}
+
+fn binary_unchecked(op: BinOp, a: Value, b: Value, span: Span) -> R<Value> {
     use Value as V;
     match (&a, &b) {
         (V::Num(x), V::Num(y)) => arith(op, *x, *y, span),
@@ -263,8 +298,15 @@ pub fn binary(op: BinOp, a: Value, b: Value, span: Span) -> R<Value> {
             }
             Ok(V::Vector(*v / k.v))
         }
-        (V::Str(x), V::Str(y)) if op == BinOp::Add => Ok(V::Str(format!("{x}{y}").into())),
+        (V::Str(x), V::Str(y)) if op == BinOp::Add => {
+            crate::memory::reserve("joining these strings", x.len() + y.len())
+                .map_err(|d| d.with_label(span, "here"))?;
+            Ok(V::Str(format!("{x}{y}").into()))
+        }
         (V::List(x), V::List(y)) if op == BinOp::Add => {
+            let wanted = (x.len() + y.len()).saturating_mul(std::mem::size_of::<Value>());
+            crate::memory::reserve("joining these lists", wanted)
+                .map_err(|d| d.with_label(span, "here"))?;
             let mut v: Vec<Value> = x.as_ref().clone();
             v.extend(y.iter().cloned());
             Ok(V::List(std::rc::Rc::new(v)))

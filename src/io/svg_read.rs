@@ -47,6 +47,7 @@ const ARC_JOIN_ABS: f64 = 1e-4;
 
 /// The elements drawn in an SVG file, in document order.
 pub fn read_svg(file: &Arc<SourceFile>) -> Result<Vec<Element>, Diagnostic> {
+    check_size(file)?;
     let opts = roxmltree::ParsingOptions {
         allow_dtd: true,
         ..roxmltree::ParsingOptions::default()
@@ -69,6 +70,114 @@ pub fn read_svg(file: &Arc<SourceFile>) -> Result<Vec<Element>, Diagnostic> {
     }
     r.walk(root)?;
     Ok(r.out)
+}
+
+/// The most text a file may expand to through its entities (bytes).
+pub const MAX_EXPANDED: u64 = 64 << 20;
+/// The most attributes one element may have (the XML parser checks duplicates pairwise).
+pub const MAX_ATTRIBUTES: usize = 1000;
+
+/// Refuse, before parsing, a file whose entities expand past [`MAX_EXPANDED`] or an element
+/// with more than [`MAX_ATTRIBUTES`] attributes: both make the parser's work grow far faster
+/// than the file. One linear scan of the text.
+fn check_size(file: &Arc<SourceFile>) -> Result<(), Diagnostic> {
+    let text = file.text.as_str();
+    let too_large = |what: String, help: &str| {
+        Diagnostic::error("mgr::svg::too-large", what)
+            .with_help(help.to_string())
+            .in_file(file)
+    };
+    // Entity declarations: each one's expanded size, in declaration order (a reference to a
+    // later or unknown one counts as its own text).
+    let mut sizes: std::collections::HashMap<&str, u64> = std::collections::HashMap::new();
+    let expand = |value: &str, sizes: &std::collections::HashMap<&str, u64>| -> u64 {
+        let mut n = value.len() as u64;
+        for (at, _) in value.match_indices('&') {
+            let after = &value[at + 1..];
+            let Some(end) = after.get(..after.len().min(80)).and_then(|w| w.find(';')) else {
+                continue;
+            };
+            if let Some(size) = sizes.get(&after[..end]) {
+                n = n.saturating_add(*size);
+            }
+        }
+        n
+    };
+    let mut rest = text;
+    while let Some(at) = rest.find("<!ENTITY") {
+        let decl = &rest[at + 8..];
+        let mut words = decl.split_whitespace();
+        let name = words.next().unwrap_or("");
+        // The quoted value and where the declaration ends.
+        let (value, end) = decl
+            .find(['"', '\''])
+            .and_then(|q| {
+                let quote = &decl[q..q + 1];
+                decl[q + 1..]
+                    .find(quote)
+                    .map(|e| (&decl[q + 1..q + 1 + e], q + e + 2))
+            })
+            .unwrap_or(("", 0));
+        let size = expand(value, &sizes);
+        sizes.insert(name, size);
+        rest = &decl[end..];
+    }
+    let body = text.rfind("]>").map_or(text, |i| &text[i..]);
+    let expanded = text.len() as u64 + expand(body, &sizes).saturating_sub(body.len() as u64);
+    if expanded > MAX_EXPANDED {
+        return Err(too_large(
+            format!(
+                "the drawing's entities expand it to {}, over the limit of {}",
+                crate::stone::human_bytes(expanded),
+                crate::stone::human_bytes(MAX_EXPANDED)
+            ),
+            "expand the entities once with an editor, or save the drawing without them",
+        ));
+    }
+    // Attributes per element: `=` outside quotes between `<` and `>`.
+    let (mut count, mut in_tag, mut quote) = (0usize, false, None::<u8>);
+    for &b in text.as_bytes() {
+        match (quote, b) {
+            (Some(q), _) if b == q => quote = None,
+            (Some(_), _) => {}
+            (None, b'<') => (in_tag, count) = (true, 0),
+            (None, b'>') => in_tag = false,
+            (None, b'"' | b'\'') if in_tag => quote = Some(b),
+            (None, b'=') if in_tag => {
+                count += 1;
+                if count > MAX_ATTRIBUTES {
+                    return Err(too_large(
+                        format!("an element has more than {MAX_ATTRIBUTES} attributes"),
+                        "a drawing needs a few attributes per element; this file was not made by a drawing program",
+                    ));
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Why an ellipse's image is not a circle, in words: its radii differ, its size is beyond
+/// what a number holds, its transform scales it to nothing, or it skews or stretches it. The
+/// flag says whether it is an ellipse at all (the middle two are numbers out of range).
+fn not_circular_why(m: DMat2, rx: f64, ry: f64) -> (bool, String) {
+    let why = not_circular_words(m, rx, ry);
+    (why.starts_with("its radii") || why.contains("skews"), why)
+}
+
+fn not_circular_words(m: DMat2, rx: f64, ry: f64) -> String {
+    let det = m.determinant();
+    let image = rx * rx * det.abs();
+    if rel_ne(rx, ry) {
+        format!("its radii differ (rx = {rx}, ry = {ry})")
+    } else if !(rx * rx).is_finite() || !det.is_finite() || !image.is_finite() {
+        format!("its size overflows: the radius {rx} under its transform is too large to represent")
+    } else if det == 0.0 || image == 0.0 {
+        "its transform scales it to nothing (a scale of 0, or too small to represent)".into()
+    } else {
+        "its transform skews or stretches it".to_string()
+    }
 }
 
 fn xml_error(file: &Arc<SourceFile>, e: &roxmltree::Error) -> Diagnostic {
@@ -550,15 +659,16 @@ impl Reader<'_> {
             ));
         }
         let Some(radius) = circle_image(t.matrix2, rx, ry, 0.0) else {
-            let why = if rel_ne(rx, ry) {
-                format!("its radii differ (rx = {rx}, ry = {ry})")
+            let (ellipse, why) = not_circular_why(t.matrix2, rx, ry);
+            let what = if ellipse {
+                "is an ellipse, not a circle"
             } else {
-                "its transform skews or stretches it".to_string()
+                "cannot be read as a circle"
             };
             return Err(self.error(
                 node,
                 "mgr::svg::not-circular",
-                format!("{} is an ellipse, not a circle: {why}", describe(node)),
+                format!("{} {what}: {why}", describe(node)),
                 "not a circle",
                 "mgr shapes are made of lines and circular arcs; make the radii equal and \
                  use only translations, rotations, reflections and uniform scales",
@@ -743,14 +853,15 @@ impl Reader<'_> {
                     } else {
                         let phi = x_axis_rotation.to_radians();
                         let Some(radius) = circle_image(t.matrix2, rx, ry, phi) else {
-                            let why = if rel_ne(rx, ry) {
-                                format!("its radii differ (rx = {rx}, ry = {ry})")
+                            let (ellipse, why) = not_circular_why(t.matrix2, rx, ry);
+                            let what = if ellipse {
+                                "has an elliptical arc"
                             } else {
-                                "its transform skews or stretches it".to_string()
+                                "has an arc that cannot be read as circular"
                             };
                             return Err(d_error(
                                 "mgr::svg::not-circular",
-                                format!("{} has an elliptical arc: {why}", describe(node)),
+                                format!("{} {what}: {why}", describe(node)),
                                 "in this path data",
                                 "mgr shapes are made of lines and circular arcs: give `A` equal \
                                  radii and use only translations, rotations, reflections and \

@@ -60,18 +60,123 @@ pub struct Cut {
     pub surface: Option<std::sync::Arc<crate::stone::Surface>>,
 }
 
+/// The most step-down passes one cut may take.
+pub const MAX_PASSES: usize = 10_000;
+/// The most rings (or parallel passes) one pocket, V-carving or surfacing may follow.
+pub const MAX_RINGS: usize = 100_000;
+/// The most moves one operation may make (its paths' pieces times its passes).
+pub const MAX_MOVES: usize = 20_000_000;
+
+/// A job that would make more of something than its limit allows, counted before making it.
+#[derive(Debug, Clone, Copy)]
+pub struct TooMany {
+    pub what: &'static str,
+    pub count: f64,
+    pub limit: usize,
+}
+
+impl TooMany {
+    pub fn message(&self) -> String {
+        format!(
+            "this would make {} {}, more than the {} allowed",
+            count_text(self.count),
+            self.what,
+            self.limit
+        )
+    }
+}
+
+fn count_text(n: f64) -> String {
+    if n < 1e15 {
+        format!("{}", n.ceil())
+    } else {
+        format!("{n:.1e}")
+    }
+}
+
 /// Depths of the passes down to `depth` (positive, below the surface `top`) taking at most
-/// `step` each: `[top − step, top − 2·step, ..., top − depth]`.
-pub fn passes(top: f64, depth: f64, step: Option<f64>) -> Vec<f64> {
+/// `step` each: `[top − step, top − 2·step, ..., top − depth]`; refused (with the count)
+/// beyond [`MAX_PASSES`].
+pub fn passes(top: f64, depth: f64, step: Option<f64>) -> Result<Vec<f64>, TooMany> {
     match step {
         Some(s) if s > 0.0 && s < depth => {
-            let n = (depth / s).ceil() as usize;
-            (1..=n)
+            let count = (depth / s).ceil();
+            if !(count <= MAX_PASSES as f64) {
+                return Err(TooMany {
+                    what: "step-down passes",
+                    count,
+                    limit: MAX_PASSES,
+                });
+            }
+            let n = count as usize;
+            Ok((1..=n)
                 .map(|k| top - (depth * k as f64 / n as f64))
-                .collect()
+                .collect())
         }
-        _ => vec![top - depth],
+        _ => Ok(vec![top - depth]),
     }
+}
+
+/// The bounding box of a path's vertices.
+fn vertex_box(p: &Path) -> (DVec2, DVec2) {
+    paths::steps(p).iter().fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(lo, hi), (v, _)| (lo.min(*v), hi.max(*v)),
+    )
+}
+
+/// Refuse rings inset from `boundary` every `step` from `first` that would number more than
+/// [`MAX_RINGS`] (at most half the boundary's narrower side over the step), before any is made.
+pub fn check_rings(boundary: &Path, first: f64, step: f64) -> Result<(), TooMany> {
+    let (lo, hi) = vertex_box(boundary);
+    let half = 0.5 * (hi - lo).min_element();
+    let count = ((half - first).max(0.0) / step).floor() + 1.0;
+    if !(count <= MAX_RINGS as f64) {
+        return Err(TooMany {
+            what: "rings",
+            count,
+            limit: MAX_RINGS,
+        });
+    }
+    Ok(())
+}
+
+/// Refuse parallel passes `step` apart across `boundary` that would number more than
+/// [`MAX_RINGS`].
+pub fn check_lines(boundary: &Path, step: f64) -> Result<(), TooMany> {
+    let (lo, hi) = vertex_box(boundary);
+    let count = ((hi - lo).length() / step).floor() + 1.0;
+    if !(count <= MAX_RINGS as f64) {
+        return Err(TooMany {
+            what: "parallel passes",
+            count,
+            limit: MAX_RINGS,
+        });
+    }
+    Ok(())
+}
+
+/// Refuse an operation whose paths, times its passes, make more than [`MAX_MOVES`] moves.
+pub fn check_moves(cut: &Cut) -> Result<(), TooMany> {
+    use cavalier_contours::polyline::PlineSource;
+    let pieces: usize =
+        cut.paths.iter().map(|p| p.vertex_count()).sum::<usize>() + cut.points.len();
+    let count = pieces as f64 * cut.depths.len().max(1) as f64;
+    if !(count <= MAX_MOVES as f64) {
+        return Err(TooMany {
+            what: "moves",
+            count,
+            limit: MAX_MOVES,
+        });
+    }
+    Ok(())
+}
+
+/// Say what a cap left out: `what` was stopped at `limit` pieces.
+fn cut_short(notes: &mut Vec<String>, what: &str, limit: usize) {
+    notes.push(format!(
+        "the {what} stopped at {limit}: the middle of the region is left uncut"
+    ));
 }
 
 /// Engraving on a line (m = 0) or along it at distance m.
@@ -98,7 +203,12 @@ pub fn engrave_paths(chains: &[Path], m: f64, side: Side) -> Vec<Path> {
 
 /// The rings of an offset pocket inside closed loops: the first at the tool's radius from the
 /// boundary, then every `stepover`, until nothing is left. `None` when the tool does not fit.
-pub fn pocket_paths(boundary: &Path, radius: f64, stepover: f64) -> Option<Vec<Path>> {
+pub fn pocket_paths(
+    boundary: &Path,
+    radius: f64,
+    stepover: f64,
+    notes: &mut Vec<String>,
+) -> Option<Vec<Path>> {
     let b = paths::counter_clockwise(boundary);
     let mut rings: Vec<Path> = paths::offset(&b, radius);
     if rings.is_empty() {
@@ -106,7 +216,11 @@ pub fn pocket_paths(boundary: &Path, radius: f64, stepover: f64) -> Option<Vec<P
     }
     let mut out = Vec::new();
     let mut d = radius;
-    while !rings.is_empty() && out.len() < 100_000 {
+    while !rings.is_empty() {
+        if out.len() >= MAX_RINGS {
+            cut_short(notes, "pocket's rings", MAX_RINGS);
+            break;
+        }
         out.extend(rings.iter().cloned());
         d += stepover;
         rings = paths::offset(&b, d);
@@ -122,9 +236,14 @@ pub fn pocket_paths(boundary: &Path, radius: f64, stepover: f64) -> Option<Vec<P
 /// no longer than about the stepover, so the tool stays down in cleared stone. Where the rings
 /// split into islands the path is broken into one spiral per nest (`None`: the tool does not
 /// fit).
-pub fn pocket_spiral(boundary: &Path, radius: f64, stepover: f64) -> Option<Vec<Path>> {
+pub fn pocket_spiral(
+    boundary: &Path,
+    radius: f64,
+    stepover: f64,
+    notes: &mut Vec<String>,
+) -> Option<Vec<Path>> {
     use cavalier_contours::polyline::{PlineSource, PlineSourceMut, Polyline};
-    let rings = pocket_paths(boundary, radius, stepover)?;
+    let rings = pocket_paths(boundary, radius, stepover, notes)?;
     let mut out: Vec<Path> = Vec::new();
     let mut current: Option<(Polyline<f64>, DVec2)> = None;
     for ring in rings {
@@ -182,13 +301,22 @@ pub fn pocket_spiral(boundary: &Path, radius: f64, stepover: f64) -> Option<Vec<
 
 /// Rings inset from a closed boundary every `step`, with the inset of each, innermost first —
 /// what V-carving and surfacing by depth profile follow.
-pub fn inset_rings(boundary: &Path, first: f64, step: f64) -> Vec<(Path, f64)> {
+pub fn inset_rings(
+    boundary: &Path,
+    first: f64,
+    step: f64,
+    notes: &mut Vec<String>,
+) -> Vec<(Path, f64)> {
     let b = paths::counter_clockwise(boundary);
     let mut out = Vec::new();
     let mut d = first;
     loop {
         let rings = paths::offset(&b, d);
-        if rings.is_empty() || out.len() > 100_000 {
+        if rings.is_empty() {
+            break;
+        }
+        if out.len() > MAX_RINGS {
+            cut_short(notes, "rings", MAX_RINGS);
             break;
         }
         out.extend(rings.into_iter().map(|r| (r, d)));
@@ -201,7 +329,13 @@ pub fn inset_rings(boundary: &Path, first: f64, step: f64) -> Vec<(Path, f64)> {
 /// Pocket pattern of parallel passes at `angle`, `stepover` apart, clipped to the region the
 /// tool's centre may reach (the boundary offset inward by its radius), then that inner
 /// boundary once round as a finishing pass. `None` when the tool does not fit.
-pub fn pocket_lines(boundary: &Path, radius: f64, stepover: f64, angle: f64) -> Option<Vec<Path>> {
+pub fn pocket_lines(
+    boundary: &Path,
+    radius: f64,
+    stepover: f64,
+    angle: f64,
+    notes: &mut Vec<String>,
+) -> Option<Vec<Path>> {
     use cavalier_contours::polyline::{PlineSourceMut, Polyline};
     let b = paths::counter_clockwise(boundary);
     let rings = paths::offset(&b, radius);
@@ -234,7 +368,10 @@ pub fn pocket_lines(boundary: &Path, radius: f64, stepover: f64, angle: f64) -> 
     let count = ((nmax - nmin) / stepover).floor() as usize + 1;
     let offset0 = nmin + 0.5 * ((nmax - nmin) - stepover * (count - 1) as f64);
     let mut out = Vec::new();
-    for k in 0..count.min(100_000) {
+    if count > MAX_RINGS {
+        cut_short(notes, "parallel passes", MAX_RINGS);
+    }
+    for k in 0..count.min(MAX_RINGS) {
         let c = offset0 + stepover * k as f64;
         let line = crate::shape::Shape::from_elements([crate::shape::Element::segment(
             n * c + d * (dmin - 1.0),

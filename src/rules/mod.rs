@@ -1,5 +1,6 @@
 //! Shape rules `lhs => rhs`: emergent subshape matching, application, derivations.
 
+pub mod budget;
 pub mod index;
 pub mod matcher;
 pub mod registration;

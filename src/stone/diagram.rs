@@ -88,7 +88,11 @@ pub fn engraving_diagram(
     };
     let safe = 2.0;
     let block = carve::block(&cut, 0, 1, name, safe, DVec2::new(cx, 0.0));
-    let mut stone = Stone::new(&stock, res, super::DEFAULT_MEMORY_LIMIT)?;
+    let mut stone = Stone::new(
+        &stock,
+        res,
+        super::DEFAULT_MEMORY_LIMIT.min(crate::memory::remaining() as u64),
+    )?;
     sim::simulate_blocks(
         &mut stone,
         std::slice::from_ref(tool),

@@ -38,6 +38,12 @@ use crate::toolpath::ir::Stock;
 /// Resolution used when a program names none: fine enough for pieces up to about 300 mm.
 pub const DEFAULT_RESOLUTION: f64 = 0.1;
 
+/// The finest resolution a stone may have (mm).
+pub const MIN_RESOLUTION: f64 = 1e-4;
+
+/// The coarsest resolution a stone may have (mm).
+pub const MAX_RESOLUTION: f64 = 1e5;
+
 /// Memory the stone may take when nothing else is said (bytes).
 pub const DEFAULT_MEMORY_LIMIT: u64 = 4 << 30;
 
@@ -165,32 +171,8 @@ impl Stone {
     /// A fresh stock at resolution `res` (mm), refusing one that would need more than `limit`
     /// bytes.
     pub fn new(stock: &Stock, res: f64, limit: u64) -> Result<Stone, Diagnostic> {
-        if !(res.is_finite() && res > 0.0) {
-            return Err(Diagnostic::error(
-                "mgr::stone::resolution",
-                format!("the stone's resolution must be a positive length, not {res} mm"),
-            ));
-        }
-        let needed = Stone::memory_needed(stock, res);
-        if needed > limit {
-            return Err(Diagnostic::error(
-                "mgr::stone::memory",
-                format!(
-                    "a stone of {} at {res} mm needs {} of memory, over the limit of {}",
-                    stock.describe(),
-                    human_bytes(needed),
-                    human_bytes(limit)
-                ),
-            )
-            .with_help(format!(
-                "use a coarser resolution (at {} mm it needs {}) or raise the limit",
-                coarse_enough(stock, res, limit),
-                human_bytes(Stone::memory_needed(
-                    stock,
-                    coarse_enough(stock, res, limit)
-                ))
-            )));
-        }
+        check_resolution(stock, res)?;
+        check_memory(stock, res, limit, |r| Stone::memory_needed(stock, r))?;
         let (nx, ny) = grid_size(stock, res);
         let grid = Grid {
             origin: DVec2::ZERO,
@@ -402,9 +384,134 @@ pub(crate) fn subtract_runs(runs: &[Run], lo: f32, hi: f32) -> Vec<Run> {
     out
 }
 
+/// What `mgr sim` reads back from the stone once it is carved: each read's buffers come on
+/// top of the stone's columns at the memory peak.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Reads {
+    /// Levels and islands, as JSON.
+    pub json: bool,
+    pub height_map: bool,
+    pub png: bool,
+    pub stl: bool,
+}
+
+/// Bytes the process holds besides the stone and what it has read (code, threads, tables).
+const PEAK_FIXED: f64 = 8e6;
+
+impl Reads {
+    /// The largest (bytes per column, fixed bytes) any one read adds: the reads run one after
+    /// another, each freeing its buffers. Measured as resident peaks (`/usr/bin/time -v`) at
+    /// two resolutions and solved for the two terms; the mesh depends on what was carved, and
+    /// its figure is for an engraved and pocketed panel (see BENCHMARKS.md).
+    fn extra(&self) -> (f64, f64) {
+        let each = [
+            (self.json, 6.1, 28e6),
+            (self.height_map, 12.0, 0.0),
+            (self.png, 8.0, 41e6),
+            (self.stl, 11.8, 73e6),
+        ];
+        each.iter()
+            .filter(|(on, ..)| *on)
+            .fold((0.0, 0.0), |(c, f), (_, pc, pf)| {
+                (f64::max(c, *pc), f64::max(f, *pf))
+            })
+    }
+}
+
+impl Stone {
+    /// The resident peak of simulating a stock at `res` and reading it back as `reads`, in
+    /// bytes, when `held` bytes are already in use (the toolpath read in).
+    pub fn peak_needed(stock: &Stock, res: f64, reads: Reads, held: u64) -> u64 {
+        let (nx, ny) = grid_size(stock, res);
+        let columns = nx as f64 * ny as f64;
+        let (per_column, fixed) = reads.extra();
+        let peak =
+            held as f64 + PEAK_FIXED + fixed + columns * (BYTES_PER_COLUMN as f64 + per_column);
+        if peak < u64::MAX as f64 {
+            peak as u64
+        } else {
+            u64::MAX
+        }
+    }
+
+    /// Refuse, before a stone is made, a simulation whose peak (see [`Stone::peak_needed`])
+    /// would pass `limit`.
+    pub fn check_peak(
+        stock: &Stock,
+        res: f64,
+        reads: Reads,
+        held: u64,
+        limit: u64,
+    ) -> Result<(), Diagnostic> {
+        check_resolution(stock, res)?;
+        check_memory(stock, res, limit, |r| {
+            Stone::peak_needed(stock, r, reads, held)
+        })
+    }
+}
+
+/// A resolution is a positive length from [`MIN_RESOLUTION`] to [`MAX_RESOLUTION`].
+pub fn check_resolution(stock: &Stock, res: f64) -> Result<(), Diagnostic> {
+    if !(res.is_finite() && res > 0.0) {
+        return Err(Diagnostic::error(
+            "mgr::stone::resolution",
+            format!("the stone's resolution must be a positive length, not {res} mm"),
+        ));
+    }
+    // Below 0.1 µm the column count overflows long before memory is asked for (1e-320 mm
+    // made one column); far above any stone a column's area overflows (1e308 mm made its
+    // volume NaN).
+    if res < MIN_RESOLUTION || res > MAX_RESOLUTION {
+        return Err(Diagnostic::error(
+            "mgr::stone::resolution",
+            format!(
+                "a resolution of {res} mm is {} for a stone of {}",
+                if res < MIN_RESOLUTION {
+                    "finer than 0.1 µm, too fine"
+                } else {
+                    "coarser than 100 m, too coarse"
+                },
+                stock.describe()
+            ),
+        )
+        .with_help(format!(
+            "a resolution is between {MIN_RESOLUTION} mm and {MAX_RESOLUTION} mm; 0.1 mm suits pieces up to about 300 mm"
+        )));
+    }
+    Ok(())
+}
+
+/// `mgr::stone::memory` when `need(res)` passes `limit`, with the resolution that would fit.
+fn check_memory(
+    stock: &Stock,
+    res: f64,
+    limit: u64,
+    need: impl Fn(f64) -> u64,
+) -> Result<(), Diagnostic> {
+    let needed = need(res);
+    if needed <= limit {
+        return Ok(());
+    }
+    let coarse = coarse_enough(res, limit, &need);
+    Err(Diagnostic::error(
+        "mgr::stone::memory",
+        format!(
+            "a stone of {} at {res} mm needs {} of memory, over the limit of {}",
+            stock.describe(),
+            human_bytes(needed),
+            human_bytes(limit)
+        ),
+    )
+    .with_help(format!(
+        "use a coarser resolution (at {coarse} mm it needs {}) or raise the limit",
+        human_bytes(need(coarse))
+    )))
+}
+
 /// The finest resolution of two significant digits at or above `res` that fits in `limit`.
-fn coarse_enough(stock: &Stock, res: f64, limit: u64) -> f64 {
-    let need = Stone::memory_needed(stock, res) as f64;
+fn coarse_enough(res: f64, limit: u64, need: &impl Fn(f64) -> u64) -> f64 {
+    let need_at = |r: f64| need(r);
+    let need = need_at(res) as f64;
     let guess = res * (need / limit.max(1) as f64).sqrt();
     // Two significant digits as an integer over a power of ten, so the number prints cleanly.
     let e = 1 - guess.log10().floor() as i32;
@@ -417,7 +524,7 @@ fn coarse_enough(stock: &Stock, res: f64, limit: u64) -> f64 {
     };
     // Rounding of the column count can leave it just over: step up until it fits.
     for _ in 0..100 {
-        if Stone::memory_needed(stock, at(m)) <= limit {
+        if need_at(at(m)) <= limit {
             break;
         }
         m += 1.0;

@@ -43,6 +43,24 @@ pub const MAX_DEPTH: usize = 256;
 
 type Error = ParseError<usize, Tok, Infallible>;
 
+/// What the grammar keeps of a recovered error: all of it for the first ones, only where it
+/// is after that (a million unreadable lines must not each keep the list of what could have
+/// come there; only the first [`crate::diag::MAX_SHOWN`] are reported in words).
+pub fn keep(
+    kept: usize,
+    mut e: ErrorRecovery<usize, Tok, Infallible>,
+) -> ErrorRecovery<usize, Tok, Infallible> {
+    if kept >= crate::diag::MAX_SHOWN {
+        if let ParseError::UnrecognizedToken { expected, .. }
+        | ParseError::UnrecognizedEof { expected, .. } = &mut e.error
+        {
+            *expected = Vec::new();
+        }
+        e.dropped_tokens = Vec::new();
+    }
+    e
+}
+
 /// The diagnostics of one parse, in source order: lexical errors, then the parser's recovered
 /// errors and its final one, if any. Parse errors caused by a token the lexer already reported
 /// are dropped.
@@ -53,8 +71,16 @@ pub fn collect(
     fatal: Option<Error>,
 ) -> Vec<Diagnostic> {
     let mut found: Vec<(Span, Diagnostic)> = Vec::new();
+    // Only the first few are put in words (finding the brackets open before an error reads
+    // the file up to it); the rest are counted.
+    let mut left_out = 0usize;
+    let room = |found: &Vec<(Span, Diagnostic)>| found.len() <= crate::diag::MAX_SHOWN;
     for e in &lexer.errors {
-        found.push((e.span, lex_error(e)));
+        if room(&found) {
+            found.push((e.span, lex_error(e)));
+        } else {
+            left_out += 1;
+        }
     }
     let ctx = Context {
         src: &file.text,
@@ -73,6 +99,10 @@ pub fn collect(
         {
             continue;
         }
+        if !room(&found) {
+            left_out += 1;
+            continue;
+        }
         if let Some((span, d)) = parse_error(&ctx, e) {
             // One error per place: a second report at the same token adds nothing.
             if last_end == Some(span.start as usize) && span.is_empty() {
@@ -84,7 +114,8 @@ pub fn collect(
     }
     found.sort_by_key(|(span, _)| (span.start, span.end));
     found.dedup_by(|a, b| a.0 == b.0 && a.1.message == b.1.message);
-    found.into_iter().map(|(_, d)| d.in_file(file)).collect()
+    let diags = found.into_iter().map(|(_, d)| d.in_file(file)).collect();
+    crate::diag::cap(diags, left_out)
 }
 
 fn lex_error(e: &LexError) -> Diagnostic {

@@ -490,7 +490,10 @@ pub fn wrap_paths(paths: &[Path], spec: &Wrap) -> Result<RotaryToolpath, Diagnos
     spec.validate()?;
     let r = spec.radius;
     let safe_z = r + spec.safe;
-    let depths = carve::passes(r, spec.depth, spec.stepdown);
+    let depths = carve::passes(r, spec.depth, spec.stepdown).map_err(|t| {
+        Diagnostic::error("mgr::making::too-many-moves", t.message())
+            .with_help("use a larger `stepdown`")
+    })?;
     let rule = if spec.rule.is_empty() {
         let mut s = format!("engrave on the lines, depth {} mm", num(spec.depth));
         if depths.len() > 1 {

@@ -68,8 +68,34 @@ fn distance(_: &mut Interp, a: &Args) -> R {
     )))
 }
 
+/// A coordinate for a message: huge ones in exponent form (`1e300`, not 301 digits).
+fn short(x: f64) -> String {
+    if x.abs() >= 1e15 {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 fn distinct(a: &Args, i: usize, j: usize, what: &str) -> Result<(DVec2, DVec2), Diagnostic> {
     let (p, q) = (a.point(i)?, a.point(j)?);
+    // Beyond about 1e150 the distance between the points overflows, and with it every
+    // tolerance: say so, rather than that they coincide.
+    if !(q - p).length().is_finite() {
+        return Err(a
+            .error(
+                j,
+                RANGE,
+                format!(
+                    "{what} from ({}, {}) to ({}, {}) is too long to measure",
+                    short(p.x),
+                    short(p.y),
+                    short(q.x),
+                    short(q.y)
+                ),
+            )
+            .with_help("coordinates must stay below about 1e150 mm"));
+    }
     if tol_of(&[p, q]).same_point(p, q) || p == q {
         return Err(a.error(
             j,
@@ -175,11 +201,18 @@ fn circle(_: &mut Interp, a: &Args) -> R {
 fn arc(_: &mut Interp, a: &Args) -> R {
     let c = a.point(0)?;
     let r = a.positive_length(1)?;
-    let (s, mut e) = (a.angle(2)?, a.angle(3)?);
-    while e <= s {
-        e += TAU;
-    }
-    if e - s >= TAU {
+    let (s, e) = (a.angle(2)?, a.angle(3)?);
+    // The end is brought above the start by whole turns: one turn at most by addition (as
+    // before), any number at once by `rem_euclid` (a loop would never end for 1e30 deg).
+    let d = e - s;
+    let e = if d > 0.0 {
+        e
+    } else if d > -TAU {
+        e + TAU
+    } else {
+        s + d.rem_euclid(TAU)
+    };
+    if !(e - s > 0.0 && e - s < TAU) {
         return shape(vec![Element::circle(c, r)]);
     }
     shape(vec![Element::arc(c, r, s, e)])
@@ -227,7 +260,14 @@ fn sort_dedup(mut pts: Vec<DVec2>, tol: &Tol) -> Vec<DVec2> {
     pts.sort_by(|p, q| p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y)));
     let mut out: Vec<DVec2> = Vec::new();
     for p in pts {
-        if !out.iter().any(|q| tol.same_point(p, *q)) {
+        // `out` is sorted by x: only the points within eps of p's x can be p. (Scanning them
+        // all made a million crossings take minutes.)
+        let near = out
+            .iter()
+            .rev()
+            .take_while(|q| q.x >= p.x - tol.eps)
+            .any(|q| tol.same_point(p, *q));
+        if !near {
             out.push(p);
         }
     }
@@ -236,10 +276,11 @@ fn sort_dedup(mut pts: Vec<DVec2>, tol: &Tol) -> Vec<DVec2> {
 
 /// `intersect(a, b)`: where the carriers of `a` meet those of `b` — the lines extended, the
 /// circles completed, as compass and straightedge do.
-fn intersect_fn(_: &mut Interp, a: &Args) -> R {
+fn intersect_fn(i: &mut Interp, a: &Args) -> R {
     let (x, y) = (a.shape(0)?, a.shape(1)?);
     let tol = x.bounds().union(y.bounds()).tol();
     let (cx, cy) = (carriers(&x), carriers(&y));
+    i.charge((cx.len() as u64).saturating_mul(cy.len() as u64), a.call)?;
     if cx.is_empty() || cy.is_empty() {
         let i = if cx.is_empty() { 0 } else { 1 };
         return Err(a.error(i, TYPE, "`intersect` needs shapes with lines or circles"));
@@ -261,10 +302,12 @@ fn intersect_fn(_: &mut Interp, a: &Args) -> R {
 }
 
 /// `crossings(a, b)`: where the drawn elements of `a` and `b` actually meet.
-fn crossings(_: &mut Interp, a: &Args) -> R {
+fn crossings(i: &mut Interp, a: &Args) -> R {
     let (x, y) = (a.shape(0)?, a.shape(1)?);
     let tol = x.bounds().union(y.bounds()).tol();
     let (ex, ey) = (x.elements(), y.elements());
+    // Every pair of elements is tried: charge them before trying.
+    i.charge((ex.len() as u64).saturating_mul(ey.len() as u64), a.call)?;
     let mut pts = Vec::new();
     for e in &ex {
         for f in &ey {

@@ -223,7 +223,7 @@ fn print(i: &mut Interp, a: &Args) -> R {
             other => other.to_string(),
         })
         .collect();
-    i.printed.push(parts.join(" "));
+    i.print_line(parts.join(" "));
     Ok(Value::None)
 }
 

@@ -201,7 +201,36 @@ fn stepdown(a: &Args, i: usize) -> Result<Option<f64>, Diagnostic> {
     }
 }
 
+/// A count refused before the moves are made, said on argument `i`.
+fn too_many(a: &Args, i: usize, t: carve::TooMany, help: &str) -> Diagnostic {
+    a.error(i, "mgr::making::too-many-moves", t.message())
+        .with_help(help.to_string())
+}
+
+/// The step-down passes to `depth` with the `stepdown` of argument `i`, counted first.
+fn passes_arg(a: &Args, i: usize, depth: f64) -> Result<Vec<f64>, Diagnostic> {
+    carve::passes(0.0, depth, stepdown(a, i)?)
+        .map_err(|t| too_many(a, i, t, "use a larger `stepdown`"))
+}
+
+/// Warnings for what the ring and pass caps left out.
+fn warn_cut_short(i: &mut Interp, a: &Args, notes: Vec<String>) {
+    for n in notes {
+        i.warnings.push(
+            Diagnostic::warning("mgr::making::cut-short", n)
+                .with_label(a.call, "in this operation")
+                .with_help("use a larger stepover, or carve the region in parts"),
+        );
+    }
+}
+
 fn op(cut: Cut, tool: Tool, depth: f64) -> R {
+    if let Err(t) = carve::check_moves(&cut) {
+        return Err(
+            Diagnostic::error("mgr::making::too-many-moves", t.message())
+                .with_help("use a larger stepover or stepdown, or carve fewer lines at once"),
+        );
+    }
     making(Making::Operation(Operation { cut, tool, depth }))
 }
 
@@ -219,7 +248,7 @@ fn drill_at(_: &mut Interp, a: &Args) -> R {
     let cut = Cut {
         paths: Vec::new(),
         points,
-        depths: carve::passes(0.0, depth, stepdown(a, 3)?),
+        depths: passes_arg(a, 3, depth)?,
         rule: format!("drill, depth {}", Number::length(depth)),
         one_way: false,
         floors: Vec::new(),
@@ -272,7 +301,7 @@ fn engrave(_: &mut Interp, a: &Args) -> R {
     let cut = Cut {
         paths: carve::engrave_paths(&chains, m, side),
         points: Vec::new(),
-        depths: carve::passes(0.0, depth, stepdown(a, 5)?),
+        depths: passes_arg(a, 5, depth)?,
         rule,
         one_way: false,
         floors: Vec::new(),
@@ -337,14 +366,21 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
         ));
     }
     let mut rings = Vec::new();
+    let mut notes = Vec::new();
     for (k, l) in loops.iter().enumerate() {
         let r = tool.diameter / 2.0;
-        let planned = if pattern == "offset" {
-            carve::pocket_paths(l, r, step)
-        } else if pattern == "spiral" {
-            carve::pocket_spiral(l, r, step)
+        let counted = if matches!(pattern.as_str(), "offset" | "spiral") {
+            carve::check_rings(l, r, step)
         } else {
-            carve::pocket_lines(l, r, step, angle)
+            carve::check_lines(l, step)
+        };
+        counted.map_err(|t| too_many(a, 3, t, "use a larger `stepover`"))?;
+        let planned = if pattern == "offset" {
+            carve::pocket_paths(l, r, step, &mut notes)
+        } else if pattern == "spiral" {
+            carve::pocket_spiral(l, r, step, &mut notes)
+        } else {
+            carve::pocket_lines(l, r, step, angle, &mut notes)
         };
         match planned {
             Some(r) => rings.extend(r),
@@ -362,10 +398,11 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
             ),
         }
     }
+    warn_cut_short(i, a, notes);
     let cut = Cut {
         paths: rings,
         points: Vec::new(),
-        depths: carve::passes(0.0, depth, stepdown(a, 5)?),
+        depths: passes_arg(a, 5, depth)?,
         rule: format!(
             "pocket ({pattern}), stepover {}, depth {}",
             Number::length(step),
@@ -461,27 +498,28 @@ fn ring_cut(
     floors: Vec<f64>,
     step: Option<f64>,
     rule: impl FnOnce(f64) -> String,
-) -> Option<(Cut, f64)> {
+) -> Result<Option<(Cut, f64)>, carve::TooMany> {
     let deepest = floors.iter().fold(0.0f64, |m, f| m.max(-f));
-    (deepest > 0.0).then(|| {
-        let cut = Cut {
-            paths: rings.into_iter().map(|(p, _)| p).collect(),
-            points: Vec::new(),
-            depths: carve::passes(0.0, deepest, step),
-            rule: rule(deepest),
-            one_way: false,
-            floors,
-            surface: None,
-        };
-        (cut, deepest)
-    })
+    if deepest <= 0.0 {
+        return Ok(None);
+    }
+    let cut = Cut {
+        paths: rings.into_iter().map(|(p, _)| p).collect(),
+        points: Vec::new(),
+        depths: carve::passes(0.0, deepest, step)?,
+        rule: rule(deepest),
+        one_way: false,
+        floors,
+        surface: None,
+    };
+    Ok(Some((cut, deepest)))
 }
 
 /// `vcarve(shape, tool, stepover, stepdown)`: V-carve the regions inside the closed loops: the
 /// tip follows rings inset by s from the boundary at depth (s − tip/2) / tan(angle/2), so the
 /// groove's edge meets the boundary and the deepest cut lies on the medial axis, at the
 /// inscribed radius over tan(angle/2) — clamped to where the V reaches its full diameter.
-fn vcarve(_: &mut Interp, a: &Args) -> R {
+fn vcarve(i: &mut Interp, a: &Args) -> R {
     let tool = tool_arg(a, 1)?;
     let ToolKind::V { angle, tip } = tool.kind else {
         return Err(a.error(
@@ -499,9 +537,14 @@ fn vcarve(_: &mut Interp, a: &Args) -> R {
     let slope = (angle / 2.0).tan();
     let max_depth = (((tool.diameter - tip) / 2.0) / slope).min(tool.flute_length);
     let mut rings = Vec::new();
+    let mut notes = Vec::new();
     for l in &loops {
-        rings.extend(carve::inset_rings(l, (tip / 2.0).max(step / 2.0), step));
+        let first = (tip / 2.0).max(step / 2.0);
+        carve::check_rings(l, first, step)
+            .map_err(|t| too_many(a, 2, t, "use a larger `stepover`"))?;
+        rings.extend(carve::inset_rings(l, first, step, &mut notes));
     }
+    warn_cut_short(i, a, notes);
     let floors: Vec<f64> = rings
         .iter()
         .map(|(_, s)| -(((s - tip / 2.0).max(0.0)) / slope).min(max_depth))
@@ -514,7 +557,9 @@ fn vcarve(_: &mut Interp, a: &Args) -> R {
             Number::length(deepest)
         )
     };
-    let Some((cut, deepest)) = ring_cut(rings, floors, step_down, rule) else {
+    let planned = ring_cut(rings, floors, step_down, rule)
+        .map_err(|t| too_many(a, 3, t, "use a larger `stepdown`"))?;
+    let Some((cut, deepest)) = planned else {
         return Err(a.error(
             0,
             DEGENERATE,
@@ -550,9 +595,12 @@ fn surface(i: &mut Interp, a: &Args) -> R {
     };
     let r = tool.diameter / 2.0;
     let mut rings = Vec::new();
+    let mut notes = Vec::new();
     for l in &loops {
-        rings.extend(carve::inset_rings(l, r, step));
+        carve::check_rings(l, r, step).map_err(|t| too_many(a, 3, t, "use a larger `stepover`"))?;
+        rings.extend(carve::inset_rings(l, r, step, &mut notes));
     }
+    warn_cut_short(i, a, notes);
     let mut floors = Vec::with_capacity(rings.len());
     for (_, s) in &rings {
         let arg = super::ArgVal {
@@ -593,7 +641,9 @@ fn surface(i: &mut Interp, a: &Args) -> R {
             Number::length(deepest)
         )
     };
-    let Some((cut, deepest)) = ring_cut(rings, floors, step_down, rule) else {
+    let planned = ring_cut(rings, floors, step_down, rule)
+        .map_err(|t| too_many(a, 4, t, "use a larger `stepdown`"))?;
+    let Some((cut, deepest)) = planned else {
         return Err(a.error(2, DEGENERATE, "the profile never goes below the surface"));
     };
     op(cut, tool, deepest)
@@ -893,7 +943,9 @@ pub(super) fn fresh_stone(
     surface: Option<&crate::place::Surface>,
     res: f64,
 ) -> Result<crate::stone::Stone, Diagnostic> {
-    let limit = crate::stone::DEFAULT_MEMORY_LIMIT;
+    // The stone is held to what the evaluation's memory budget has left (and to the
+    // documented default, so messages do not depend on the machine).
+    let limit = crate::stone::DEFAULT_MEMORY_LIMIT.min(crate::memory::remaining() as u64);
     match surface {
         Some(s) => crate::stone::Stone::developed(
             std::sync::Arc::new(s.clone()),

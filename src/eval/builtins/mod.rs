@@ -207,6 +207,26 @@ pub const RANGE: &str = "mgr::eval::out-of-range";
 pub const DEGENERATE: &str = "mgr::eval::degenerate-geometry";
 
 impl Args {
+    /// Steps a call costs at least: one, and one per carrier, point or list item (and per
+    /// 4 KiB of string) of its arguments — the work of reading them.
+    pub fn work(&self) -> u64 {
+        let size = |v: &Value| -> u64 {
+            match v {
+                Value::Shape(s) => (s.lines().len() + s.circles().len() + s.points().len()) as u64,
+                Value::List(l) => l.len() as u64,
+                Value::Str(s) => s.len() as u64 / 4096,
+                _ => 0,
+            }
+        };
+        1 + self
+            .slots
+            .iter()
+            .flatten()
+            .chain(&self.rest)
+            .map(|a| size(&a.value))
+            .sum::<u64>()
+    }
+
     pub fn has(&self, i: usize) -> bool {
         self.slots.get(i).is_some_and(Option::is_some)
     }

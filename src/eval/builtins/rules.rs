@@ -17,6 +17,7 @@ type R = Result<Value, Diagnostic>;
 pub const NO_MATCH: &str = "mgr::rule::no-match";
 pub const EMPTY_DESIGN: &str = "mgr::rule::empty-design";
 pub const STEP_LIMIT: &str = "mgr::rule::step-limit";
+pub const TOO_LARGE: &str = "mgr::rule::too-large";
 
 fn rule_arg(a: &Args, i: usize) -> Result<Rc<Rule>, Diagnostic> {
     match a.value(i) {
@@ -35,19 +36,34 @@ pub fn rule_matches(rule: &Rule, design: &Shape) -> Result<Matches, String> {
     if design.is_empty() {
         return Err("the design is empty: there is nothing to match".into());
     }
+    crate::rules::budget::check(&rule.lhs, design)?;
     // The rule was checked when it was made, so this cannot be indeterminate.
     find_matches(&rule.lhs, design, &rule.group).map_err(|why| why.message().to_string())
 }
 
-fn matches_of(a: &Args, rule: &Rule, design: &Shape, i: usize) -> Result<Matches, Diagnostic> {
+/// The matches, their work counted first: refused beyond the matcher's limit, otherwise
+/// charged as steps (a base for the matcher's set-up, and a share of the candidates).
+fn matches_of(
+    interp: &mut Interp,
+    a: &Args,
+    rule: &Rule,
+    design: &Shape,
+    i: usize,
+) -> Result<Matches, Diagnostic> {
+    let work = crate::rules::budget::check(&rule.lhs, design).map_err(|m| {
+        a.error(i, TOO_LARGE, m).with_help(
+            "match in a smaller part of the design (`clip` it), or with a smaller left side",
+        )
+    })?;
+    interp.charge(1000 + work / 64, a.call)?;
     rule_matches(rule, design).map_err(|m| a.error(i, EMPTY_DESIGN, m))
 }
 
 /// `matches(rule, shape)`: the image of the left side under every matching transformation.
-fn matches(_: &mut Interp, a: &Args) -> R {
+fn matches(i: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
     let design = a.shape(1)?;
-    let m = matches_of(a, &rule, &design, 1)?;
+    let m = matches_of(i, a, &rule, &design, 1)?;
     Ok(Value::list(
         m.transforms
             .iter()
@@ -58,10 +74,10 @@ fn matches(_: &mut Interp, a: &Args) -> R {
 
 /// `subshapes(rule, shape)`: the distinct parts the left side matches (symmetric
 /// transformations giving the same part count once).
-fn subshapes(_: &mut Interp, a: &Args) -> R {
+fn subshapes(i: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
     let design = a.shape(1)?;
-    let m = matches_of(a, &rule, &design, 1)?;
+    let m = matches_of(i, a, &rule, &design, 1)?;
     Ok(Value::list(
         first_of_each(&m)
             .into_iter()
@@ -115,7 +131,7 @@ pub fn step(rule: &Rc<Rule>, design: &Arc<Shape>, k: usize) -> Result<Step, Stri
 }
 
 /// `apply(rule, shape, k)`: apply the k-th match (default the first).
-fn apply(_: &mut Interp, a: &Args) -> R {
+fn apply(i: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
     let design = a.shape(1)?;
     let k = if a.has(2) {
@@ -123,7 +139,7 @@ fn apply(_: &mut Interp, a: &Args) -> R {
     } else {
         0
     };
-    let m = matches_of(a, &rule, &design, 1)?;
+    let m = matches_of(i, a, &rule, &design, 1)?;
     if m.transforms.is_empty() {
         return Err(no_match(a, &rule));
     }
@@ -143,10 +159,10 @@ fn apply(_: &mut Interp, a: &Args) -> R {
 }
 
 /// `apply_all(rule, shape)`: every distinct match at once, on the same shape.
-fn apply_all(_: &mut Interp, a: &Args) -> R {
+fn apply_all(i: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
     let design = a.shape(1)?;
-    let m = matches_of(a, &rule, &design, 1)?;
+    let m = matches_of(i, a, &rule, &design, 1)?;
     if m.transforms.is_empty() {
         return Err(no_match(a, &rule));
     }
@@ -157,7 +173,7 @@ fn apply_all(_: &mut Interp, a: &Args) -> R {
 }
 
 /// `repeat(rule, shape, limit)`: apply the first match until none is left.
-fn repeat(_: &mut Interp, a: &Args) -> R {
+fn repeat(i: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
     let mut design = a.shape(1)?;
     let limit = if a.has(2) {
@@ -166,7 +182,7 @@ fn repeat(_: &mut Interp, a: &Args) -> R {
         100
     };
     for _ in 0..limit {
-        let m = matches_of(a, &rule, &design, 1)?;
+        let m = matches_of(i, a, &rule, &design, 1)?;
         let Some(t) = m.transforms.first() else {
             return Ok(Value::Shape(design));
         };
@@ -190,11 +206,11 @@ fn splitmix(state: &mut u64) -> u64 {
 }
 
 /// `apply_random(rule, shape, seed)`: apply a match chosen by the seed.
-fn apply_random(_: &mut Interp, a: &Args) -> R {
+fn apply_random(i: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
     let design = a.shape(1)?;
     let mut seed = a.int_in(2, 0, i64::MAX)? as u64;
-    let m = matches_of(a, &rule, &design, 1)?;
+    let m = matches_of(i, a, &rule, &design, 1)?;
     if m.transforms.is_empty() {
         return Err(no_match(a, &rule));
     }
@@ -209,7 +225,7 @@ fn apply_random(_: &mut Interp, a: &Args) -> R {
 
 /// `derive(shape, rules, mode, seed)`: apply a sequence of rules, one step each, recording
 /// every step. `mode` picks the match: "first" (default) or "random" (by `seed`).
-fn derive(_: &mut Interp, a: &Args) -> R {
+fn derive(i: &mut Interp, a: &Args) -> R {
     let initial = a.shape(0)?;
     let list = a.list(1)?;
     let mode = if a.has(2) {
@@ -251,7 +267,7 @@ fn derive(_: &mut Interp, a: &Args) -> R {
     };
     for rule in &rules {
         let current = d.last();
-        let m = matches_of(a, rule, &current, 0)?;
+        let m = matches_of(i, a, rule, &current, 0)?;
         if m.transforms.is_empty() {
             return Err(a.error(
                 1,
