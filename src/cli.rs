@@ -53,10 +53,8 @@ pub fn run(path: &Path, out: &Path, color: bool) -> ExitCode {
         Ok(f) => f,
         Err(d) => return exit(report(&[d], color)),
     };
-    let outcome = eval::run_source(&file, Loader::default());
-    for line in &outcome.printed {
-        println!("{line}");
-    }
+    let outcome =
+        eval::run_source_printing(&file, Loader::default(), Some(Box::new(std::io::stdout())));
     if report(&outcome.diagnostics, color) {
         return ExitCode::FAILURE;
     }
@@ -131,6 +129,11 @@ pub fn match_files(
             "mgr::rule::empty-design",
             format!("`{}` is empty: there is nothing to match", design.display()),
         );
+        return exit(report(&[d], color));
+    }
+    if let Err(why) = crate::rules::budget::check(&a, &c) {
+        let d = Diagnostic::error(crate::eval::builtins::rules::TOO_LARGE, why)
+            .with_help("match in a smaller part of the design, or with a smaller left side");
         return exit(report(&[d], color));
     }
     let m = match crate::rules::find_matches(&a, &c, &group) {
@@ -436,16 +439,32 @@ fn sim_inner(req: &SimRequest) -> Result<Vec<Diagnostic>, Diagnostic> {
     };
     let mut path = place::translated(&path, zero.extend(-req.top));
     path.stock = stock.clone();
+    let limit = req.memory_limit_mib.saturating_mul(1 << 20);
+    let reads = crate::stone::Reads {
+        json: req.json,
+        height_map: req.heightmap.is_some(),
+        png: req.png.is_some(),
+        stl: req.stl.is_some(),
+    };
+    let raise = "pass a coarser `--resolution` or a larger `--memory-limit` (MiB)";
+    Stone::check_peak(
+        &stock,
+        req.resolution,
+        reads,
+        crate::memory::live() as u64,
+        limit,
+    )
+    .map_err(|d| d.with_help(raise))?;
     let (stone, report, beyond) = sim::simulate_on_block(
         &stock,
         req.resolution,
-        req.memory_limit_mib.saturating_mul(1 << 20),
+        limit,
         &path,
         &sim::SimOptions::reporting(),
     )
     .map_err(|d| {
         if d.code == "mgr::stone::memory" {
-            d.with_help("pass a coarser `--resolution` or a larger `--memory-limit` (MiB)")
+            d.with_help(raise)
         } else {
             d
         }

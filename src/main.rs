@@ -33,6 +33,9 @@ enum Command {
         /// The folder to write into (created if missing).
         #[arg(long, short, default_value = "out")]
         out: PathBuf,
+        /// Memory evaluation may hold, in MiB (default: three quarters of the machine's).
+        #[arg(long, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(16..=1 << 40))]
+        memory_limit: Option<u64>,
     },
     /// Draw a program's emitted shape, or an SVG drawing in maximal form, as SVG or PNG.
     Render {
@@ -45,7 +48,7 @@ enum Command {
         #[arg(long)]
         name: Option<String>,
         /// Width of the longer side of a PNG, in pixels.
-        #[arg(long, default_value_t = 800)]
+        #[arg(long, default_value_t = 800, allow_hyphen_values = true, value_parser = clap::value_parser!(u32).range(1..=16384))]
         size: u32,
     },
     /// List the builtin functions with their parameters.
@@ -81,7 +84,7 @@ enum Command {
         gcode: PathBuf,
         /// The block, `WxDxT` in mm (its front-left corner at x = y = 0, its top at z = 0 after
         /// --origin and --top), or `auto`: round the cutting moves with 5 mm to spare.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         stock: String,
         /// A tool, `N=KIND:DIAMETER[:EXTRA]` in mm: KIND flat, ball, v (EXTRA: included angle,
         /// default 90°; then a tip diameter, default 0), bull (EXTRA: corner radius, default
@@ -115,11 +118,11 @@ enum Command {
         #[arg(long)]
         strict: bool,
         /// Column width in mm.
-        #[arg(long, default_value_t = 0.1)]
+        #[arg(long, default_value_t = 0.1, allow_hyphen_values = true, value_parser = positive_mm)]
         resolution: f64,
-        /// Memory the stone may take, in MiB.
-        #[arg(long, default_value_t = 4096)]
-        memory_limit: u64,
+        /// Memory the simulation may take, in MiB (default: three quarters of the machine's).
+        #[arg(long, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(16..=1 << 40))]
+        memory_limit: Option<u64>,
         /// Write the height map here (.npy, float32, rows along y) with a .json beside it.
         #[arg(long)]
         heightmap: Option<PathBuf>,
@@ -127,7 +130,7 @@ enum Command {
         #[arg(long)]
         png: Option<PathBuf>,
         /// Draw contour lines on the render every so many mm of depth.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true, value_parser = positive_mm)]
         contours: Option<f64>,
         /// Write a binary STL mesh of the carved stone here.
         #[arg(long)]
@@ -164,15 +167,60 @@ enum GroupArg {
     Linear,
 }
 
+/// A length in mm that is a positive, finite number.
+fn positive_mm(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("{v} is not a positive length in mm")),
+        Err(_) => Err(format!("`{s}` is not a number")),
+    }
+}
+
+/// Parse the command line; a bad value is a coded diagnostic and exit 1 (help, version and a
+/// malformed command keep clap's own output).
+fn parse_args() -> Result<Cli, ExitCode> {
+    use clap::error::ErrorKind;
+    match Cli::try_parse() {
+        Ok(c) => Ok(c),
+        Err(e)
+            if matches!(
+                e.kind(),
+                ErrorKind::InvalidValue | ErrorKind::ValueValidation
+            ) =>
+        {
+            let message = e.render().to_string();
+            let first = message.lines().next().unwrap_or("a bad value");
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            let d = mgr::diag::Diagnostic::error("mgr::cli::bad-value", first.to_string())
+                .with_help("see `mgr help` for each option's values");
+            cli::report(&[d], std::io::stderr().is_terminal());
+            Err(ExitCode::FAILURE)
+        }
+        Err(e) => e.exit(),
+    }
+}
+
 fn main() -> ExitCode {
-    let args = Cli::parse();
+    let args = match parse_args() {
+        Ok(a) => a,
+        Err(code) => return code,
+    };
     let color = std::io::stderr().is_terminal();
     // Evaluation recurses on the program's nesting: give it a generous stack of its own.
     let worker = std::thread::Builder::new()
         .stack_size(256 * 1024 * 1024)
         .spawn(move || match args.command {
             Command::Check { file } => cli::check(&file, color),
-            Command::Run { file, out } => cli::run(&file, &out, color),
+            Command::Run {
+                file,
+                out,
+                memory_limit,
+            } => {
+                if let Some(mib) = memory_limit {
+                    mgr::memory::set_limit((mib as usize).saturating_mul(1 << 20));
+                }
+                cli::run(&file, &out, color)
+            }
             Command::Render {
                 file,
                 output,
@@ -238,7 +286,7 @@ fn main() -> ExitCode {
                     top,
                     strict,
                     resolution,
-                    memory_limit_mib: memory_limit,
+                    memory_limit_mib: memory_limit.unwrap_or((mgr::memory::limit() >> 20) as u64),
                     heightmap: heightmap.as_deref(),
                     png: png.as_deref(),
                     contours,

@@ -1,5 +1,6 @@
 //! Shape rules `lhs => rhs`: emergent subshape matching, application, derivations.
 
+pub mod budget;
 mod classes;
 mod frame;
 pub mod group;
