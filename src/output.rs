@@ -36,7 +36,8 @@ pub fn picture_over(shape: &Shape, reference: Option<&Shape>) -> Picture {
 }
 
 /// Panels of a derivation: each step draws what it shares with the step before in grey and
-/// what is new in it in black, as the thesis's figures do.
+/// what is new in it in black, as the thesis's figures do; a step that adds nothing draws what
+/// remains in black, over what it erased.
 pub fn steps_strip(shapes: &[Arc<Shape>], separators: Vec<String>) -> Strip {
     let mut panels = Vec::with_capacity(shapes.len());
     for (k, s) in shapes.iter().enumerate() {
@@ -50,8 +51,16 @@ pub fn steps_strip(shapes: &[Arc<Shape>], separators: Vec<String>) -> Strip {
             if !erased.is_empty() {
                 p.push(Style::Erased, erased.elements());
             }
-            p.push(Style::Reference, s.product(prev).elements());
-            p.push(Style::New, s.difference(prev).elements());
+            // A step that only took away (subtraction) draws what remains in black, so the
+            // result reads; otherwise what it kept is grey and what it added black.
+            let added = s.difference(prev);
+            let kept = if added.is_empty() {
+                Style::New
+            } else {
+                Style::Reference
+            };
+            p.push(kept, s.product(prev).elements());
+            p.push(Style::New, added.elements());
         }
         panels.push(p);
     }
@@ -158,12 +167,29 @@ pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
             Ok((Drawing::Strip(steps_strip(&shapes, seps)), listing))
         }
         Value::List(items) => {
-            let shapes: Vec<Arc<Shape>> = items.iter().filter_map(shape_of).collect();
+            // A rule between two shapes names the arrow between them: `[s0, cross, s1]`.
+            let mut shapes: Vec<Arc<Shape>> = Vec::new();
+            let mut seps = Vec::new();
+            let mut named: Option<String> = None;
+            for item in items.iter() {
+                if let Value::Rule(r) = item {
+                    named = Some(r.name.clone());
+                } else if let Some(s) = shape_of(item) {
+                    if !shapes.is_empty() {
+                        seps.push(named.take().map_or("⇒".to_string(), |n| format!("⇒ {n}")));
+                    }
+                    named = None;
+                    shapes.push(s);
+                }
+            }
             let mut listing = String::new();
             for (k, s) in shapes.iter().enumerate() {
-                listing.push_str(&format!("-- step {k}\n{}", s.listing()));
+                let by = match k.checked_sub(1).and_then(|i| seps[i].strip_prefix("⇒ ")) {
+                    Some(rule) => format!(", rule {rule}"),
+                    None => String::new(),
+                };
+                listing.push_str(&format!("-- step {k}{by}\n{}", s.listing()));
             }
-            let seps = vec!["⇒".to_string(); shapes.len().saturating_sub(1)];
             Ok((Drawing::Strip(steps_strip(&shapes, seps)), listing))
         }
         v => {

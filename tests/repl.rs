@@ -199,7 +199,15 @@ fn saved_derivation_replays_to_the_same_shape() {
     let Some(Value::List(shapes)) = out.emits.last().map(|e| e.value.clone()) else {
         panic!("the saved program emits its steps");
     };
-    assert_eq!(shapes.len(), 2, "the start and one step");
+    let count = shapes
+        .iter()
+        .filter(|v| matches!(v, Value::Shape(_)))
+        .count();
+    assert_eq!(count, 2, "the start and one step");
+    assert!(
+        matches!(&shapes[1], Value::Rule(r) if r.name == "inscribe_all"),
+        "the strip names the step's rule"
+    );
     let Some(Value::Shape(replayed)) = shapes.last() else {
         panic!("steps are shapes");
     };
@@ -255,6 +263,48 @@ fn single_steps_replay_too() {
         panic!("steps are shapes");
     };
     assert!(replayed.same_as(&engine.current().unwrap()));
+}
+
+#[test]
+fn save_writes_both_files_and_never_outside_the_output_folder() {
+    let dir = scratch("save-paths");
+    let out = dir.0.join("out");
+    let mut engine = engine_in(&out);
+    engine.input(":current polygon([(0, 0), (2, 0), (2, 2), (0, 2)])");
+    engine.input("rule r: polygon([(0, 0), (1, 0), (1, 1), (0, 1)]) => polygon([(0, 0), (1, 0), (1, 1), (0, 1)]) + segment((0, 0), (1, 1))");
+    assert!(!engine.input(":apply r").failed);
+    for (name, stem) in [
+        ("plain", "plain"),
+        ("named.mgr", "named"),
+        ("rec.json", "rec"),
+        ("sub/deep", "sub/deep"),
+    ] {
+        let reply = engine.input(&format!(":save {name}"));
+        assert!(!reply.failed, "{name}: {}", reply.text);
+        for ext in ["mgr", "json"] {
+            assert!(
+                out.join(format!("{stem}.{ext}")).is_file(),
+                "{name}: {stem}.{ext}"
+            );
+        }
+    }
+    for name in ["../../x.mgr", "a/../../../x.json", "../x", "./../y"] {
+        let reply = engine.input(&format!(":save {name}"));
+        assert!(reply.failed, "{name} was accepted");
+        assert!(
+            reply.text.contains("mgr::repl::bad-file-name"),
+            "{}",
+            reply.text
+        );
+    }
+    assert!(!dir.0.join("x.mgr").exists() && !out.join("x.json").exists());
+    // An absolute path goes where it says.
+    let abs = dir.0.join("elsewhere").join("abs");
+    let reply = engine.input(&format!(":save {}", abs.display()));
+    assert!(!reply.failed, "{}", reply.text);
+    assert!(
+        dir.0.join("elsewhere/abs.mgr").is_file() && dir.0.join("elsewhere/abs.json").is_file()
+    );
 }
 
 #[test]

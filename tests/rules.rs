@@ -54,20 +54,98 @@ fn a_derivation_replays_exactly() {
     let out = ok(&format!(
         "{SQUARES}
 let two = sq + translate(sq, vec(5, 5))
-let d = derive(two, [inset, inset, inset])
+let d = derive(two, [inset, inset])
 emit d as \"d\"
 d.steps"
     ));
-    assert!(matches!(out.value, Some(Value::Num(n)) if n.v == 3.0));
+    assert!(matches!(out.value, Some(Value::Num(n)) if n.v == 2.0));
     let dir = std::env::temp_dir().join(format!("mgr-replay-{}", std::process::id()));
     mgr::output::write_emits(&out.emits, &dir).unwrap();
     let replay = std::fs::read_to_string(dir.join("d.replay.mgr")).unwrap();
     // The replay asserts every step's result itself.
-    let again = run_source(&SourceFile::new("d.replay.mgr", replay), Loader::default());
+    let again = run_source(
+        &SourceFile::new("d.replay.mgr", replay.clone()),
+        Loader::default(),
+    );
     let shown: String = again.diagnostics.iter().map(|d| d.render_plain()).collect();
     assert!(!again.has_errors(), "{shown}");
     let json = std::fs::read_to_string(dir.join("d.json")).unwrap();
-    assert_eq!(json.matches("\"rule\": \"inset\"").count(), 3);
+    assert_eq!(json.matches("\"rule\": \"inset\"").count(), 2);
+    // The strip names the rule on every arrow, and so does the replay's own strip.
+    assert!(
+        replay.contains("emit [s0, inset, s1, inset, s2] as \"d\""),
+        "{replay}"
+    );
+    let strip = std::fs::read_to_string(dir.join("d.svg")).unwrap();
+    assert_eq!(strip.matches(">inset</text>").count(), 2, "{strip}");
+}
+
+#[test]
+fn a_derivation_skips_matches_that_change_nothing() {
+    // One square has two diagonals: the second step takes the other one (match 0 would draw
+    // the first again), and a third has nothing left to change.
+    let cross = "let sq = polygon([(0, 0), (10, 0), (10, 10), (0, 10)])
+rule cross: sq => sq + segment((0, 0), (10, 10))
+";
+    let out = ok(&format!(
+        "{cross}let d = derive(sq, [cross, cross])
+d"
+    ));
+    let Some(Value::Derivation(d)) = out.value else {
+        panic!("a derivation");
+    };
+    assert_eq!(d.steps[0].index, 0);
+    assert_ne!(d.steps[1].index, 0, "match 0 changes nothing at step 2");
+    assert_eq!(d.last().element_count(), 6, "four sides and two diagonals");
+    for s in &d.steps {
+        assert!(!s.after.same_as(&s.before));
+    }
+    assert_eq!(
+        error_code(&format!("{cross}derive(sq, [cross, cross, cross])")),
+        "mgr::rule::no-change"
+    );
+    // Random choice skips the same way: every seed gives two changing steps.
+    for seed in 0..8 {
+        let out = ok(&format!(
+            "{cross}derive(sq, [cross, cross], mode: \"random\", seed: {seed})"
+        ));
+        let Some(Value::Derivation(d)) = out.value else {
+            panic!("a derivation");
+        };
+        assert_eq!(d.last().element_count(), 6, "seed {seed}");
+    }
+}
+
+#[test]
+fn a_parallel_step_applies_every_distinct_match_and_replays() {
+    let out = ok(&format!(
+        "{SQUARES}
+let two = sq + translate(sq, vec(5, 5))
+let d = derive(two, [all(inset)])
+emit d as \"p\"
+d"
+    ));
+    let Some(Value::Derivation(d)) = &out.value else {
+        panic!("a derivation");
+    };
+    assert_eq!(d.steps.len(), 1);
+    assert_eq!(d.steps[0].rule.name, "inset_all");
+    // Both squares got their diamond in one step, as `apply_all` gives.
+    let both = ok(&format!(
+        "{SQUARES}
+let two = sq + translate(sq, vec(5, 5))
+apply_all(inset, two)"
+    ));
+    let Some(Value::Shape(sequential)) = both.value else {
+        panic!("a shape");
+    };
+    assert!(d.last().same_as(&sequential));
+    let dir = std::env::temp_dir().join(format!("mgr-parallel-{}", std::process::id()));
+    mgr::output::write_emits(&out.emits, &dir).unwrap();
+    let replay = std::fs::read_to_string(dir.join("p.replay.mgr")).unwrap();
+    let again = run_source(&SourceFile::new("p.replay.mgr", replay), Loader::default());
+    let shown: String = again.diagnostics.iter().map(|d| d.render_plain()).collect();
+    assert!(!again.has_errors(), "{shown}");
 }
 
 #[test]

@@ -1,5 +1,6 @@
 (mgr toolpath, dialect grbl)
 (stock: block 300 x 300 x 18 mm of MDF)
+(the material is a name for the record: it changes no feed, speed or depth)
 (tool 1: flat end mill 2.000 mm)
 (phase 1: engrave along the lines - tool 1)
 (phase 2: pocket inside the new boundaries - tool 1)
@@ -2433,7 +2434,7 @@ G2 X210.0000 Y150.2739 Z-2.0000 I6.6254 J11.5859
 G2 X209.7880 Y150.1501 Z-2.0000 I-6.8374 J11.4621
 G2 X209.7880 Y149.8499 Z-2.0000 I-12.9587 J-0.1501
 G0 X209.7880 Y149.8499 Z5.0000
-(phase 3: surface by a depth profile, stepover 0.6 mm, deepest 0.6666666667 mm)
+(phase 3: surface by a depth profile, stepover 0.6 mm, deepest 0.6667 mm)
 G0 X218.3653 Y164.4000 Z5.0000
 G1 X218.3653 Y164.4000 Z-0.6667 F250.0000
 G1 X228.3004 Y164.4000 Z-0.6667 F900.0000

@@ -1,5 +1,6 @@
 (mgr toolpath, dialect grbl)
 (stock: block 300 x 300 x 18 mm of MDF)
+(the material is a name for the record: it changes no feed, speed or depth)
 (tool 2: flat end mill 2.000 mm)
 (phase 2: curve the stars - tool 2)
 G21 G90 G17 G94

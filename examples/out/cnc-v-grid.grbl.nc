@@ -1,5 +1,6 @@
 (mgr toolpath, dialect grbl)
 (stock: block 100 x 100 x 15 mm of MDF)
+(the material is a name for the record: it changes no feed, speed or depth)
 (tool 1: V-bit 6.000 mm, 60deg with tip 0.000 mm)
 (phase 1: V-engrave the circles of the grid - tool 1)
 G21 G90 G17 G94

@@ -1,5 +1,6 @@
 (mgr toolpath, dialect grbl)
 (stock: block 200 x 200 x 20 mm of wood)
+(the material is a name for the record: it changes no feed, speed or depth)
 (tool 1: flat end mill 10.000 mm)
 (phase 1: engrave the lattice lines: triangular islands emerge - tool 1)
 G21 G90 G17 G94

@@ -1,5 +1,6 @@
 (mgr toolpath, dialect grbl)
 (stock: block 200 x 200 x 20 mm of wood)
+(the material is a name for the record: it changes no feed, speed or depth)
 (tool 2: flat end mill 2.000 mm)
 (phase 2: engrave the turned hexagons through the island tops - tool 2)
 G21 G90 G17 G94

@@ -30,6 +30,17 @@ struct Checker<'a> {
     visiting: Vec<String>,
 }
 
+/// Help for an argument of the wrong type: for a distance where a vector is needed
+/// (`translate(sq, 10mm)`), the vector to write; otherwise the signature.
+fn wrong_type_help(b: &builtins::Builtin, want: Ty, found: Ty, text: Option<&str>) -> String {
+    match (want, found, text) {
+        (Ty::Vector, Ty::Length | Ty::Number, Some(x)) => {
+            format!("a move has a direction: `vec({x}, 0)` moves along x, `vec(0, {x})` along y")
+        }
+        _ => format!("the signature is `{}`", b.signature()),
+    }
+}
+
 /// Check a program; the diagnostics are attached to `file`.
 pub fn check(program: &ast::Program, file: &Arc<SourceFile>, loader: &Loader) -> Vec<Diagnostic> {
     check_with(program, file, loader, &[])
@@ -224,6 +235,12 @@ impl Checker<'_> {
         let t = self.block_body(b);
         self.pop();
         t
+    }
+
+    /// The source text of a span, when it is a short one.
+    fn text_of(&self, span: Span) -> Option<&str> {
+        let t = self.file.text.get(span.start as usize..span.end as usize)?;
+        (t.len() <= 40 && !t.contains('\n')).then_some(t)
     }
 
     fn rule(&mut self, r: &ast::RuleExpr) {
@@ -536,7 +553,12 @@ impl Checker<'_> {
                             ),
                         )
                         .with_label(a.value.span, format!("this is {}", t.name()))
-                        .with_help(format!("the signature is `{}`", b.signature())),
+                        .with_help(wrong_type_help(
+                            b,
+                            p.ty,
+                            *t,
+                            self.text_of(a.value.span),
+                        )),
                     );
                 }
             }

@@ -265,7 +265,7 @@ impl Interp {
         };
         let lhs = side(self, &r.lhs, "left")?;
         let rhs = side(self, &r.rhs, "right")?;
-        super::ops::check_algebras(&lhs, &rhs, ast::BinOp::Add, r.span)?;
+        super::rule_value::check_sides(&lhs, &rhs, r.lhs.span, r.rhs.span)?;
         let mut group = Group::default();
         let mut declared: Vec<crate::shape::Label> = Vec::new();
         let mut scale_span = None;
@@ -382,6 +382,7 @@ impl Interp {
             group,
             span: r.span,
             file: self.file(),
+            parallel: false,
         })))
     }
 
@@ -796,7 +797,16 @@ impl Interp {
         match f {
             Value::Builtin(b) => {
                 let args = bind_builtin(b, args, span)?;
-                (b.run)(self, &args).map_err(|d| d.in_file(&self.file()))
+                let before = self.warnings.len();
+                let out = (b.run)(self, &args).map_err(|d| d.in_file(&self.file()));
+                // A builtin's warnings point into the file that called it, as its errors do.
+                let file = self.file();
+                for w in self.warnings.iter_mut().skip(before) {
+                    if w.source.is_none() {
+                        w.source = Some(file.clone());
+                    }
+                }
+                out
             }
             Value::Func(c) => self.call_closure(c, args, span),
             other => Err(err(
@@ -925,7 +935,7 @@ fn check_emittable(v: &Value, span: Span) -> R<()> {
         Value::List(items)
             if items
                 .iter()
-                .all(|i| matches!(i, Value::Shape(_) | Value::Point(_))) =>
+                .all(|i| matches!(i, Value::Shape(_) | Value::Point(_) | Value::Rule(_))) =>
         {
             Ok(())
         }
@@ -945,7 +955,7 @@ fn check_emittable(v: &Value, span: Span) -> R<()> {
             "not a shape",
         )
         .with_help(
-            "emit a shape, a list of shapes (a strip), a rule (its diagram), a derivation, a carving job, a carved stone, a carving rule or a placed layout",
+            "emit a shape, a list of shapes (a strip; a rule between two shapes names the arrow), a rule (its diagram), a derivation, a carving job, a carved stone, a carving rule or a placed layout",
         )),
     }
 }

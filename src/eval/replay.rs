@@ -139,8 +139,16 @@ pub fn to_program(d: &Derivation, name: &str) -> String {
             k + 1
         );
     }
-    let all: Vec<String> = (0..=d.steps.len()).map(|k| format!("s{k}")).collect();
-    let _ = writeln!(out, "\nemit [{}] as \"{name}\"", all.join(", "));
+    // The strip names each step's rule on its arrow: `[s0, rule, s1, ...]`.
+    let mut strip = vec!["s0".to_string()];
+    for (k, s) in d.steps.iter().enumerate() {
+        let ptr = std::rc::Rc::as_ptr(&s.rule);
+        if let Some((id, _)) = names.iter().find(|(_, p)| *p == ptr) {
+            strip.push(id.clone());
+        }
+        strip.push(format!("s{}", k + 1));
+    }
+    let _ = writeln!(out, "\nemit [{}] as \"{name}\"", strip.join(", "));
     out
 }
 

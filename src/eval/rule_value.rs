@@ -4,8 +4,8 @@ use std::sync::Arc;
 
 use crate::diag::{Diagnostic, SourceFile, Span};
 use crate::geom::Similarity;
-use crate::rules::{Group, GroupKind};
-use crate::shape::{Label, Shape};
+use crate::rules::{check_determinate, find_matches, Group, GroupKind};
+use crate::shape::{Algebra, Label, Shape};
 
 /// A shape rule `lhs => rhs` with the group it is applied under.
 #[derive(Debug, Clone)]
@@ -16,6 +16,8 @@ pub struct Rule {
     pub group: Group,
     pub span: Span,
     pub file: Arc<SourceFile>,
+    /// `all(rule)`: as a step of `derive`, every distinct match at once.
+    pub parallel: bool,
 }
 
 /// One step of a derivation: which rule, which match, under which transformation.
@@ -27,6 +29,74 @@ pub struct Step {
     pub transform: Similarity,
     pub before: Arc<Shape>,
     pub after: Arc<Shape>,
+}
+
+impl Step {
+    /// A step that applied `rule` at every one of `transforms` at once (`before` ⇒ `after`),
+    /// recorded as one application of the rule's parallel form `RULE_all`: the sum of the left
+    /// sides at those matches ⇒ the sum of the right sides, applied where it stands (the
+    /// identity). So a replay by match index reproduces it exactly. The error says why the
+    /// parallel form cannot be found again where it was applied.
+    pub fn parallel(
+        rule: &Rule,
+        transforms: &[Similarity],
+        before: Arc<Shape>,
+        after: Arc<Shape>,
+    ) -> Result<Step, String> {
+        let mut removed = Vec::new();
+        let mut added = Vec::new();
+        for tr in transforms {
+            removed.extend(rule.lhs.transform(tr).elements());
+            added.extend(rule.rhs.transform(tr).elements());
+        }
+        let lhs = Arc::new(Shape::from_elements(removed));
+        let rhs = Arc::new(Shape::from_elements(added));
+        let group = Group {
+            kind: GroupKind::Isometry,
+            reflections: false,
+            scale: None,
+        };
+        check_determinate(&lhs, &group).map_err(|w| w.message().to_string())?;
+        let m = find_matches(&lhs, &before, &group).map_err(|w| w.message().to_string())?;
+        let tol = before.tol();
+        let (lo, hi) = (lhs.bounds().lo, lhs.bounds().hi);
+        let corners = [
+            lo,
+            hi,
+            glam::DVec2::new(lo.x, hi.y),
+            glam::DVec2::new(hi.x, lo.y),
+        ];
+        let moved = |s: &Similarity| {
+            corners
+                .iter()
+                .map(|p| (s.apply(*p) - *p).length())
+                .fold(0.0, f64::max)
+        };
+        let best = m
+            .transforms
+            .iter()
+            .enumerate()
+            .map(|(k, s)| (moved(s), k, *s))
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        match best {
+            Some((d, k, s)) if d <= 16.0 * tol.eps => Ok(Step {
+                rule: std::rc::Rc::new(Rule {
+                    name: format!("{}_all", rule.name),
+                    lhs,
+                    rhs,
+                    group,
+                    span: rule.span,
+                    file: rule.file.clone(),
+                    parallel: false,
+                }),
+                index: k,
+                transform: s,
+                before,
+                after,
+            }),
+            _ => Err("its parallel form does not match where it was applied".into()),
+        }
+    }
 }
 
 /// A derivation: an initial shape and the steps taken from it.
@@ -68,5 +138,52 @@ pub fn group_from(kind: &str, span: Span) -> Result<GroupKind, Diagnostic> {
         )
         .with_label(span, "unknown group")
         .with_help("use \"isometry\" (sizes kept) or \"similarity\" (any size)")),
+    }
+}
+
+/// What is wrong with a rule's two sides before any matching: a left side of bare points
+/// (they fix no place, direction or size: `point(0, 0) => circle(...)`), or sides in two
+/// algebras. Said about the rule, not about a `+` the program never wrote.
+pub fn check_sides(
+    lhs: &Shape,
+    rhs: &Shape,
+    lhs_span: Span,
+    rhs_span: Span,
+) -> Result<(), Diagnostic> {
+    let (l, r) = (lhs.algebra(), rhs.algebra());
+    if l == Some(Algebra::U02) && crate::rules::check_determinate(lhs, &Group::default()).is_err() {
+        let n = lhs.points().len();
+        return Err(Diagnostic::error(
+            "mgr::rule::indeterminate",
+            format!(
+                "the left side is {}: unlabelled points fix no place, direction or size, so the rule cannot say where its right side goes",
+                if n == 1 { "a single point".to_string() } else { format!("{n} points") }
+            ),
+        )
+        .with_label(lhs_span, "only points")
+        .with_help("mark the places with labelled points and lines: e.g. `label(point(0, 0), \"o\") + segment((0, 0), (10, 0)) => ...`, or match a shape that holds the point (a circle about it, a line through it)"));
+    }
+    match (l, r) {
+        (Some(x), Some(y)) if x != y => Err(Diagnostic::error(
+            "mgr::eval::algebra-mismatch",
+            format!(
+                "a rule's sides must be in one algebra: the left side is {} ({}), the right side {} ({})",
+                x.name(),
+                what(x),
+                y.name(),
+                what(y)
+            ),
+        )
+        .with_label(lhs_span, x.name())
+        .with_label(rhs_span, y.name())
+        .with_help("a point that marks a place in a drawing of lines is a label: `label(p, \"x\")` combines with lines and arcs")),
+        _ => Ok(()),
+    }
+}
+
+fn what(a: Algebra) -> &'static str {
+    match a {
+        Algebra::U02 => "points",
+        Algebra::U12 => "lines and arcs",
     }
 }

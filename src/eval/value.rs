@@ -7,7 +7,6 @@ use std::sync::Arc;
 use glam::DVec2;
 
 use super::interp::Closure;
-use crate::shape::listing_num as num;
 use crate::shape::Shape;
 
 /// The physical dimension of a number: powers of length and of angle. Lengths are held in
@@ -76,18 +75,28 @@ impl fmt::Display for Number {
     }
 }
 
-/// Up to ten significant decimals, without trailing zeros.
-fn trim(x: f64) -> String {
+/// The one rule for printed numbers (numbers with their units, points, vectors): at most four
+/// decimals, trailing zeros dropped (`21.7963 mm`, `point(1.5, 0)`); a number too small to
+/// show that way keeps four significant digits (`1e-9`, `2.5e-7`).
+pub fn trim(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
     if x == x.round() && x.abs() < 1e15 {
         return format!("{}", x as i64);
     }
-    let s = format!("{x:.10}");
+    let s = format!("{x:.4}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".into()
-    } else {
-        s.to_string()
+    if s == "0" || s == "-0" {
+        let e = format!("{x:.3e}");
+        return match e.split_once('e') {
+            Some((m, exp)) => {
+                format!("{}e{exp}", m.trim_end_matches('0').trim_end_matches('.'))
+            }
+            None => e,
+        };
     }
+    s.to_string()
 }
 
 #[derive(Clone)]
@@ -142,8 +151,8 @@ impl fmt::Display for Value {
             Value::Bool(b) => write!(f, "{b}"),
             Value::Num(n) => write!(f, "{n}"),
             Value::Str(s) => f.write_str(s),
-            Value::Point(p) => write!(f, "point({}, {})", num(p.x), num(p.y)),
-            Value::Vector(v) => write!(f, "vec({}, {})", num(v.x), num(v.y)),
+            Value::Point(p) => write!(f, "point({}, {})", trim(p.x), trim(p.y)),
+            Value::Vector(v) => write!(f, "vec({}, {})", trim(v.x), trim(v.y)),
             Value::Shape(s) => f.write_str(&s.summary()),
             Value::List(items) => {
                 f.write_str("[")?;

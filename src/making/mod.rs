@@ -17,6 +17,8 @@ pub struct Operation {
     pub tool: Tool,
     /// The deepest point it cuts to (positive, below the top).
     pub depth: f64,
+    /// The call that made it, for diagnostics found when it is carved.
+    pub at: Option<crate::diag::Span>,
 }
 
 #[derive(Debug, Clone)]

@@ -24,7 +24,7 @@ use crate::eval::rule_value::{Derivation, Rule, Step};
 use crate::eval::{self, check, replay, Env, Interp, Loader, Value};
 use crate::geom::Similarity;
 use crate::render::{picture_to_png, picture_to_svg, Picture, PngOptions, Style, SvgOptions};
-use crate::rules::{apply_once, apply_parallel, check_determinate, find_matches, Group, GroupKind};
+use crate::rules::{apply_once, apply_parallel};
 use crate::shape::{listing_num, Shape};
 use crate::syntax::{self, ast, errors, lexer};
 
@@ -682,9 +682,17 @@ impl Engine {
         parts.sort_by(|a, b| size(&b.1).total_cmp(&size(&a.1)).then(a.0.cmp(&b.0)));
         let mut picture = Picture::new().with_title(format!("matches of {name}"));
         picture.push(Style::Reference, cur.elements());
-        for (j, part) in parts {
+        // Each part drawn narrower than the one before, so an edge that two subshapes share
+        // shows both colours (the later one inside the earlier) instead of the last alone.
+        let n = parts.len();
+        for (rank, (j, part)) in parts.into_iter().enumerate() {
             let colour = (j % COLOUR_NAMES.len()) as u8;
-            picture.push(Style::Highlight(colour), part.elements());
+            let width = 1.0 + 2.0 * (n - 1 - rank) as f64 / (n.max(2) - 1) as f64;
+            let mut elements = part.elements();
+            for e in &mut elements {
+                e.weight = width;
+            }
+            picture.push(Style::Highlight(colour), elements);
         }
         let paths = self.write_picture(&format!("matches-{name}"), &picture)?;
         s.push_str(&format!("wrote {}\n", self.show_paths(&paths)));
@@ -928,23 +936,10 @@ impl Engine {
         ))
     }
 
+    /// `:save FILE`: `FILE.mgr`, a program that replays the derivation, and `FILE.json`, a
+    /// record of it (`FILE`, `FILE.mgr` and `FILE.json` name the same pair).
     fn cmd_save(&mut self, path: &str, span: Span) -> R<String> {
-        let ext = Path::new(path)
-            .extension()
-            .map(|e| e.to_string_lossy().to_lowercase());
-        let json =
-            match ext.as_deref() {
-                Some("mgr") => false,
-                Some("json") => true,
-                _ => return Err(Diagnostic::error(
-                    CODE_SAVE_FORMAT,
-                    format!("cannot tell what to write from the name `{path}`"),
-                )
-                .with_label(span, "expected a `.mgr` or `.json` file")
-                .with_help(
-                    "`.mgr` writes a program that replays the derivation; `.json` a record of it",
-                )),
-            };
+        let target = self.save_target(path, span)?;
         let Some(start) = &self.start else {
             return Err(no_current());
         };
@@ -956,26 +951,77 @@ impl Engine {
             initial: start.shape.clone(),
             steps,
         };
-        let stem = Path::new(path)
-            .file_stem()
+        let stem = target
+            .file_name()
             .map(|s| output_name(&s.to_string_lossy()))
             .unwrap_or_else(|| "derivation".into());
-        let text = if json {
-            replay::to_json(&d)
-        } else {
-            replay::to_program(&d, &stem)
-        };
-        let to = self.opts.out_dir.join(path);
-        if let Some(dir) = to.parent() {
+        let mgr = with_extension(&target, "mgr");
+        let json = with_extension(&target, "json");
+        if let Some(dir) = mgr.parent() {
             create_dir(dir)?;
         }
-        write_file(&to, text.as_bytes())?;
+        write_file(&mgr, replay::to_program(&d, &stem).as_bytes())?;
+        write_file(&json, replay::to_json(&d).as_bytes())?;
         Ok(format!(
-            "saved the derivation ({} step{}) to {}\n",
+            "saved the derivation ({} step{}) to {} and {}\n",
             d.steps.len(),
             if d.steps.len() == 1 { "" } else { "s" },
-            self.show_path(&to)
+            self.show_path(&mgr),
+            self.show_path(&json)
         ))
+    }
+
+    /// Where `:save NAME` writes, without its extension: an absolute path where it says, a
+    /// relative one inside the output folder (never outside it: no `..`).
+    fn save_target(&self, path: &str, span: Span) -> R<PathBuf> {
+        let p = Path::new(path);
+        let ext = p.extension().map(|e| e.to_string_lossy().to_lowercase());
+        let base = match ext.as_deref() {
+            Some("mgr") | Some("json") => p.with_extension(""),
+            None => p.to_path_buf(),
+            Some(_) => {
+                return Err(Diagnostic::error(
+                    CODE_SAVE_FORMAT,
+                    format!("cannot tell what to write from the name `{path}`"),
+                )
+                .with_label(span, "expected a name, or a `.mgr` or `.json` file")
+                .with_help(
+                    "`:save NAME` writes NAME.mgr, a program that replays the derivation, and NAME.json, a record of it",
+                ))
+            }
+        };
+        let named = base
+            .file_name()
+            .is_some_and(|n| !n.to_string_lossy().starts_with('.'));
+        if !named {
+            return Err(Diagnostic::error(
+                CODE_BAD_FILE_NAME,
+                format!("`{path}` does not name a file"),
+            )
+            .with_label(span, "this name")
+            .with_help("e.g. `:save star` writes star.mgr and star.json in the output folder"));
+        }
+        if base.is_absolute() {
+            return Ok(base);
+        }
+        let inside = base.components().all(|c| {
+            matches!(
+                c,
+                std::path::Component::Normal(_) | std::path::Component::CurDir
+            )
+        });
+        if !inside {
+            return Err(Diagnostic::error(
+                CODE_BAD_FILE_NAME,
+                format!("`{path}` would be written outside the output folder"),
+            )
+            .with_label(span, "a relative name with `..`")
+            .with_help(format!(
+                "a relative name stays in the output folder `{}`; give an absolute path to write elsewhere",
+                self.opts.out_dir.display()
+            )));
+        }
+        Ok(self.opts.out_dir.join(base))
     }
 
     fn write_picture(&self, stem: &str, p: &Picture) -> R<Vec<PathBuf>> {
@@ -1295,20 +1341,7 @@ fn replay_step(t: &Taken) -> R<Step> {
             after: t.after.clone(),
         });
     }
-    let mut removed = Vec::new();
-    let mut added = Vec::new();
-    for tr in &t.transforms {
-        removed.extend(t.rule.lhs.transform(tr).elements());
-        added.extend(t.rule.rhs.transform(tr).elements());
-    }
-    let lhs = Arc::new(Shape::from_elements(removed));
-    let rhs = Arc::new(Shape::from_elements(added));
-    let group = Group {
-        kind: GroupKind::Isometry,
-        reflections: false,
-        scale: None,
-    };
-    let cannot = |why: &str| {
+    Step::parallel(&t.rule, &t.transforms, t.before.clone(), t.after.clone()).map_err(|why| {
         Diagnostic::error(
             CODE_SAVE,
             format!(
@@ -1316,48 +1349,15 @@ fn replay_step(t: &Taken) -> R<Step> {
                 t.describe()
             ),
         )
-    };
-    check_determinate(&lhs, &group).map_err(|w| cannot(w.message()))?;
-    let m = find_matches(&lhs, &t.before, &group).map_err(|w| cannot(w.message()))?;
-    let tol = t.before.tol();
-    let (lo, hi) = (lhs.bounds().lo, lhs.bounds().hi);
-    let corners = [
-        lo,
-        hi,
-        glam::DVec2::new(lo.x, hi.y),
-        glam::DVec2::new(hi.x, lo.y),
-    ];
-    let moved = |s: &Similarity| {
-        corners
-            .iter()
-            .map(|p| (s.apply(*p) - *p).length())
-            .fold(0.0, f64::max)
-    };
-    let best = m
-        .transforms
-        .iter()
-        .enumerate()
-        .map(|(k, s)| (moved(s), k, *s))
-        .min_by(|a, b| a.0.total_cmp(&b.0));
-    match best {
-        Some((d, k, s)) if d <= 16.0 * tol.eps => Ok(Step {
-            rule: Rc::new(Rule {
-                name: format!("{}_all", t.rule.name),
-                lhs,
-                rhs,
-                group,
-                span: t.rule.span,
-                file: t.rule.file.clone(),
-            }),
-            index: k,
-            transform: s,
-            before: t.before.clone(),
-            after: t.after.clone(),
-        }),
-        _ => Err(cannot(
-            "its parallel form does not match where it was applied",
-        )),
-    }
+    })
+}
+
+/// `path` with `.ext` added to its whole name (`a.b` → `a.b.mgr`).
+fn with_extension(path: &Path, ext: &str) -> PathBuf {
+    let mut name = path.as_os_str().to_os_string();
+    name.push(".");
+    name.push(ext);
+    PathBuf::from(name)
 }
 
 /// A name `emit ... as "NAME"` accepts.

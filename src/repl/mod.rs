@@ -1,10 +1,11 @@
 //! `mgr repl`: explore derivations interactively.
 //!
 //! The [`engine`] evaluates inputs and keeps the session and its derivation; this module is
-//! the front end that reads the inputs. On a terminal it edits lines with rustyline — history,
-//! completion of names and `:commands`, and a validator that keeps reading while an input is
-//! unfinished ([`needs_more`]). When standard input is not a terminal it reads lines as they
-//! come, with no prompt, joining lines the same way, so a script piped in gives a transcript.
+//! the front end that reads the inputs. On a terminal it edits lines with rustyline — history
+//! and completion of names and `:commands` — and keeps reading under the continuation prompt
+//! `...> ` while an input is unfinished ([`needs_more`]). When standard input is not a terminal
+//! it reads lines as they come, with no prompt, joining lines the same way, so a script piped
+//! in gives a transcript.
 
 pub mod engine;
 
@@ -19,7 +20,7 @@ use rustyline::completion::{Completer, Pair};
 use rustyline::error::ReadlineError;
 use rustyline::highlight::Highlighter;
 use rustyline::hint::Hinter;
-use rustyline::validate::{ValidationContext, ValidationResult, Validator};
+use rustyline::validate::Validator;
 use rustyline::{CompletionType, Config, Context, Editor};
 
 /// `mgr repl [FILE] --out DIR`. Exit status 1 only when FILE cannot be loaded.
@@ -66,7 +67,7 @@ pub fn run_script(
     mut input: impl BufRead,
     out: &mut impl Write,
 ) -> std::io::Result<()> {
-    let mut pending = String::new();
+    let mut lines = Lines::default();
     let mut buf = Vec::new();
     loop {
         buf.clear();
@@ -75,47 +76,69 @@ pub fn run_script(
             break;
         }
         let text = String::from_utf8_lossy(&buf);
-        let line = text.trim_end_matches(['\n', '\r']);
-        let blank = line.trim().is_empty();
-        if !pending.is_empty() {
-            if blank || line.trim_start().starts_with(':') {
-                if submit(engine, &mut pending, out)? {
-                    return Ok(());
-                }
-                if blank {
-                    continue;
-                }
-            } else {
-                pending.push('\n');
-                pending.push_str(line);
-                if !needs_more(&pending) && submit(engine, &mut pending, out)? {
-                    return Ok(());
-                }
-                continue;
+        for done in lines.feed(text.trim_end_matches(['\n', '\r'])) {
+            if submit(engine, &done, out)? {
+                return Ok(());
             }
         }
-        if blank {
-            continue;
-        }
-        pending.push_str(line);
-        if !needs_more(&pending) && submit(engine, &mut pending, out)? {
-            return Ok(());
-        }
     }
-    if !pending.trim().is_empty() {
-        submit(engine, &mut pending, out)?;
+    if let Some(rest) = lines.finish() {
+        submit(engine, &rest, out)?;
     }
     Ok(())
 }
 
+/// Lines joined into inputs: a line continues the input before it while that is unfinished;
+/// an empty line, or a line that starts a `:command`, ends an unfinished input as it is.
+#[derive(Default)]
+struct Lines {
+    pending: String,
+}
+
+impl Lines {
+    /// The inputs `line` completes, in order (none while the input goes on).
+    fn feed(&mut self, line: &str) -> Vec<String> {
+        let blank = line.trim().is_empty();
+        let mut done = Vec::new();
+        if !self.pending.is_empty() {
+            if blank || line.trim_start().starts_with(':') {
+                done.push(std::mem::take(&mut self.pending));
+                if blank {
+                    return done;
+                }
+            } else {
+                self.pending.push('\n');
+                self.pending.push_str(line);
+                if !needs_more(&self.pending) {
+                    done.push(std::mem::take(&mut self.pending));
+                }
+                return done;
+            }
+        }
+        if !blank {
+            self.pending.push_str(line);
+            if !needs_more(&self.pending) {
+                done.push(std::mem::take(&mut self.pending));
+            }
+        }
+        done
+    }
+
+    /// Whether an input is unfinished (the continuation prompt is shown).
+    fn unfinished(&self) -> bool {
+        !self.pending.is_empty()
+    }
+
+    /// The unfinished input, at the end of the lines.
+    fn finish(&mut self) -> Option<String> {
+        let rest = std::mem::take(&mut self.pending);
+        (!rest.trim().is_empty()).then_some(rest)
+    }
+}
+
 /// Evaluate `pending` and write the reply; whether the session should end.
-fn submit(
-    engine: &mut Engine,
-    pending: &mut String,
-    out: &mut impl Write,
-) -> std::io::Result<bool> {
-    let reply = engine.input(pending);
-    pending.clear();
+fn submit(engine: &mut Engine, input: &str, out: &mut impl Write) -> std::io::Result<bool> {
+    let reply = engine.input(input);
     out.write_all(reply.text.as_bytes())?;
     out.flush()?;
     Ok(reply.quit)
@@ -152,20 +175,28 @@ fn edit_lines(mut engine: Engine) {
     if let Some(h) = &history {
         let _ = editor.load_history(h);
     }
-    loop {
-        match editor.readline("mgr> ") {
+    // An unfinished input goes on under the continuation prompt `...> `.
+    let mut lines = Lines::default();
+    let mut stdout = std::io::stdout();
+    'session: loop {
+        let prompt = if lines.unfinished() { "...> " } else { "mgr> " };
+        match editor.readline(prompt) {
             Ok(line) => {
-                let reply = engine.input(&line);
-                print!("{}", reply.text);
-                let _ = std::io::stdout().flush();
-                if reply.quit {
-                    break;
+                for done in lines.feed(&line) {
+                    if matches!(submit(&mut engine, &done, &mut stdout), Ok(true) | Err(_)) {
+                        break 'session;
+                    }
                 }
                 editor.set_helper(Some(Assist::of(&engine)));
             }
-            // Ctrl-C drops the line being edited.
-            Err(ReadlineError::Interrupted) => continue,
-            Err(ReadlineError::Eof) => break,
+            // Ctrl-C drops the input being edited.
+            Err(ReadlineError::Interrupted) => lines = Lines::default(),
+            Err(ReadlineError::Eof) => {
+                if let Some(rest) = lines.finish() {
+                    let _ = submit(&mut engine, &rest, &mut stdout);
+                }
+                break;
+            }
             Err(e) => {
                 eprintln!("mgr: cannot read the terminal: {e}");
                 break;
@@ -269,15 +300,8 @@ impl Completer for Assist {
     }
 }
 
-impl Validator for Assist {
-    fn validate(&self, ctx: &mut ValidationContext) -> rustyline::Result<ValidationResult> {
-        Ok(if needs_more(ctx.input()) {
-            ValidationResult::Incomplete
-        } else {
-            ValidationResult::Valid(None)
-        })
-    }
-}
+// Lines are joined by `Lines`, under the continuation prompt, not by the editor.
+impl Validator for Assist {}
 
 impl Hinter for Assist {
     type Hint = String;
@@ -317,6 +341,26 @@ mod tests {
             h.candidates("f(radius: sq", 12).1,
             vec!["square".to_string()]
         );
+    }
+
+    #[test]
+    fn lines_join_while_unfinished_under_the_continuation_prompt() {
+        let mut lines = Lines::default();
+        assert!(lines.feed("fn f(x) {").is_empty());
+        assert!(lines.unfinished(), "the continuation prompt is shown");
+        assert!(lines.feed("  x + 1").is_empty());
+        assert_eq!(lines.feed("}"), vec!["fn f(x) {\n  x + 1\n}".to_string()]);
+        assert!(!lines.unfinished());
+        // A command ends an unfinished input as it is, then runs.
+        assert!(lines.feed("let a = (1,").is_empty());
+        assert_eq!(
+            lines.feed(":help"),
+            vec!["let a = (1,".to_string(), ":help".to_string()]
+        );
+        assert!(lines.feed("let b = [").is_empty());
+        assert_eq!(lines.feed(""), vec!["let b = [".to_string()]);
+        assert!(lines.feed("let c = (").is_empty());
+        assert_eq!(lines.finish(), Some("let c = (".to_string()));
     }
 
     #[test]

@@ -440,6 +440,9 @@ fn unexpected(
         Some((open_span, text)) => d = d.with_label(span, label).with_label(open_span, text),
         None => d = d.with_label(span, label),
     }
+    for (open_span, text) in hint.also_open {
+        d = d.with_label(open_span, text);
+    }
     match hint.help {
         Some(h) => d.with_help(h),
         None if expected.items.len() > MESSAGE_ITEMS => {
@@ -452,6 +455,8 @@ fn unexpected(
 struct Hint {
     help: Option<String>,
     extra_label: Option<(Span, String)>,
+    /// At the end of the file, the brackets open outside the one labelled.
+    also_open: Vec<(Span, String)>,
 }
 
 fn is_binary_operator(t: &Tok) -> bool {
@@ -531,7 +536,22 @@ fn hint(ctx: &Context<'_>, i: usize, tok: Option<&Tok>, expected: &Expected) -> 
             }
         }
     }
-    Hint { help, extra_label }
+    // `polygon([(0, 0), (5, 8)` at the end of the file: the `(` of the call is open too.
+    let mut also_open = Vec::new();
+    if tok.is_none() && open.len() > 1 {
+        let outer = &open[..open.len() - 1];
+        also_open = outer
+            .iter()
+            .map(|(o, sp)| (*sp, format!("this `{}` is not closed either", o.text())))
+            .collect();
+        let closers: String = open.iter().rev().map(|(o, _)| closer_of(o)).collect();
+        help = Some(format!("add `{closers}` to close the brackets still open"));
+    }
+    Hint {
+        help,
+        extra_label,
+        also_open,
+    }
 }
 
 fn help_text(

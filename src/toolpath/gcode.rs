@@ -72,8 +72,18 @@ pub(crate) fn comment(out: &mut String, text: &str) {
 fn header(out: &mut String, tp: &Toolpath, dialect: Dialect, tools: &[usize]) {
     comment(out, &format!("mgr toolpath, dialect {}", dialect.name()));
     comment(out, &format!("stock: {}", tp.stock.describe()));
+    comment(
+        out,
+        "the material is a name for the record: it changes no feed, speed or depth",
+    );
     for &t in tools {
         comment(out, &format!("tool {}: {}", t + 1, tp.tools[t].describe()));
+    }
+    if dialect == Dialect::LinuxCnc {
+        comment(
+            out,
+            "moves in mm, G21; the .tbl tool table gives diameters in inches, the unit rs274 reads tool tables in",
+        );
     }
     let mut last = None;
     for b in &tp.blocks {

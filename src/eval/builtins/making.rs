@@ -193,6 +193,32 @@ pub(super) fn depth_arg(a: &Args, i: usize, tool: &Tool) -> Result<f64, Diagnost
     Ok(d)
 }
 
+/// A V-bit cut deeper than its cone: below the cone the groove is as wide as the tool, with
+/// straight walls, which a V-carving rarely means.
+fn past_the_cone(a: &Args, tool: &Tool, depth: f64) -> Option<Diagnostic> {
+    let ToolKind::V { angle, tip } = tool.kind else {
+        return None;
+    };
+    let cone = (tool.diameter - tip).max(0.0) / 2.0 / (angle / 2.0).tan();
+    (depth > cone * (1.0 + 1e-9)).then(|| {
+        Diagnostic::warning(
+            "mgr::making::past-the-cone",
+            format!(
+                "the depth {} is past the V-bit's cone ({} deep at {} across): below it the groove is {} wide with straight walls",
+                Number::length(depth),
+                Number::length(cone),
+                Number::length(tool.diameter),
+                Number::length(tool.diameter)
+            ),
+        )
+        .with_label(a.span(2), "this depth")
+        .with_help(format!(
+            "engrave at most {} deep with this V-bit, or use a wider one",
+            Number::length(cone)
+        ))
+    })
+}
+
 fn stepdown(a: &Args, i: usize) -> Result<Option<f64>, Diagnostic> {
     if a.has(i) {
         Ok(Some(positive(a, i, "stepdown")?))
@@ -201,8 +227,14 @@ fn stepdown(a: &Args, i: usize) -> Result<Option<f64>, Diagnostic> {
     }
 }
 
-fn op(cut: Cut, tool: Tool, depth: f64) -> R {
-    making(Making::Operation(Operation { cut, tool, depth }))
+/// A carving operation; `at` is the call that made it, for diagnostics that `carve` finds.
+fn op(at: crate::diag::Span, cut: Cut, tool: Tool, depth: f64) -> R {
+    making(Making::Operation(Operation {
+        cut,
+        tool,
+        depth,
+        at: Some(at),
+    }))
 }
 
 /// `drill_at(points, tool, depth, stepdown)`: a hole at each point (a list or a shape's points).
@@ -225,7 +257,7 @@ fn drill_at(_: &mut Interp, a: &Args) -> R {
         floors: Vec::new(),
         surface: None,
     };
-    op(cut, tool, depth)
+    op(a.call, cut, tool, depth)
 }
 
 pub(super) fn side_arg(a: &Args, i: usize) -> Result<Side, Diagnostic> {
@@ -246,10 +278,13 @@ pub(super) fn side_arg(a: &Args, i: usize) -> Result<Side, Diagnostic> {
 
 /// `engrave(shape, tool, depth, distance, side, stepdown)`: the tool on the lines (distance 0)
 /// or along them at a distance m, to one side, both, or inside/outside closed shapes.
-fn engrave(_: &mut Interp, a: &Args) -> R {
+fn engrave(i: &mut Interp, a: &Args) -> R {
     let s = a.shape(0)?;
     let tool = tool_arg(a, 1)?;
     let depth = depth_arg(a, 2, &tool)?;
+    if let Some(w) = past_the_cone(a, &tool, depth) {
+        i.warnings.push(w);
+    }
     let m = if a.has(3) { a.length(3)? } else { 0.0 };
     if m < 0.0 {
         return Err(a.error(3, RANGE, "`distance` must not be negative"));
@@ -352,15 +387,20 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
                 Diagnostic::warning(
                     "mgr::making::tool-too-wide",
                     format!(
-                        "part {} of the pocket is narrower than the tool ({}): it is skipped",
+                        "part {} of the pocket{} is narrower than the tool ({}): it is skipped",
                         k + 1,
+                        where_is(l),
                         Number::length(tool.diameter)
                     ),
                 )
-                .with_label(a.span(0), "this part")
+                .with_label(a.span(0), "the shape with this part")
+                .with_label(a.span(1), "this tool")
                 .with_help("use a smaller tool for it"),
             ),
         }
+    }
+    if let Some(w) = union_of_faces(a, &s, loops.len()) {
+        i.warnings.push(w);
     }
     let cut = Cut {
         paths: rings,
@@ -378,12 +418,43 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
     relative(a, 8, cut, tool, depth)
 }
 
+/// " (from (x0, y0) to (x1, y1))": where a loop lies, for a warning about it.
+fn where_is(l: &paths::Path) -> String {
+    use cavalier_contours::polyline::PlineSource;
+    match l.extents() {
+        Some(b) => format!(
+            " (from {} to {})",
+            Value::Point(DVec2::new(b.min_x, b.min_y)),
+            Value::Point(DVec2::new(b.max_x, b.max_y))
+        ),
+        None => String::new(),
+    }
+}
+
+/// A pocket clears the inside of its outlines whole: when they hold more closed faces of the
+/// shape than outlines (stars touching at their points enclose the crosses between them), lines
+/// inside were meant as walls, most likely.
+fn union_of_faces(a: &Args, s: &crate::shape::Shape, outlines: usize) -> Option<Diagnostic> {
+    let faces = crate::shape::arrangement::faces(s).len();
+    (faces > outlines).then(|| {
+        Diagnostic::warning(
+            "mgr::making::pocket-holds-faces",
+            format!(
+                "the pocket clears {} as a whole: they hold {faces} closed faces of the shape, and the lines between them are cut away",
+                crate::eval::value::counted(outlines, "outline")
+            ),
+        )
+        .with_label(a.span(0), "this shape")
+        .with_help("to pocket each face alone, pocket the faces one by one: `for f in faces(shape) { pocket(f, tool, depth) }` as the phase's operations (`faces(shape, sides: n)` picks some)")
+    })
+}
+
 /// The operation, with its depth measured from the surface of the carved stone given as
 /// argument `i` (when it is): the deepest point is then the depth plus how far the surface under
 /// the paths lies below the top face.
 fn relative(a: &Args, i: usize, mut cut: Cut, tool: Tool, depth: f64) -> R {
     let Some(v) = a.value(i) else {
-        return op(cut, tool, depth);
+        return op(a.call, cut, tool, depth);
     };
     let stone = match v {
         Value::Making(m) => match m.as_ref() {
@@ -434,7 +505,7 @@ fn relative(a: &Args, i: usize, mut cut: Cut, tool: Tool, depth: f64) -> R {
     }
     cut.rule.push_str(", from the carved surface");
     cut.surface = Some(std::sync::Arc::new(surface));
-    op(cut, tool, deepest)
+    op(a.call, cut, tool, deepest)
 }
 
 fn closed_loops(a: &Args, i: usize, what: &str) -> Result<Vec<paths::Path>, Diagnostic> {
@@ -521,7 +592,7 @@ fn vcarve(_: &mut Interp, a: &Args) -> R {
             "the regions are too narrow to V-carve with this stepover",
         ));
     };
-    op(cut, tool, deepest)
+    op(a.call, cut, tool, deepest)
 }
 
 /// `surface(shape, tool, profile, stepover, stepdown)`: shape the regions inside the closed
@@ -596,7 +667,7 @@ fn surface(i: &mut Interp, a: &Args) -> R {
     let Some((cut, deepest)) = ring_cut(rings, floors, step_down, rule) else {
         return Err(a.error(2, DEGENERATE, "the profile never goes below the surface"));
     };
-    op(cut, tool, deepest)
+    op(a.call, cut, tool, deepest)
 }
 
 /// `phase(number, name, operations)`: operations with one tool, numbered as the thesis numbers
@@ -768,23 +839,47 @@ fn carve_job(i: &mut Interp, a: &Args) -> R {
                 tools.len() - 1
             }
         };
+        let before = blocks.len();
         for o in &ops {
             if o.depth > stock.thickness() {
-                return Err(a.error(
-                    1,
+                let d = Diagnostic::error(
                     "mgr::making::too-deep",
                     format!(
                         "phase {number} cuts {} deep into a stone {} thick",
                         Number::length(o.depth),
                         Number::length(stock.thickness())
                     ),
+                )
+                .with_label(o.at.unwrap_or(a.span(1)), "this operation")
+                .with_label(
+                    a.span(0),
+                    format!("the stone, {} thick", Number::length(stock.thickness())),
+                )
+                .with_help(format!(
+                    "cut at most {} deep, or carve a thicker stone",
+                    Number::length(stock.thickness())
                 ));
+                return Err(d);
             }
             let b = carve::block(&o.cut, ti, number, &name, safe, at);
             if let Some(end) = b.moves.last() {
                 at = end.end().truncate();
             }
             blocks.push(b);
+        }
+        let cuts = blocks[before..]
+            .iter()
+            .flat_map(|b| &b.moves)
+            .any(|m| !matches!(m, crate::toolpath::ir::Move::Rapid(_)));
+        if !cuts {
+            i.warnings.push(
+                Diagnostic::warning(
+                    "mgr::making::empty-phase",
+                    format!("phase {number} (\"{name}\") cuts nothing: its operations make no moves"),
+                )
+                .with_label(a.span(1), "the phases")
+                .with_help("an earlier warning may say why (a part narrower than the tool); otherwise drop the phase"),
+            );
         }
     }
     if blocks.is_empty() {

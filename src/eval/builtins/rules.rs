@@ -17,6 +17,7 @@ type R = Result<Value, Diagnostic>;
 pub const NO_MATCH: &str = "mgr::rule::no-match";
 pub const EMPTY_DESIGN: &str = "mgr::rule::empty-design";
 pub const STEP_LIMIT: &str = "mgr::rule::step-limit";
+pub const NO_CHANGE: &str = "mgr::rule::no-change";
 
 fn rule_arg(a: &Args, i: usize) -> Result<Rc<Rule>, Diagnostic> {
     match a.value(i) {
@@ -208,7 +209,11 @@ fn apply_random(_: &mut Interp, a: &Args) -> R {
 }
 
 /// `derive(shape, rules, mode, seed)`: apply a sequence of rules, one step each, recording
-/// every step. `mode` picks the match: "first" (default) or "random" (by `seed`).
+/// every step. A step never leaves the shape as it was: it takes the first match in canonical
+/// order ("first", the default) — or, with "random", the match the seed picks, then the next
+/// ones round — whose application changes the shape, and a rule whose every match changes
+/// nothing stops the derivation (`mgr::rule::no-change`). An item `all(rule)` is a parallel
+/// step: every distinct match at once.
 fn derive(_: &mut Interp, a: &Args) -> R {
     let initial = a.shape(0)?;
     let list = a.list(1)?;
@@ -251,27 +256,79 @@ fn derive(_: &mut Interp, a: &Args) -> R {
     };
     for rule in &rules {
         let current = d.last();
+        let n = d.steps.len() + 1;
         let m = matches_of(a, rule, &current, 0)?;
         if m.transforms.is_empty() {
             return Err(a.error(
                 1,
                 NO_MATCH,
                 format!(
-                    "step {} of the derivation: rule `{}` does not match",
-                    d.steps.len() + 1,
+                    "step {n} of the derivation: rule `{}` does not match",
                     rule.name
                 ),
             ));
         }
-        let k = if mode == "random" {
-            (splitmix(&mut seed) % m.transforms.len() as u64) as usize
-        } else {
-            0
+        let unchanged = || {
+            let what = if rule.parallel {
+                "applied at every match at once, it"
+            } else if m.transforms.len() == 1 {
+                "its one match"
+            } else {
+                "every one of its matches"
+            };
+            a.error(
+                1,
+                NO_CHANGE,
+                format!(
+                    "step {n} of the derivation: rule `{}` matches, but {what} leaves the shape as it was",
+                    rule.name
+                ),
+            )
+            .with_help("a step must change the shape: the rule's right side may already be there, or contain its left side unchanged")
         };
-        let s = step(rule, &current, k).map_err(|msg| a.error(1, NO_MATCH, msg))?;
+        let s = if rule.parallel {
+            let ts = first_of_each(&m);
+            let after = Arc::new(apply_parallel(&current, &rule.lhs, &rule.rhs, &ts));
+            if after.same_as(&current) {
+                return Err(unchanged());
+            }
+            Step::parallel(rule, &ts, current.clone(), after)
+                .map_err(|why| a.error(1, NO_MATCH, format!("step {n}: {why}")))?
+        } else {
+            let count = m.transforms.len();
+            let start = if mode == "random" {
+                (splitmix(&mut seed) % count as u64) as usize
+            } else {
+                0
+            };
+            let changing = (0..count).map(|i| (start + i) % count).find_map(|k| {
+                let t = &m.transforms[k];
+                let after = apply_once(&current, &rule.lhs, &rule.rhs, t);
+                (!after.same_as(&current)).then(|| (k, *t, after))
+            });
+            let Some((k, transform, after)) = changing else {
+                return Err(unchanged());
+            };
+            Step {
+                rule: rule.clone(),
+                index: k,
+                transform,
+                before: current.clone(),
+                after: Arc::new(after),
+            }
+        };
         d.steps.push(s);
     }
     Ok(Value::Derivation(Rc::new(d)))
+}
+
+/// `all(rule)`: the rule as a parallel step of `derive` (every distinct match at once).
+fn all(_: &mut Interp, a: &Args) -> R {
+    let rule = rule_arg(a, 0)?;
+    Ok(Value::Rule(Rc::new(Rule {
+        parallel: true,
+        ..(*rule).clone()
+    })))
 }
 
 fn lhs(_: &mut Interp, a: &Args) -> R {
@@ -289,7 +346,8 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "apply_all", params: &[req("rule", Ty::Any), req("shape", Ty::Shape)], variadic: false, ret: Ty::Shape, doc: "apply every distinct match at once, on the same shape", run: apply_all },
     Builtin { name: "repeat", params: &[req("rule", Ty::Any), req("shape", Ty::Shape), opt("limit", Ty::Number)], variadic: false, ret: Ty::Shape, doc: "apply the first match until there is none (at most `limit` steps, default 100)", run: repeat },
     Builtin { name: "apply_random", params: &[req("rule", Ty::Any), req("shape", Ty::Shape), req("seed", Ty::Number)], variadic: false, ret: Ty::Shape, doc: "apply a match chosen by the seed (the same seed, the same match)", run: apply_random },
-    Builtin { name: "derive", params: &[req("shape", Ty::Shape), req("rules", Ty::List), opt("mode", Ty::Str), opt("seed", Ty::Number)], variadic: false, ret: Ty::Any, doc: "apply the rules in order, one step each, recording the derivation; `mode` \"first\" or \"random\"", run: derive },
+    Builtin { name: "derive", params: &[req("shape", Ty::Shape), req("rules", Ty::List), opt("mode", Ty::Str), opt("seed", Ty::Number)], variadic: false, ret: Ty::Any, doc: "apply the rules in order, one step each, recording the derivation: the first match (`mode` \"first\") or a seeded one (\"random\") whose application changes the shape; `all(rule)` applies every distinct match at once", run: derive },
+    Builtin { name: "all", params: &[req("rule", Ty::Any)], variadic: false, ret: Ty::Any, doc: "a rule as a parallel step of `derive`: every distinct match at once", run: all },
     Builtin { name: "lhs", params: &[req("rule", Ty::Any)], variadic: false, ret: Ty::Shape, doc: "a rule's left side", run: lhs },
     Builtin { name: "rhs", params: &[req("rule", Ty::Any)], variadic: false, ret: Ty::Shape, doc: "a rule's right side", run: rhs },
 ];

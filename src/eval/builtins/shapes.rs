@@ -49,6 +49,21 @@ fn about(a: &Args, i: usize) -> Result<DVec2, Diagnostic> {
 }
 
 fn translate(_: &mut Interp, a: &Args) -> R {
+    // `translate(sq, 10mm)`: a distance alone has no direction; say how to write the move.
+    if let Some(Value::Num(n)) = a.value(1) {
+        return Err(a
+            .error(
+                1,
+                super::TYPE,
+                format!("`translate` moves by a vector, found {}", n.dim.name()),
+            )
+            .with_help(
+                format!(
+                    "a move has a direction: `vec({n}, 0)` moves along x, `vec(0, {n})` along y"
+                )
+                .replace(" mm", "mm"),
+            ));
+    }
     let v = a.vector(1)?;
     apply(
         a.value(0).unwrap_or(&Value::None),
