@@ -81,7 +81,7 @@ pub fn render(path: &Path, to: &Path, name: Option<&str>, size: u32, color: bool
 }
 
 /// A shape from an `.svg` drawing, or the last shape a `.mgr` program emits.
-pub fn load_shape(path: &Path) -> Result<crate::shape::Shape, Vec<Diagnostic>> {
+fn load_shape(path: &Path) -> Result<crate::shape::Shape, Vec<Diagnostic>> {
     let file = load(path).map_err(|d| vec![d])?;
     let is_svg = path
         .extension()

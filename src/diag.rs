@@ -61,15 +61,6 @@ impl SourceFile {
             text: text.into(),
         })
     }
-
-    /// 1-based line and column of a byte offset, for plain-text messages.
-    pub fn line_col(&self, offset: usize) -> (usize, usize) {
-        let offset = offset.min(self.text.len());
-        let before = &self.text[..offset];
-        let line = before.matches('\n').count() + 1;
-        let col = before.rfind('\n').map_or(offset, |i| offset - i - 1) + 1;
-        (line, col)
-    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -23,7 +23,7 @@ fn shape_of(v: &Value) -> Option<Arc<Shape>> {
 }
 
 /// A picture of `shape` in black over `reference` in grey.
-pub fn picture_over(shape: &Shape, reference: Option<&Shape>) -> Picture {
+fn picture_over(shape: &Shape, reference: Option<&Shape>) -> Picture {
     let mut p = Picture::new();
     match reference {
         Some(r) => {
@@ -37,7 +37,7 @@ pub fn picture_over(shape: &Shape, reference: Option<&Shape>) -> Picture {
 
 /// Panels of a derivation: each step draws what it shares with the step before in grey and
 /// what is new in it in black, as the thesis's figures do.
-pub fn steps_strip(shapes: &[Arc<Shape>], separators: Vec<String>) -> Strip {
+fn steps_strip(shapes: &[Arc<Shape>], separators: Vec<String>) -> Strip {
     let mut panels = Vec::with_capacity(shapes.len());
     for (k, s) in shapes.iter().enumerate() {
         let mut p = Picture::new();
@@ -93,7 +93,7 @@ pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
                 ),
             )),
             crate::making::Making::Diagram(d) => {
-                let panel = |p: &crate::stone::diagram::Panel| {
+                let panel = |p: &crate::making::diagram::Panel| {
                     let mut pic = Picture::new();
                     pic.push(Style::Erased, p.section_line.elements());
                     pic.push(Style::New, p.plan.elements());
@@ -343,7 +343,7 @@ pub fn render_file(
 
 /// The cutting moves of a job seen from above, one palette colour per phase, over the stone's
 /// outline in grey.
-pub fn toolpath_picture(tp: &crate::toolpath::ir::Toolpath) -> Picture {
+fn toolpath_picture(tp: &crate::toolpath::ir::Toolpath) -> Picture {
     use crate::shape::Element;
     let mut p = Picture::new();
     let crate::toolpath::ir::Stock::Block { width, depth, .. } = &tp.stock;
@@ -380,7 +380,7 @@ fn between_levels(stone: &crate::stone::Stone, levels: &[crate::stone::read::Lev
 
 /// A carved stone seen from above: its outline in grey and its sections between levels, one
 /// palette colour per level, from the top down.
-pub fn stone_picture(stone: &crate::stone::Stone) -> Picture {
+fn stone_picture(stone: &crate::stone::Stone) -> Picture {
     let mut p = Picture::new();
     let g = stone.grid;
     let (lo, hi) = (
@@ -398,7 +398,7 @@ pub fn stone_picture(stone: &crate::stone::Stone) -> Picture {
 
 /// What a carved stone holds: its resolution, removed volume, levels, and the islands of each
 /// level with their congruence classes.
-pub fn stone_listing(stone: &crate::stone::Stone) -> String {
+fn stone_listing(stone: &crate::stone::Stone) -> String {
     use crate::stone::read;
     let g = stone.grid;
     let stock = match &stone.development {
@@ -514,7 +514,7 @@ pub fn stone_json(stone: &crate::stone::Stone) -> String {
 
 /// `NAME.png` (a hillshade render), `NAME.svg` (the sections between levels), `NAME.txt`, the
 /// mesh `NAME.stl`, and the height map `NAME.heightmap.npy` with its `NAME.heightmap.json`.
-pub fn write_stone(
+fn write_stone(
     stone: &crate::stone::Stone,
     name: &str,
     dir: &Path,
@@ -580,7 +580,7 @@ fn stone_stl(stone: &crate::stone::Stone) -> Vec<u8> {
 
 /// A rotary job unrolled: the column's development (x round it, y along it, as `place`
 /// draws it) with its proud part's outline in grey and the cutting moves in colour.
-pub fn rotary_picture(tp: &crate::toolpath::rotary::RotaryToolpath) -> Picture {
+fn rotary_picture(tp: &crate::toolpath::rotary::RotaryToolpath) -> Picture {
     use crate::toolpath::rotary::RotaryMove;
     let r = tp.column.radius;
     // The layout's arc length round the column, whichever way the machine's A turns.
@@ -623,7 +623,7 @@ pub fn rotary_picture(tp: &crate::toolpath::rotary::RotaryToolpath) -> Picture {
 }
 
 /// A summary of a rotary job: the column, the tools, the blocks.
-pub fn rotary_listing(tp: &crate::toolpath::rotary::RotaryToolpath) -> String {
+fn rotary_listing(tp: &crate::toolpath::rotary::RotaryToolpath) -> String {
     let mut out = format!(
         "column: {}\nA axis: turns about X; A = {}y/R in degrees\nsafe radius: {} mm\n",
         tp.column.describe(),
@@ -650,7 +650,7 @@ pub fn rotary_listing(tp: &crate::toolpath::rotary::RotaryToolpath) -> String {
 }
 
 /// `NAME.ngc` (LinuxCNC, four axes) and `NAME.tbl` for a rotary job.
-pub fn write_rotary(
+fn write_rotary(
     tp: &crate::toolpath::rotary::RotaryToolpath,
     name: &str,
     dir: &Path,
@@ -669,7 +669,7 @@ pub fn write_rotary(
 }
 
 /// A summary of a job: stock, tools, phases with their rules and move counts.
-pub fn job_listing(tp: &crate::toolpath::ir::Toolpath) -> String {
+fn job_listing(tp: &crate::toolpath::ir::Toolpath) -> String {
     let mut out = format!(
         "stock: {}\nsafe height: {} mm\n",
         tp.stock.describe(),
@@ -694,7 +694,7 @@ pub fn job_listing(tp: &crate::toolpath::ir::Toolpath) -> String {
 /// A job on a stone surface: on a flat archstone, G-code for the tile lying face up with its
 /// outline's lower left corner at the origin; on a curved stone, 5-axis cutter locations
 /// (`NAME.cl`) for a post-processor.
-pub fn write_surface_job(
+fn write_surface_job(
     j: &crate::making::SurfaceJob,
     name: &str,
     dir: &Path,
@@ -712,7 +712,7 @@ pub fn write_surface_job(
 
 /// `NAME.ngc` (LinuxCNC), `NAME.grbl.nc` (or one per tool), and `NAME.tbl` (a LinuxCNC tool
 /// table, diameters in inches).
-pub fn write_gcode(
+fn write_gcode(
     tp: &crate::toolpath::ir::Toolpath,
     name: &str,
     dir: &Path,
@@ -737,7 +737,7 @@ pub fn write_gcode(
 
 /// A placed layout's unfolded state: the layout in black over the stone's unfolded outline
 /// (and the squinch's fold) in grey, or over the `over` shape when one is given.
-pub fn placed_picture(p: &crate::place::Placed, over: Option<&Shape>) -> Picture {
+fn placed_picture(p: &crate::place::Placed, over: Option<&Shape>) -> Picture {
     let s = &p.placement.surface;
     let mut p2 = Picture::new();
     let reference = match over {
@@ -760,7 +760,7 @@ fn fixed6(x: f64) -> String {
 
 /// What a placed layout holds: the stone, the tool, what was placed, the paper's distortion or
 /// the rope's (or compass's) deviation from paper, and the layout's listing.
-pub fn placed_listing(p: &crate::place::Placed) -> String {
+fn placed_listing(p: &crate::place::Placed) -> String {
     let pl = &p.placement;
     let samples: usize = pl.curves.iter().map(|c| c.points.len()).sum();
     let mut out = format!(
@@ -807,7 +807,7 @@ pub fn placed_listing(p: &crate::place::Placed) -> String {
 
 /// `NAME.png` (the placed curves on the stone, seen from the front and above), `NAME.svg` (the
 /// unfolded layout), `NAME.obj` (the placed curves as polylines in space, mm) and `NAME.txt`.
-pub fn write_placed(
+fn write_placed(
     p: &crate::place::Placed,
     over: Option<&Shape>,
     name: &str,

@@ -23,6 +23,102 @@ fn lines_of(s: &Shape) -> Vec<String> {
     s.listing().lines().skip(1).map(str::to_string).collect()
 }
 
+/// Whether two maximal elements are the same within `eps`, compared from outside the algebra:
+/// their kinds, labels and weights, and their ends (segments either way round, arcs by the
+/// points they start and end at, so an arc near angle 0 is not two angles apart).
+fn same_element(x: &Element, y: &Element, eps: f64) -> bool {
+    let near = |p: DVec2, q: DVec2| (p - q).length() <= eps;
+    let at = |c: DVec2, r: f64, t: f64| c + r * DVec2::new(t.cos(), t.sin());
+    x.label == y.label
+        && x.weight == y.weight
+        && match (&x.geometry, &y.geometry) {
+            (Geometry::Point(p), Geometry::Point(q)) => near(*p, *q),
+            (Geometry::Segment { a, b }, Geometry::Segment { a: c, b: d }) => {
+                (near(*a, *c) && near(*b, *d)) || (near(*a, *d) && near(*b, *c))
+            }
+            (
+                Geometry::Circle { center, radius },
+                Geometry::Circle {
+                    center: c,
+                    radius: r,
+                },
+            ) => near(*center, *c) && (radius - r).abs() <= eps,
+            (
+                Geometry::Arc {
+                    center,
+                    radius,
+                    start,
+                    end,
+                },
+                Geometry::Arc {
+                    center: c,
+                    radius: r,
+                    start: s,
+                    end: e,
+                },
+            ) => {
+                near(*center, *c)
+                    && (radius - r).abs() <= eps
+                    && near(at(*center, *radius, *start), at(*c, *r, *s))
+                    && near(at(*center, *radius, *end), at(*c, *r, *e))
+                    && ((end - start) - (e - s)).abs() < PI
+            }
+            _ => false,
+        }
+}
+
+/// Equality of shapes without the algebra (`same_as` is built on `difference`, which the laws
+/// test): the same number of maximal elements, each matched by one of the other's within a
+/// millionth of the drawing. Maximal form is canonical, so equal shapes list alike.
+fn same_listing(a: &Shape, b: &Shape) -> Result<(), String> {
+    let (ea, eb) = (a.elements(), b.elements());
+    let show = || format!("{}\nvs\n{}", a.listing(), b.listing());
+    if ea.len() != eb.len() {
+        return Err(format!(
+            "{} vs {} elements:\n{}",
+            ea.len(),
+            eb.len(),
+            show()
+        ));
+    }
+    let bounds = a.bounds().union(b.bounds());
+    let size = if bounds.is_empty() {
+        0.0
+    } else {
+        (bounds.hi - bounds.lo).length()
+    };
+    let eps = (1e-6 * size).max(1e-9);
+    let mut used = vec![false; eb.len()];
+    for x in &ea {
+        match (0..eb.len()).find(|&j| !used[j] && same_element(x, &eb[j], eps)) {
+            Some(j) => used[j] = true,
+            None => return Err(format!("{x:?} has no match:\n{}", show())),
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn same_listing_tells_shapes_apart() {
+    let a = shape(vec![
+        seg(0.0, 0.0, 2.0, 0.0),
+        Element::arc(v(0.0, 0.0), 1.0, 0.0, PI),
+    ]);
+    assert!(same_listing(&a, &a.transform(&Similarity::IDENTITY)).is_ok());
+    let shorter = shape(vec![
+        seg(0.0, 0.0, 1.9, 0.0),
+        Element::arc(v(0.0, 0.0), 1.0, 0.0, PI),
+    ]);
+    assert!(same_listing(&a, &shorter).is_err());
+    let other_arc = shape(vec![
+        seg(0.0, 0.0, 2.0, 0.0),
+        Element::arc(v(0.0, 0.0), 1.0, PI, TAU),
+    ]);
+    assert!(same_listing(&a, &other_arc).is_err());
+    let heavier = a.with_weight(2.0);
+    assert!(same_listing(&a, &heavier).is_err());
+}
+
 #[test]
 fn embedded_segment_is_absorbed() {
     let s = shape(vec![seg(0.0, 0.0, 10.0, 0.0), seg(2.0, 0.0, 5.0, 0.0)]);
@@ -96,7 +192,7 @@ fn difference_of_circle_and_arc_is_the_rest() {
         lines_of(&rest),
         ["arc (0.0000, 0.0000) r 1.0000 from 28.6479° to 331.3521°"]
     );
-    assert!(rest.sum(&arc).same_as(&circle));
+    assert_eq!(same_listing(&rest.sum(&arc), &circle), Ok(()));
 }
 
 #[test]
@@ -277,17 +373,17 @@ proptest! {
 
     #[test]
     fn sum_is_commutative(a in arb_shape(), b in arb_shape()) {
-        prop_assert!(a.sum(&b).same_as(&b.sum(&a)));
+        prop_assert_eq!(same_listing(&a.sum(&b), &b.sum(&a)), Ok(()));
     }
 
     #[test]
     fn sum_is_associative(a in arb_shape(), b in arb_shape(), c in arb_shape()) {
-        prop_assert!(a.sum(&b).sum(&c).same_as(&a.sum(&b.sum(&c))));
+        prop_assert_eq!(same_listing(&a.sum(&b).sum(&c), &a.sum(&b.sum(&c))), Ok(()));
     }
 
     #[test]
     fn sum_is_idempotent(a in arb_shape()) {
-        prop_assert!(a.sum(&a).same_as(&a));
+        prop_assert_eq!(same_listing(&a.sum(&a), &a), Ok(()));
         prop_assert_eq!(a.sum(&a).listing(), a.listing());
     }
 
@@ -299,7 +395,7 @@ proptest! {
     #[test]
     fn difference_and_product_rebuild_the_whole(a in arb_shape(), b in arb_shape()) {
         let whole = a.difference(&b).sum(&a.product(&b));
-        prop_assert!(whole.same_as(&a), "{}\nvs\n{}", whole.listing(), a.listing());
+        prop_assert_eq!(same_listing(&whole, &a), Ok(()));
     }
 
     #[test]
@@ -315,7 +411,7 @@ proptest! {
         let whole = a.sum(&b);
         prop_assert!(a.transform(&t).is_part_of(&whole.transform(&t)));
         let back = a.transform(&t).transform(&t.inverse());
-        prop_assert!(back.same_as(&a));
+        prop_assert_eq!(same_listing(&back, &a), Ok(()));
     }
 
     #[test]
@@ -340,7 +436,7 @@ proptest! {
         }
         let rebuilt = Shape::from_elements(pieces);
         prop_assert_eq!(rebuilt.element_count(), a.element_count());
-        prop_assert!(rebuilt.same_as(&a));
+        prop_assert_eq!(same_listing(&rebuilt, &a), Ok(()));
     }
 
     #[test]
@@ -349,7 +445,7 @@ proptest! {
             a.elements().into_iter().map(|e| mgr::shape::transform_element(&e, &Similarity::scale(k, DVec2::ZERO))),
         );
         prop_assert_eq!(scaled.element_count(), a.element_count());
-        prop_assert!(scaled.same_as(&a.transform(&Similarity::scale(k, DVec2::ZERO))));
+        prop_assert_eq!(same_listing(&scaled, &a.transform(&Similarity::scale(k, DVec2::ZERO))), Ok(()));
         // Jitter every coordinate by up to 1e-9 of the drawing's size.
         let size = if a.is_empty() { 0.0 } else { (a.bounds().hi - a.bounds().lo).length() };
         let mut state = seed | 1;
@@ -368,6 +464,6 @@ proptest! {
         }).collect();
         let j = Shape::from_elements(jittered);
         prop_assert_eq!(j.element_count(), a.element_count());
-        prop_assert!(j.same_as(&a));
+        prop_assert_eq!(same_listing(&j, &a), Ok(()));
     }
 }

@@ -25,19 +25,67 @@ fn diagnostics_of(path: &Path) -> String {
         .collect()
 }
 
-#[test]
-fn broken_programs_get_diagnostics() {
-    let mut paths: Vec<_> = std::fs::read_dir("tests/fixtures/check")
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "mgr"))
-        .collect();
-    paths.sort();
-    assert!(paths.len() >= 15);
-    for p in paths {
-        let name = p.file_stem().unwrap().to_string_lossy().to_string();
-        insta::assert_snapshot!(format!("check__{name}"), diagnostics_of(&p));
-    }
+/// One test per broken program, named after its fixture, so a failure names the input.
+macro_rules! broken_programs {
+    ($($test:ident => $name:literal,)*) => {
+        $(
+            #[test]
+            fn $test() {
+                let path = Path::new("tests/fixtures/check").join(concat!($name, ".mgr"));
+                insta::assert_snapshot!(concat!("check__", $name), diagnostics_of(&path));
+            }
+        )*
+
+        /// Every fixture in the folder has its test above (a new one must be listed).
+        #[test]
+        fn every_fixture_has_its_test() {
+            let listed = [$($name),*];
+            let mut missing: Vec<String> = std::fs::read_dir("tests/fixtures/check")
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .filter(|p| p.extension().is_some_and(|e| e == "mgr"))
+                .map(|p| p.file_stem().unwrap().to_string_lossy().to_string())
+                .filter(|n| !listed.contains(&n.as_str()))
+                .collect();
+            missing.sort();
+            let lines: Vec<String> = missing
+                .iter()
+                .map(|n| format!("    {} => \"{n}\",", n.replace('-', "_")))
+                .collect();
+            assert!(
+                missing.is_empty(),
+                "fixtures without a test; add to `broken_programs!` in tests/programs.rs:\n{}",
+                lines.join("\n")
+            );
+        }
+    };
+}
+
+broken_programs! {
+    condition_not_boolean => "condition-not-boolean",
+    duplicate_output => "duplicate-output",
+    emit_a_number => "emit-a-number",
+    endless_recursion => "endless-recursion",
+    failed_assertion => "failed-assertion",
+    grid_fold_zero => "grid-fold-zero",
+    indeterminate_rule => "indeterminate-rule",
+    index_out_of_range => "index-out-of-range",
+    mixed_algebras => "mixed-algebras",
+    negative_scale => "negative-scale",
+    negative_section_depth => "negative-section-depth",
+    number_for_shape => "number-for-shape",
+    parallel_lines => "parallel-lines",
+    phase_function_returns_a_shape => "phase-function-returns-a-shape",
+    section_of_a_job => "section-of-a-job",
+    stone_too_fine => "stone-too-fine",
+    two_gon => "two-gon",
+    undeclared_label => "undeclared-label",
+    undefined_name => "undefined-name",
+    units_disagree => "units-disagree",
+    unknown_argument => "unknown-argument",
+    unknown_module => "unknown-module",
+    wrong_arity => "wrong-arity",
+    zero_radius => "zero-radius",
 }
 
 #[test]

@@ -504,14 +504,32 @@ fn strip_png_puts_panels_side_by_side() {
     assert!(w > 3 * 300 && h <= 400, "{w} × {h}");
 }
 
-/// Set `MGR_PICTURES` to a folder to get the test pictures as files, to look at.
+/// The test pictures, written as files: to `MGR_PICTURES` when it names a folder (to look at
+/// them), else to a temporary folder. Each must be a PNG of the size asked for, or SVG text that
+/// parses, and read back the same from disk.
 #[test]
-fn write_pictures_when_asked() {
-    let Ok(dir) = std::env::var("MGR_PICTURES") else {
-        return;
+fn test_pictures_are_written_and_read_back() {
+    let dir = match std::env::var("MGR_PICTURES") {
+        Ok(d) => std::path::PathBuf::from(d),
+        Err(_) => std::env::temp_dir().join(format!("mgr-pictures-{}", std::process::id())),
     };
-    let dir = std::path::Path::new(&dir);
-    let write = |name: &str, bytes: &[u8]| std::fs::write(dir.join(name), bytes).unwrap();
+    std::fs::create_dir_all(&dir).unwrap();
+    let dir = dir.as_path();
+    let write = |name: &str, bytes: &[u8]| {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), bytes, "{name}");
+        if name.ends_with(".png") {
+            let (w, h) = png_size(bytes);
+            assert!(w > 0 && h > 0, "{name}: {w} × {h}");
+        } else {
+            let text = std::str::from_utf8(bytes).unwrap();
+            assert!(
+                roxmltree::Document::parse(text).is_ok(),
+                "{name} is not XML"
+            );
+        }
+    };
     let opts = PngOptions::default();
     write("grid.png", &picture_to_png(&grid_picture(), &opts).unwrap());
     write("grid.svg", svg_of(&grid_picture()).as_bytes());

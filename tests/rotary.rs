@@ -7,12 +7,13 @@
 use std::f64::consts::{PI, TAU};
 
 use glam::DVec2;
+use mgr::making::rotary::{from_column_layout, wrap, Wrap};
 use mgr::place::cases;
 use mgr::place::surface::Cylinder;
 use mgr::shape::{Element, Shape};
 use mgr::toolpath::gcode::Dialect;
 use mgr::toolpath::ir::{Tool, ToolKind};
-use mgr::toolpath::rotary::{self, ASense, Axes, RotaryMove, RotaryToolpath, Wrap};
+use mgr::toolpath::rotary::{self, ASense, Axes, RotaryMove, RotaryToolpath};
 
 mod common;
 
@@ -49,7 +50,7 @@ fn grid_column_for(sense: ASense) -> RotaryToolpath {
     let mut spec = Wrap::on(&column, vbit(), 1.0);
     spec.stepdown = Some(0.5);
     spec.a_sense = sense;
-    rotary::wrap(&rotary::from_column_layout(&strip), &spec).expect("the strip fits")
+    wrap(&from_column_layout(&strip), &spec).expect("the strip fits")
 }
 
 /// The positions the G-code should move through: the writer's rise to the safe radius and
@@ -198,7 +199,7 @@ fn linuxcnc_reads_the_wrapped_grid_back_as_the_rotary_ir() {
 fn the_mama_hatun_column_fits_cut_to_its_proud_part_and_the_whole_strip_does_not() {
     let case = cases::mama_hatun_column(150.0, 300.0, 0.75, 6).unwrap();
     let spec = Wrap::on(&case.column, vbit(), 1.5);
-    let tp = rotary::wrap(&rotary::from_column_layout(&case.layout), &spec).unwrap();
+    let tp = wrap(&from_column_layout(&case.layout), &spec).unwrap();
     for b in &tp.blocks {
         for m in &b.moves {
             let p = m.end();
@@ -207,7 +208,7 @@ fn the_mama_hatun_column_fits_cut_to_its_proud_part_and_the_whole_strip_does_not
     }
     check_with_rs274(&tp, "mama-hatun");
     let whole = cases::column_strip(150.0, 300.0, case.grid_radius);
-    let e = rotary::wrap(&rotary::from_column_layout(&whole), &spec).unwrap_err();
+    let e = wrap(&from_column_layout(&whole), &spec).unwrap_err();
     assert_eq!(e.code, "mgr::rotary::does-not-fit");
     assert!(
         e.message.contains("235.619 mm") && e.message.contains("90.000 deg"),
@@ -229,7 +230,7 @@ fn two_tools_round_one_column_pass_linuxcnc() {
     let s = Shape::from_elements([Element::circle(DVec2::new(10.0, 0.0), 3.0)]);
     let mut spec = Wrap::new(10.0, flat, 0.3);
     spec.length = Some(20.0);
-    tp.append(rotary::wrap(&s, &spec).unwrap()).unwrap();
+    tp.append(wrap(&s, &spec).unwrap()).unwrap();
     assert_eq!(tp.tools.len(), 2);
     check_with_rs274(&tp, "two-tools");
 }
@@ -259,7 +260,7 @@ fn tiny() -> RotaryToolpath {
     );
     spec.stepdown = Some(0.5);
     spec.safe = 2.0;
-    rotary::wrap(&s, &spec).unwrap()
+    wrap(&s, &spec).unwrap()
 }
 
 #[test]
@@ -404,11 +405,11 @@ fn a_job_for_a_stock_turning_clockwise_has_every_a_negated_and_passes_linuxcnc()
     );
     // On the engaged column, the proud part centred on A = 0 fits either way.
     let case = cases::mama_hatun_column(150.0, 300.0, 0.75, 6).unwrap();
-    let layout = rotary::from_column_layout(&case.layout);
+    let layout = from_column_layout(&case.layout);
     let mut spec = Wrap::on(&case.column, vbit(), 1.5);
-    let ccw = rotary::wrap(&layout, &spec).unwrap();
+    let ccw = wrap(&layout, &spec).unwrap();
     spec.a_sense = ASense::StockCw;
-    let cw = rotary::wrap(&layout, &spec).unwrap();
+    let cw = wrap(&layout, &spec).unwrap();
     check_senses(&ccw, &cw, "mama-hatun");
     // Two tools on one column, joined for the same machine.
     let mut two = Vec::new();
@@ -424,7 +425,7 @@ fn a_job_for_a_stock_turning_clockwise_has_every_a_negated_and_passes_linuxcnc()
         let s = Shape::from_elements([Element::circle(DVec2::new(10.0, 20.0), 3.0)]);
         let mut spec = Wrap::new(30.0, flat, 0.3);
         spec.a_sense = sense;
-        tp.append(rotary::wrap(&s, &spec).unwrap()).unwrap();
+        tp.append(wrap(&s, &spec).unwrap()).unwrap();
         two.push(tp);
     }
     check_senses(&two[0], &two[1], "two-tools");

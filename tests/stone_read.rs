@@ -666,7 +666,7 @@ fn the_walls_of_oblique_crossing_grooves_come_out_on_one_carrier_each() {
         .collect();
     assert_eq!(walls.len(), 4, "{}", sec.listing());
     for l in walls {
-        assert_eq!(l.runs.runs.len(), 2, "{}", sec.listing());
+        assert_eq!(l.runs.runs().len(), 2, "{}", sec.listing());
         // 1.5 from the axis through c.
         let off = (c - l.base).perp_dot(l.dir).abs();
         assert!((off - 1.5).abs() <= res, "{off}");

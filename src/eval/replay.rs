@@ -52,7 +52,7 @@ fn element_literal(e: &Element) -> String {
 }
 
 /// A shape as an expression that evaluates to the same maximal form.
-pub fn shape_literal(s: &Shape) -> String {
+fn shape_literal(s: &Shape) -> String {
     let items: Vec<String> = s.elements().iter().map(element_literal).collect();
     if items.is_empty() {
         return "empty".into();

@@ -10,18 +10,14 @@ use glam::DVec2;
 
 use super::Tol;
 
-fn cross(a: DVec2, b: DVec2) -> f64 {
-    a.x * b.y - a.y * b.x
-}
-
 /// The intersection of two lines, or `None` when they are parallel (within tolerance).
 pub fn line_line(p1: DVec2, d1: DVec2, p2: DVec2, d2: DVec2, tol: &Tol) -> Option<DVec2> {
     let (u1, u2) = (d1.normalize_or_zero(), d2.normalize_or_zero());
-    let denom = cross(u1, u2);
+    let denom = u1.perp_dot(u2);
     if denom.abs() <= tol.angle() {
         return None;
     }
-    let s = cross(p2 - p1, u2) / denom;
+    let s = (p2 - p1).perp_dot(u2) / denom;
     Some(p1 + s * u1)
 }
 

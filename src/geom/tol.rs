@@ -24,7 +24,7 @@ pub struct Tol {
 
 impl Tol {
     /// The tolerance for a drawing whose bounding box is `(lo, hi)`.
-    pub fn for_bounds(lo: DVec2, hi: DVec2) -> Tol {
+    fn for_bounds(lo: DVec2, hi: DVec2) -> Tol {
         let extent = (hi - lo).length();
         // Floating point cannot resolve much below 1e-12 of the coordinates' magnitude; a
         // drawing far smaller than its distance from the origin (or of a single point) gets
@@ -32,6 +32,14 @@ impl Tol {
         let magnitude = lo.abs().max(hi.abs()).max_element();
         let eps = (REL * extent).max(FLOOR * magnitude).max(f64::MIN_POSITIVE);
         Tol { eps }
+    }
+
+    /// The floor alone, for a computation at `magnitude` with no drawing to be relative to (a
+    /// ray cast against one arc, two circles met on a stone): what floating point resolves there.
+    pub fn floor(magnitude: f64) -> Tol {
+        Tol {
+            eps: FLOOR * magnitude,
+        }
     }
 
     /// Angular tolerance for directions of lines (radians).

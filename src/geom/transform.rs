@@ -108,6 +108,16 @@ impl Similarity {
         }
     }
 
+    /// The image of the arc of circle (`center`, `radius`) from angle `start` to `end`
+    /// (counter-clockwise): its centre, radius and start angle in (−π, π]; its sweep is the
+    /// arc's. A reflection reverses the arc's sense, so its image starts at the image of its end.
+    pub fn arc_image(&self, center: DVec2, radius: f64, start: f64, end: f64) -> (DVec2, f64, f64) {
+        let c = self.apply(center);
+        let from = if self.is_reflection() { end } else { start };
+        let p = self.apply(center + radius * DVec2::new(from.cos(), from.sin())) - c;
+        (c, radius * self.scale_factor(), p.y.atan2(p.x))
+    }
+
     pub fn det(&self) -> f64 {
         self.m.determinant()
     }
@@ -135,8 +145,9 @@ impl Similarity {
         ]
     }
 
+    #[cfg(test)]
     /// Whether the matrix is a similarity within `rel` (columns orthogonal, equal length).
-    pub fn is_similarity(&self, rel: f64) -> bool {
+    fn is_similarity(&self, rel: f64) -> bool {
         let (a, b) = (self.m.x_axis, self.m.y_axis);
         let s = a.length().max(b.length());
         s > 0.0 && (a.length() - b.length()).abs() <= rel * s && a.dot(b).abs() <= rel * s * s

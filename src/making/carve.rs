@@ -357,7 +357,7 @@ fn reversed(steps: &[(DVec2, f64)]) -> Vec<(DVec2, f64)> {
 /// Moves made to follow a surface: every move below the top face is cut into pieces at most
 /// `step` long whose ends sit as far below the surface as the move was below z = 0. Arcs become
 /// straight pieces, since their z now varies.
-pub fn follow_surface(moves: &[Move], surface: &crate::stone::Surface, step: f64) -> Vec<Move> {
+fn follow_surface(moves: &[Move], surface: &crate::stone::Surface, step: f64) -> Vec<Move> {
     let mut out = Vec::with_capacity(moves.len() * 4);
     let mut at: Option<DVec3> = None;
     for &m in moves {

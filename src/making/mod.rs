@@ -5,7 +5,9 @@
 //! job holds the [`crate::toolpath::ir::Toolpath`] that the G-code writers print.
 
 pub mod carve;
+pub mod diagram;
 pub mod paths;
+pub mod rotary;
 
 use crate::stone::Stone;
 use crate::toolpath::ir::{Stock, Tool, Toolpath};
@@ -42,7 +44,7 @@ pub enum Making {
     /// A stone as the simulation left it.
     Carved(Stone),
     /// A carving rule drawn before and after (thesis Figure 4.1).
-    Diagram(Box<crate::stone::diagram::CarvingDiagram>),
+    Diagram(Box<diagram::CarvingDiagram>),
     /// A stone's surface a layout is placed on (thesis §4.1): a column, a squinch, a
     /// hemisphere or an archstone.
     Surface(crate::place::Surface),

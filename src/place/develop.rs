@@ -7,7 +7,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use glam::{DVec2, DVec3};
 
 use super::surface::Surface;
-use crate::stone::develop::Development;
+use crate::geom::develop::Development;
 
 /// `a / sin(a)`, the azimuthal map's stretch across the meridians at polar angle `a`.
 fn a_over_sin(a: f64) -> f64 {

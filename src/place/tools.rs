@@ -365,9 +365,10 @@ fn sampling_tol(size: f64, sampling: Sampling) -> Result<f64, Diagnostic> {
     Ok(sampling.rel * size)
 }
 
-/// The layout's size: its bounding box's diagonal, or the stone's for a single point.
+/// The layout's size: the diagonal of its carriers' box (arcs with their whole circles), or
+/// the stone's for a single point.
 fn layout_size(layout: &Shape, surface: &Surface) -> f64 {
-    let b = layout.bounds();
+    let b = layout.carrier_bounds();
     let d = if b.is_empty() {
         0.0
     } else {
@@ -636,7 +637,7 @@ pub fn check_reach(surface: &Surface, tool: Tool, c: &SurfaceCircle) -> Result<(
 
 /// `None` when every point is on the stone, else the `does-not-fit` diagnostic, saying by how
 /// much and where.
-pub fn fit_error(
+fn fit_error(
     surface: &Surface,
     points: impl IntoIterator<Item = DVec2>,
     slack: f64,
@@ -1004,7 +1005,7 @@ pub fn intersect(
         _ if matches!(surface, Surface::Archstone(_))
             || (a.reach == Reach::AlongSurface && b.reach == Reach::AlongSurface) =>
         {
-            let tol = crate::geom::Tol { eps: 1e-12 * scale };
+            let tol = crate::geom::Tol::floor(scale);
             crate::geom::intersect::circle_circle(a.centre, a.radius, b.centre, b.radius, &tol)
         }
         _ => numeric_meet(surface, a, b, scale),

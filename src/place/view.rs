@@ -207,7 +207,7 @@ fn num(x: f64) -> String {
 
 /// Polylines as Wavefront OBJ text: `v x y z` lines (mm, six decimals), then one `l` line per
 /// polyline with 1-based vertex indices.
-pub fn obj_polylines(lines: &[Vec<DVec3>], comment: &str) -> String {
+fn obj_polylines(lines: &[Vec<DVec3>], comment: &str) -> String {
     let mut out = String::new();
     let vertices: usize = lines.iter().map(Vec::len).sum();
     let _ = writeln!(

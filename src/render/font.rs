@@ -143,7 +143,7 @@ pub struct Glyph {
 }
 
 /// The glyph for `c`; a box for characters the font does not have.
-pub fn glyph(c: char) -> Glyph {
+fn glyph(c: char) -> Glyph {
     if c == ' ' {
         return Glyph {
             strokes: Vec::new(),
@@ -179,8 +179,9 @@ pub fn glyph(c: char) -> Glyph {
     }
 }
 
+#[cfg(test)]
 /// Whether the font has a glyph of its own for `c` (others are drawn as a box).
-pub fn has_glyph(c: char) -> bool {
+fn has_glyph(c: char) -> bool {
     c == ' ' || GLYPHS.iter().any(|(g, _)| *g == c)
 }
 

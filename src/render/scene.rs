@@ -32,7 +32,7 @@ impl Color {
     }
 
     /// Mixed with white: `t = 0` is the colour itself, `t = 1` is white.
-    pub fn tint(self, t: f64) -> Color {
+    fn tint(self, t: f64) -> Color {
         let mix = |c: u8| (c as f64 + (255.0 - c as f64) * t.clamp(0.0, 1.0)).round() as u8;
         Color::rgb(mix(self.r), mix(self.g), mix(self.b))
     }
@@ -137,7 +137,7 @@ impl Picture {
 
     /// The bounding box of the elements alone (no marks, no margin); `None` when there is no
     /// drawable element.
-    pub fn content_bounds(&self) -> Option<(DVec2, DVec2)> {
+    fn content_bounds(&self) -> Option<(DVec2, DVec2)> {
         self.elements()
             .filter(|e| is_finite(e))
             .map(Element::bounds)
@@ -165,7 +165,7 @@ impl Picture {
     }
 
     /// The labels of labelled lines, arcs and circles, sorted: the i-th gets palette colour i.
-    pub fn line_labels(&self) -> Vec<Label> {
+    fn line_labels(&self) -> Vec<Label> {
         let set: BTreeSet<&Label> = self
             .elements()
             .filter(|e| !matches!(e.geometry, Geometry::Point(_)))
@@ -278,7 +278,7 @@ impl Metrics {
     }
 
     /// The stroke width for an element of weight `w`.
-    pub fn stroke_width(&self, w: f64) -> f64 {
+    fn stroke_width(&self, w: f64) -> f64 {
         self.line_width * w
     }
 }

@@ -300,7 +300,7 @@ fn curve_svg(curve: &Curve, attrs: &str) -> String {
 
 /// Path data for a counter-clockwise arc (mgr orientation): one `A` command, with the large-arc
 /// flag for arcs over half a turn. With y negated, counter-clockwise in mgr is sweep flag 0.
-pub fn arc_path(center: DVec2, radius: f64, start: f64, end: f64) -> String {
+fn arc_path(center: DVec2, radius: f64, start: f64, end: f64) -> String {
     let at = |t: f64| center + radius * DVec2::new(t.cos(), t.sin());
     let large = if end - start > std::f64::consts::PI {
         1

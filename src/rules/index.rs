@@ -45,7 +45,7 @@ pub fn covers(set: &IntervalSet, lo: f64, hi: f64, w: f64, slack: f64) -> bool {
         // A sliver: what an arc ending within the tolerance of angle 0 leaves on one side.
         return true;
     }
-    let runs = &set.runs;
+    let runs = set.runs();
     let mut i = runs.partition_point(|r| r.hi < lo + slack);
     let mut reached = lo;
     while i < runs.len() {

@@ -9,10 +9,6 @@ use glam::DVec2;
 use super::{Element, Geometry, Shape};
 use crate::geom::{intersect, Tol};
 
-fn cross(a: DVec2, b: DVec2) -> f64 {
-    a.perp_dot(b)
-}
-
 /// Whether `p` is inside the closed boundary made of `edges` (even–odd rule on a ray).
 fn inside(p: DVec2, edges: &[Element]) -> bool {
     let mut crossings = 0usize;
@@ -22,12 +18,12 @@ fn inside(p: DVec2, edges: &[Element]) -> bool {
         match e.geometry {
             Geometry::Segment { a, b } => {
                 let v = b - a;
-                let den = cross(dir, v);
+                let den = dir.perp_dot(v);
                 if den.abs() < 1e-300 {
                     continue;
                 }
-                let t = cross(a - p, v) / den;
-                let w = cross(a - p, dir) / den;
+                let t = (a - p).perp_dot(v) / den;
+                let w = (a - p).perp_dot(dir) / den;
                 if t > 0.0 && (0.0..1.0).contains(&w) {
                     crossings += 1;
                 }
@@ -38,9 +34,7 @@ fn inside(p: DVec2, edges: &[Element]) -> bool {
                 }
             }
             Geometry::Arc { center, radius, .. } => {
-                let tol = Tol {
-                    eps: 1e-12 * radius,
-                };
+                let tol = Tol::floor(radius);
                 for pt in intersect::line_circle(p, dir, center, radius, &tol) {
                     if (pt - p).dot(dir) > 0.0 && e.geometry.spans(pt, tol.eps) {
                         crossings += 1;
@@ -60,12 +54,12 @@ fn cuts(g: &Geometry, boundary: &[Element], tol: &Tol) -> Vec<f64> {
         match (g, &b.geometry) {
             (Geometry::Segment { a, b: q }, Geometry::Segment { a: c, b: d }) => {
                 let (u, v) = (*q - *a, *d - *c);
-                let den = cross(u, v);
+                let den = u.perp_dot(v);
                 if den.abs() <= 1e-12 * u.length() * v.length() {
                     continue;
                 }
-                let t = cross(*c - *a, v) / den;
-                let w = cross(*c - *a, u) / den;
+                let t = (*c - *a).perp_dot(v) / den;
+                let w = (*c - *a).perp_dot(u) / den;
                 if (0.0..=1.0).contains(&t) && (-1e-12..=1.0 + 1e-12).contains(&w) {
                     ts.push(t);
                 }

@@ -98,20 +98,7 @@ impl Element {
                 radius,
                 start,
                 end,
-            } => {
-                let at = |t: f64| *center + *radius * DVec2::new(t.cos(), t.sin());
-                let (mut lo, mut hi) = (at(*start).min(at(*end)), at(*start).max(at(*end)));
-                // Include every axis extreme the arc passes through.
-                let quarter = std::f64::consts::FRAC_PI_2;
-                let mut k = (start / quarter).ceil();
-                while k * quarter <= *end {
-                    let p = at(k * quarter);
-                    lo = lo.min(p);
-                    hi = hi.max(p);
-                    k += 1.0;
-                }
-                (lo, hi)
-            }
+            } => crate::geom::angle::arc_bounds(*center, *radius, *start, *end),
         }
     }
 }

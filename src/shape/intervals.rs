@@ -3,7 +3,13 @@
 //!
 //! Invariant of an [`IntervalSet`]: runs sorted by `lo`, pairwise disjoint, each longer than
 //! the tolerance, and two neighbours of equal weight separated by more than the tolerance
-//! (otherwise they would be one maximal run).
+//! (otherwise they would be one maximal run). The runs are private: a set is made only by
+//! [`IntervalSet::from_raw`] and [`IntervalSet::combine`], which establish it (and check it in
+//! debug builds).
+//!
+//! Weights are exact, not tolerant: the algebra never computes a weight, it only chooses one of
+//! its operands' (sum the larger, product the smaller, difference `a`'s), so two runs have the
+//! same weight exactly when they came from the same number, and [`same_weight`] compares bits.
 
 /// One maximal run `[lo, hi]` with a weight.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -15,7 +21,12 @@ pub struct Run {
 
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct IntervalSet {
-    pub runs: Vec<Run>,
+    runs: Vec<Run>,
+}
+
+/// Whether two weights are one: exactly the same number (see the module's note on weights).
+pub fn same_weight(a: f64, b: f64) -> bool {
+    a.total_cmp(&b).is_eq()
 }
 
 /// How two weighted sets combine, point by point.
@@ -48,6 +59,25 @@ impl IntervalSet {
         self.runs.is_empty()
     }
 
+    /// The maximal runs, sorted.
+    pub fn runs(&self) -> &[Run] {
+        &self.runs
+    }
+
+    /// Whether the set is in maximal form at tolerance `eps` (the module's invariant).
+    fn is_maximal(&self, eps: f64) -> bool {
+        self.runs.iter().all(|r| r.hi - r.lo > eps)
+            && self.runs.windows(2).all(|p| {
+                p[1].lo >= p[0].hi && (!same_weight(p[0].w, p[1].w) || p[1].lo > p[0].hi + eps)
+            })
+    }
+
+    fn checked(runs: Vec<Run>, eps: f64) -> IntervalSet {
+        let set = IntervalSet { runs };
+        debug_assert!(set.is_maximal(eps), "not maximal at {eps}: {:?}", set.runs);
+        set
+    }
+
     /// The maximal form of arbitrary runs (overlapping, unsorted, any weights).
     pub fn from_raw(mut runs: Vec<Run>, eps: f64) -> IntervalSet {
         runs.retain(|r| r.hi - r.lo > eps);
@@ -56,7 +86,7 @@ impl IntervalSet {
         }
         runs.sort_by(|a, b| a.lo.total_cmp(&b.lo).then(a.hi.total_cmp(&b.hi)));
         let w0 = runs[0].w;
-        if runs.iter().all(|r| r.w == w0) {
+        if runs.iter().all(|r| same_weight(r.w, w0)) {
             // The common case: one weight, a single sweep merges overlaps and touching ends.
             let mut out: Vec<Run> = Vec::with_capacity(runs.len().min(16));
             for r in runs {
@@ -65,7 +95,7 @@ impl IntervalSet {
                     _ => out.push(r),
                 }
             }
-            return IntervalSet { runs: out };
+            return IntervalSet::checked(out, eps);
         }
         // Mixed weights: fold runs into the set one by one with the weighted union.
         let mut acc = IntervalSet::default();
@@ -108,7 +138,7 @@ impl IntervalSet {
             let wb = other.runs.get(j).filter(|r| r.lo <= mid).map(|r| r.w);
             if let Some(w) = op.weight(wa, wb) {
                 match pieces.last_mut() {
-                    Some(last) if last.w == w && lo <= last.hi + eps => last.hi = hi,
+                    Some(last) if same_weight(last.w, w) && lo <= last.hi + eps => last.hi = hi,
                     _ => pieces.push(Run { lo, hi, w }),
                 }
             }
@@ -120,10 +150,6 @@ impl IntervalSet {
     pub fn is_part_of(&self, other: &IntervalSet, eps: f64) -> bool {
         self.combine(other, Op::Difference, eps).is_empty()
     }
-
-    pub fn total_length(&self) -> f64 {
-        self.runs.iter().map(|r| r.hi - r.lo).sum()
-    }
 }
 
 /// Re-establish the invariant for runs already sorted and disjoint: drop slivers no longer than
@@ -132,11 +158,13 @@ fn normalize_sorted(pieces: Vec<Run>, eps: f64) -> IntervalSet {
     let mut out: Vec<Run> = Vec::with_capacity(pieces.len());
     for r in pieces.into_iter().filter(|r| r.hi - r.lo > eps) {
         match out.last_mut() {
-            Some(last) if last.w == r.w && r.lo <= last.hi + eps => last.hi = last.hi.max(r.hi),
+            Some(last) if same_weight(last.w, r.w) && r.lo <= last.hi + eps => {
+                last.hi = last.hi.max(r.hi)
+            }
             _ => out.push(r),
         }
     }
-    IntervalSet { runs: out }
+    IntervalSet::checked(out, eps)
 }
 
 #[cfg(test)]
@@ -294,5 +322,44 @@ mod tests {
                 }
             ]
         );
+    }
+
+    #[test]
+    fn every_constructor_leaves_maximal_form() {
+        let mixed: Vec<Run> = [
+            (0.0, 4.0, 1.0),
+            (3.0, 6.0, 2.0),
+            (6.0, 9.0, 2.0),
+            (9.0 + 1e-10, 12.0, 1.0),
+            (20.0, 20.0 + 1e-10, 1.0),
+        ]
+        .iter()
+        .map(|&(lo, hi, w)| Run { lo, hi, w })
+        .collect();
+        let a = IntervalSet::from_raw(mixed, EPS);
+        assert!(a.is_maximal(EPS), "{:?}", a.runs());
+        let b = set(&[(1.0, 2.0), (5.0, 10.0)]);
+        for op in [Op::Union, Op::Intersect, Op::Difference] {
+            for (x, y) in [(&a, &b), (&b, &a)] {
+                let c = x.combine(y, op, EPS);
+                assert!(c.is_maximal(EPS), "{op:?}: {:?}", c.runs());
+            }
+        }
+        // And the check does reject what is not maximal.
+        let touching = IntervalSet {
+            runs: vec![
+                Run {
+                    lo: 0.0,
+                    hi: 1.0,
+                    w: 1.0,
+                },
+                Run {
+                    lo: 1.0,
+                    hi: 2.0,
+                    w: 1.0,
+                },
+            ],
+        };
+        assert!(!touching.is_maximal(EPS));
     }
 }

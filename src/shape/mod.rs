@@ -81,11 +81,6 @@ pub struct CircleCarrier {
 }
 
 impl CircleCarrier {
-    pub fn is_full(&self) -> bool {
-        let r = &self.arcs.runs;
-        r.len() == 1 && r[0].lo <= 0.0 && r[0].hi >= std::f64::consts::TAU
-    }
-
     pub fn at(&self, angle: f64) -> DVec2 {
         self.center + self.radius * DVec2::new(angle.cos(), angle.sin())
     }
@@ -165,7 +160,7 @@ impl Shape {
             });
         }
         for l in &self.lines {
-            for r in &l.runs.runs {
+            for r in l.runs.runs() {
                 out.push(Element {
                     geometry: Geometry::Segment {
                         a: l.at(r.lo),
@@ -204,7 +199,11 @@ impl Shape {
     /// Number of maximal elements (points, segments, arcs and circles).
     pub fn element_count(&self) -> usize {
         self.points.len()
-            + self.lines.iter().map(|l| l.runs.runs.len()).sum::<usize>()
+            + self
+                .lines
+                .iter()
+                .map(|l| l.runs.runs().len())
+                .sum::<usize>()
             + self.circles.iter().map(|c| arcs_of(c).len()).sum::<usize>()
     }
 
@@ -214,7 +213,32 @@ impl Shape {
             b.add(p.pos, p.pos);
         }
         for l in &self.lines {
-            for r in &l.runs.runs {
+            for r in l.runs.runs() {
+                let (p, q) = (l.at(r.lo), l.at(r.hi));
+                b.add(p.min(q), p.max(q));
+            }
+        }
+        // Arcs by their exact boxes, as `Element::bounds` has them: a shape and its elements
+        // give the same tolerance.
+        for c in &self.circles {
+            for r in c.arcs.runs() {
+                let (lo, hi) = crate::geom::angle::arc_bounds(c.center, c.radius, r.lo, r.hi);
+                b.add(lo, hi);
+            }
+        }
+        b
+    }
+
+    /// An outer box, cheaper than [`Shape::bounds`]: arcs count with their whole circles. The
+    /// measure placements are sampled relative to (their sampling tolerance is a fraction of
+    /// this box's diagonal), not a tolerance of the algebra.
+    pub fn carrier_bounds(&self) -> Bounds {
+        let mut b = Bounds::default();
+        for p in &self.points {
+            b.add(p.pos, p.pos);
+        }
+        for l in &self.lines {
+            for r in l.runs.runs() {
                 let (p, q) = (l.at(r.lo), l.at(r.hi));
                 b.add(p.min(q), p.max(q));
             }
@@ -329,7 +353,7 @@ impl Shape {
 /// meet across angle 0 joined into one arc.
 pub(crate) fn arcs_of(c: &CircleCarrier) -> Vec<(f64, f64, f64)> {
     let tau = std::f64::consts::TAU;
-    let runs = &c.arcs.runs;
+    let runs = c.arcs.runs();
     let mut out: Vec<(f64, f64, f64)> = runs.iter().map(|r| (r.lo, r.hi, r.w)).collect();
     if out.len() >= 2 {
         let first = out[0];
@@ -365,23 +389,12 @@ pub fn transform_element(e: &Element, t: &Similarity) -> Element {
             start,
             end,
         } => {
-            let c = t.apply(*center);
-            let angle_of = |a: f64| {
-                let p = t.apply(*center + *radius * DVec2::new(a.cos(), a.sin()));
-                (p - c).y.atan2((p - c).x)
-            };
             let sweep = end - start;
-            // A reflection reverses the sense of the arc: its image runs from the image of its
-            // end to the image of its start.
-            let s = if t.is_reflection() {
-                angle_of(*end)
-            } else {
-                angle_of(*start)
-            };
+            let (c, r, s) = t.arc_image(*center, *radius, *start, *end);
             let s = s.rem_euclid(std::f64::consts::TAU);
             Geometry::Arc {
                 center: c,
-                radius: radius * t.scale_factor(),
+                radius: r,
                 start: s,
                 end: s + sweep,
             }

@@ -10,14 +10,14 @@
 //! product are all one pass: group both operands' pieces together, then combine per carrier.
 
 use std::cmp::Ordering;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 
 use glam::DVec2;
 
 use super::intervals::{IntervalSet, Op, Run};
 use super::{CircleCarrier, Element, Geometry, Label, LineCarrier, PointEl, Shape};
-use crate::geom::tol::{Bounds, REL};
-use crate::geom::Tol;
+use crate::geom::tol::Bounds;
+use crate::geom::{fold_direction, Tol};
 
 struct LinePiece {
     label: Option<Label>,
@@ -109,12 +109,8 @@ impl Raw {
 
     fn push_line(&mut self, mut a: DVec2, mut b: DVec2, label: Option<Label>, w: f64, tag: u8) {
         let d = b - a;
-        let mut theta = d.y.atan2(d.x);
-        if theta < -REL {
-            theta += PI;
-            std::mem::swap(&mut a, &mut b);
-        } else if theta >= PI - REL {
-            theta -= PI;
+        let (theta, turned) = fold_direction(d.y.atan2(d.x));
+        if turned {
             std::mem::swap(&mut a, &mut b);
         }
         let u = (b - a).normalize();
@@ -202,12 +198,12 @@ impl Raw {
             });
         }
         for l in &s.lines {
-            for r in &l.runs.runs {
+            for r in l.runs.runs() {
                 self.push_line(l.at(r.lo), l.at(r.hi), l.label.clone(), r.w, tag);
             }
         }
         for c in &s.circles {
-            for r in &c.arcs.runs {
+            for r in c.arcs.runs() {
                 let full = r.lo <= 0.0 && r.hi >= TAU;
                 self.circles.push(CirclePiece {
                     label: c.label.clone(),

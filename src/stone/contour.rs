@@ -166,8 +166,9 @@ fn chain(mut pieces: Vec<Piece>) -> Vec<Vec<DVec2>> {
     loops
 }
 
+#[cfg(test)]
 /// Twice the signed area of a closed polygon (positive counter-clockwise).
-pub fn signed_area2(pts: &[DVec2]) -> f64 {
+fn signed_area2(pts: &[DVec2]) -> f64 {
     let n = pts.len();
     let mut s = 0.0;
     for i in 0..n {

@@ -103,7 +103,7 @@ pub fn stl(stone: &Stone) -> Vec<u8> {
 }
 
 /// The carved stone as a binary STL (mm).
-pub fn stl_with(stone: &Stone, opts: &StlOptions) -> Vec<u8> {
+fn stl_with(stone: &Stone, opts: &StlOptions) -> Vec<u8> {
     let m = mesh(stone, opts);
     stl_bytes(&m.triangles, &header_text(stone, &m))
 }

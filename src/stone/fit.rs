@@ -194,10 +194,6 @@ pub(crate) fn positive(x: f64) -> bool {
     x > 0.0
 }
 
-fn cross(a: DVec2, b: DVec2) -> f64 {
-    a.x * b.y - a.y * b.x
-}
-
 fn perp(d: DVec2) -> DVec2 {
     DVec2::new(-d.y, d.x)
 }
@@ -205,7 +201,7 @@ fn perp(d: DVec2) -> DVec2 {
 /// Distance of `q` from a curve (unsigned).
 fn distance(curve: &Curve, q: DVec2) -> f64 {
     match *curve {
-        Curve::Line { p, d } => cross(d, q - p).abs(),
+        Curve::Line { p, d } => d.perp_dot(q - p).abs(),
         Curve::Circle { c, r } => ((q - c).length() - r).abs(),
     }
 }
@@ -516,7 +512,7 @@ impl Loop {
         };
         let (a, b, c) = (walk(false), self.pts[i], walk(true));
         let (u, v) = (b - a, c - b);
-        cross(u, v).atan2(u.dot(v))
+        u.perp_dot(v).atan2(u.dot(v))
     }
 
     /// The sense (+1 counter-clockwise, −1 clockwise) of points `lo ..= hi` around `c`, and
@@ -525,7 +521,7 @@ impl Loop {
         let mut s = 0.0;
         for i in lo..hi {
             let (u, v) = (self.pt(i) - c, self.pt(i + 1) - c);
-            s += cross(u, v).atan2(u.dot(v));
+            s += u.perp_dot(v).atan2(u.dot(v));
         }
         s
     }
@@ -762,7 +758,7 @@ fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
                 // Not for what is plainly a line (a huge circle, or one that hardly bends).
                 let bends = r <= 2.0 * rmax && {
                     let (u, v) = (lp.pt(lo) - c, lp.pt(hi) - c);
-                    let chord = cross(u, v).atan2(u.dot(v)).abs();
+                    let chord = u.perp_dot(v).atan2(u.dot(v)).abs();
                     hi - lo > lp.n() / 2 || arc_enough(r, chord, &half)
                 };
                 let miss = lp.max_distance(&Curve::Circle { c, r }, lo, hi);
@@ -1128,7 +1124,7 @@ fn merge_carriers(loops: &mut [Loop], ft: &FitTol) -> Vec<Curve> {
     lines.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
     let same_line = |x: &Item, y: &Item| match (x.curve, y.curve) {
         (Curve::Line { d: dx, .. }, Curve::Line { d: dy, .. }) => {
-            cross(dx, dy).abs() <= MERGE_ANGLE.sin()
+            dx.perp_dot(dy).abs() <= MERGE_ANGLE.sin()
                 && distance(&x.curve, y.a) <= ft.tol
                 && distance(&x.curve, y.b) <= ft.tol
                 && distance(&y.curve, x.a) <= ft.tol
@@ -1293,11 +1289,11 @@ fn junction(prev: &Curve, next: &Curve, v: DVec2, ft: &FitTol) -> Junction {
     let gap = || Junction::Gap(project(prev, v), project(next, v));
     let j = match (*prev, *next) {
         (Curve::Line { p: p1, d: d1 }, Curve::Line { p: p2, d: d2 }) => {
-            let den = cross(d1, d2);
+            let den = d1.perp_dot(d2);
             if den.abs() <= 1e-9 {
                 None
             } else {
-                let x = p1 + d1 * (cross(p2 - p1, d2) / den);
+                let x = p1 + d1 * ((p2 - p1).perp_dot(d2) / den);
                 nearest(v, &[x], ft.junction)
             }
         }
@@ -1400,7 +1396,7 @@ fn fillet_centre(p1: DVec2, d1: DVec2, p2: DVec2, d2: DVec2, r: f64, near: DVec2
     let (n1, n2) = (perp(d1), perp(d2));
     let q1 = p1 + n1 * ((near - p1).dot(n1).signum() * r);
     let q2 = p2 + n2 * ((near - p2).dot(n2).signum() * r);
-    q1 + d1 * (cross(q2 - q1, d2) / cross(d1, d2))
+    q1 + d1 * ((q2 - q1).perp_dot(d2) / d1.perp_dot(d2))
 }
 
 /// Distance of `q` from a filleted corner: the ray along the first line from the tangent point
@@ -1410,14 +1406,14 @@ fn fillet_distance(q: DVec2, x: DVec2, c: DVec2, r: f64, t1: DVec2, t2: DVec2) -
         let u = (t - x).normalize_or_zero();
         let s = (q - t).dot(u);
         if s >= 0.0 {
-            cross(u, q - t).abs()
+            u.perp_dot(q - t).abs()
         } else {
             (q - t).length()
         }
     };
     let (v1, v2, w) = (t1 - c, t2 - c, q - c);
-    let sense = cross(v1, v2);
-    let on_arc = if sense * cross(v1, w) >= 0.0 && sense * cross(w, v2) >= 0.0 {
+    let sense = v1.perp_dot(v2);
+    let on_arc = if sense * v1.perp_dot(w) >= 0.0 && sense * w.perp_dot(v2) >= 0.0 {
         (w.length() - r).abs()
     } else {
         (q - t1).length().min((q - t2).length())
@@ -1443,11 +1439,11 @@ fn fillet(
     };
     let (_, h1) = foot(p1, d1, c);
     let (_, h2) = foot(p2, d2, c);
-    let den = cross(d1, d2);
+    let den = d1.perp_dot(d2);
     if (h1 - r).abs() > 2.0 * ft.tol || (h2 - r).abs() > 2.0 * ft.tol || den.abs() < 0.05 {
         return None;
     }
-    let x = p1 + d1 * (cross(p2 - p1, d2) / den);
+    let x = p1 + d1 * ((p2 - p1).perp_dot(d2) / den);
     let shape = |rr: f64| {
         let cc = fillet_centre(p1, d1, p2, d2, rr, c);
         let (t1, _) = foot(p1, d1, cc);

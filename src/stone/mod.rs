@@ -19,9 +19,9 @@
 
 pub mod contour;
 pub mod develop;
-pub mod diagram;
 pub mod export;
 pub mod fit;
+pub mod job;
 pub mod posed;
 pub mod read;
 pub mod sim;
@@ -155,7 +155,7 @@ const BYTES_PER_COLUMN: u64 = std::mem::size_of::<Run>() as u64;
 
 impl Stone {
     /// The memory a stock at a resolution needs, in bytes (before any cut splits a column).
-    pub fn memory_needed(stock: &Stock, res: f64) -> u64 {
+    fn memory_needed(stock: &Stock, res: f64) -> u64 {
         let (nx, ny) = grid_size(stock, res);
         (nx as u64)
             .saturating_mul(ny as u64)
@@ -442,7 +442,7 @@ fn cells(len: f64, res: f64) -> usize {
 }
 
 /// Bytes for people: "72.0 MB", "4.0 GiB".
-pub fn human_bytes(b: u64) -> String {
+fn human_bytes(b: u64) -> String {
     const GIB: f64 = (1u64 << 30) as f64;
     const MIB: f64 = (1u64 << 20) as f64;
     let b = b as f64;

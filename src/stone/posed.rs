@@ -47,7 +47,7 @@ use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
 use super::develop::Development;
-use super::sim::{profiles, Profile, SimOptions, SimReport};
+use super::job::{profiles, Profile, Progress, SimOptions, SimReport};
 use super::{remove_from, Run, Stone};
 use crate::diag::Diagnostic;
 use crate::geom::interval::{at_least, quadratic, Span};
@@ -151,7 +151,7 @@ pub(crate) fn run(
         moves: total,
         ..SimReport::default()
     };
-    let mut progress = super::sim::Progress::new(opts.progress, total);
+    let mut progress = Progress::new(opts.progress, total);
     let thickness = stone.stock.thickness();
     let tiles_per_band = stone.grid.nx.div_ceil(TILE) * BAND_ROWS.div_ceil(TILE);
     let mut rays: Vec<Tiles> = vec![vec![None; tiles_per_band]; stone.grid.ny.div_ceil(BAND_ROWS)];

@@ -210,7 +210,7 @@ fn fit_tol(stone: &Stone) -> FitTol {
 
 /// The boundary of the solid at height `z` as traced loops (inside on the left), before
 /// fitting.
-pub fn section_loops(stone: &Stone, z: f64) -> Vec<Vec<DVec2>> {
+fn section_loops(stone: &Stone, z: f64) -> Vec<Vec<DVec2>> {
     if !z.is_finite() || stone.grid.is_empty() {
         return Vec::new();
     }
@@ -255,7 +255,7 @@ pub fn profile(stone: &Stone, a: DVec2, b: DVec2) -> Shape {
 }
 
 /// The profile as loops of points in the (s, z) plane, before fitting.
-pub fn profile_loops(stone: &Stone, a: DVec2, b: DVec2) -> Vec<Vec<DVec2>> {
+fn profile_loops(stone: &Stone, a: DVec2, b: DVec2) -> Vec<Vec<DVec2>> {
     let g = stone.grid;
     let d = b - a;
     let len = d.length();

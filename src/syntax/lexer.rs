@@ -718,8 +718,9 @@ impl Iterator for Lexer<'_> {
     }
 }
 
+#[cfg(test)]
 /// Lex a whole source: the parser's tokens and the lexical errors.
-pub fn tokenize(src: &str) -> (Vec<Spanned>, Vec<LexError>) {
+fn tokenize(src: &str) -> (Vec<Spanned>, Vec<LexError>) {
     let mut lexer = Lexer::new(src);
     let tokens: Vec<Spanned> = lexer
         .by_ref()

@@ -16,7 +16,7 @@ use std::fmt::Write;
 use glam::DVec3;
 
 use super::ir::{Move, Piece, Toolpath};
-use crate::stone::develop::Development;
+use crate::geom::develop::Development;
 
 /// Largest layout distance between two cutter locations (mm).
 pub const STEP: f64 = 1.0;

@@ -199,7 +199,7 @@ fn sum(_: &mut Interp, a: &Args) -> R {
 }
 
 /// Shapes and points of a (possibly nested) list; `Err` names the first other thing.
-pub fn flatten_shapes(items: &[Value], out: &mut Vec<std::sync::Arc<Shape>>) -> Result<(), String> {
+fn flatten_shapes(items: &[Value], out: &mut Vec<std::sync::Arc<Shape>>) -> Result<(), String> {
     for v in items {
         match v {
             Value::List(inner) => flatten_shapes(inner, out)?,

@@ -8,8 +8,9 @@ use super::{opt, req, Args, Builtin, Ty, RANGE, TYPE};
 use crate::diag::Diagnostic;
 use crate::eval::interp::Interp;
 use crate::eval::value::Value;
+use crate::making::rotary::{self, Wrap};
 use crate::making::Making;
-use crate::toolpath::rotary::{self, ASense, Wrap};
+use crate::toolpath::rotary::ASense;
 
 type R = Result<Value, Diagnostic>;
 

@@ -11,7 +11,7 @@ use super::{opt, req, Args, Builtin, Ty, DEGENERATE, RANGE, TYPE};
 use crate::diag::Diagnostic;
 use crate::eval::interp::Interp;
 use crate::eval::value::{Number, Value};
-use crate::geom::{intersect, Similarity};
+use crate::geom::{intersect, solve_quadratic, Similarity};
 use crate::shape::{Element, Geometry, Shape};
 
 type R = Result<Value, Diagnostic>;
@@ -112,10 +112,6 @@ fn shrink(_: &mut Interp, a: &Args) -> R {
     Ok(Value::shape(Shape::from_elements(out)))
 }
 
-fn cross(a: DVec2, b: DVec2) -> f64 {
-    a.perp_dot(b)
-}
-
 /// `extend(shape, by?, until?, ends?)`: segments lengthened at their ends ("both", "start",
 /// "end") by a length, or until they meet the nearest line or circle of `until`.
 fn extend(_: &mut Interp, a: &Args) -> R {
@@ -178,12 +174,12 @@ fn extend(_: &mut Interp, a: &Args) -> R {
                 match el.geometry {
                     Geometry::Segment { a: c, b: d } => {
                         let v = d - c;
-                        let den = cross(dir, v);
+                        let den = dir.perp_dot(v);
                         if den.abs() <= 1e-12 * v.length() {
                             continue;
                         }
-                        let t = cross(c - from, v) / den;
-                        let w = cross(c - from, dir) / den;
+                        let t = (c - from).perp_dot(v) / den;
+                        let w = (c - from).perp_dot(dir) / den;
                         if (-1e-9..=1.0 + 1e-9).contains(&w) {
                             consider(from + t * dir);
                         }
@@ -263,7 +259,7 @@ fn clip(_: &mut Interp, a: &Args) -> R {
 
 /// The circle through three points, or `None` when they are on a line.
 fn circumcircle(p: DVec2, q: DVec2, r: DVec2) -> Option<(DVec2, f64)> {
-    let d = 2.0 * cross(q - p, r - p);
+    let d = 2.0 * (q - p).perp_dot(r - p);
     if d.abs() <= 1e-12 * (q - p).length_squared().max((r - p).length_squared()) {
         return None;
     }
@@ -350,15 +346,11 @@ fn smooth_chain(pts: &[DVec2], closed: bool) -> Vec<Element> {
         let a_coef = 2.0 * (1.0 - t0.dot(t1));
         let b_coef = 2.0 * v.dot(tt);
         let c_coef = -v.length_squared();
-        let d = if a_coef.abs() < 1e-12 {
-            if b_coef.abs() < 1e-12 {
-                v.length() / 2.0
-            } else {
-                -c_coef / b_coef
-            }
-        } else {
-            (-b_coef + (b_coef * b_coef - 4.0 * a_coef * c_coef).sqrt()) / (2.0 * a_coef)
-        };
+        // The positive root (the roots' product c/a is negative); parallel tangents leave
+        // the linear equation, and a degenerate pair the half chord.
+        let d = solve_quadratic(c_coef, b_coef, a_coef)
+            .largest()
+            .unwrap_or(v.length() / 2.0);
         let joint = 0.5 * (p + d * t0 + q - d * t1);
         let tj = (q - d * t1 - (p + d * t0)).normalize_or_zero();
         if let Some(e) = arc_with_tangent(p, t0, joint) {
@@ -456,7 +448,7 @@ fn center_of(a: &Args, s: &Shape, i: usize) -> Result<DVec2, Diagnostic> {
 
 /// The order of rotational symmetry about `c`: the largest n with a turn of 360°/n mapping the
 /// shape onto itself (1 when only the full turn does).
-pub fn rotation_order(s: &Shape, c: DVec2) -> usize {
+fn rotation_order(s: &Shape, c: DVec2) -> usize {
     // The farthest ends, centres and points from `c` must be permuted by any symmetry: only
     // orders that map that small set onto itself are worth the full test.
     let mut pts: Vec<DVec2> = Vec::new();
@@ -501,7 +493,7 @@ pub fn rotation_order(s: &Shape, c: DVec2) -> usize {
 }
 
 /// The mirror lines through `c`, as angles in [0°, 180°).
-pub fn mirror_angles(s: &Shape, c: DVec2) -> Vec<f64> {
+fn mirror_angles(s: &Shape, c: DVec2) -> Vec<f64> {
     // Candidate axes: towards each element's end or midpoint and half-way between those.
     let mut dirs: Vec<f64> = Vec::new();
     for e in s.elements() {

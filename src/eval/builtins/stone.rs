@@ -223,7 +223,7 @@ fn carving_rule(_: &mut Interp, a: &Args) -> R {
         return Err(a.error(3, RANGE, "`distance` must not be negative"));
     }
     let side = super::making::side_arg(a, 4)?;
-    let d = crate::stone::diagram::engraving_diagram(&name, &tool, depth, m, side)
+    let d = crate::making::diagram::engraving_diagram(&name, &tool, depth, m, side)
         .map_err(|d| d.with_label(a.call, "in this carving rule"))?;
     Ok(Value::Making(Rc::new(Making::Diagram(Box::new(d)))))
 }

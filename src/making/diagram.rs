@@ -14,12 +14,12 @@
 
 use glam::{DVec2, DVec3};
 
-use super::{read, sim, Stone};
+use super::carve::{self, Cut, Side};
+use super::paths;
 use crate::diag::Diagnostic;
-use crate::making::carve::{self, Cut, Side};
-use crate::making::paths;
 use crate::shape::element::rectangle;
 use crate::shape::{Element, Shape};
+use crate::stone::{read, sim, Stone};
 use crate::toolpath::ir::{Stock, Tool};
 
 /// One state of a carving rule.
@@ -88,7 +88,7 @@ pub fn engraving_diagram(
     };
     let safe = 2.0;
     let block = carve::block(&cut, 0, 1, name, safe, DVec2::new(cx, 0.0));
-    let mut stone = Stone::new(&stock, res, super::DEFAULT_MEMORY_LIMIT)?;
+    let mut stone = Stone::new(&stock, res, crate::stone::DEFAULT_MEMORY_LIMIT)?;
     sim::simulate_blocks(
         &mut stone,
         std::slice::from_ref(tool),
