@@ -447,7 +447,7 @@ fn sim_inner(req: &SimRequest) -> Result<Vec<Diagnostic>, Diagnostic> {
         stl: req.stl.is_some(),
     };
     let raise = "pass a coarser `--resolution` or a larger `--memory-limit` (MiB)";
-    Stone::check_peak(
+    crate::stone::Stone::check_peak(
         &stock,
         req.resolution,
         reads,

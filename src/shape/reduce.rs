@@ -10,7 +10,7 @@
 //! product are all one pass: group both operands' pieces together, then combine per carrier.
 
 use std::cmp::Ordering;
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 use glam::DVec2;
 

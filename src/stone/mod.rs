@@ -549,7 +549,7 @@ fn cells(len: f64, res: f64) -> usize {
 }
 
 /// Bytes for people: "72.0 MB", "4.0 GiB".
-fn human_bytes(b: u64) -> String {
+pub(crate) fn human_bytes(b: u64) -> String {
     const GIB: f64 = (1u64 << 30) as f64;
     const MIB: f64 = (1u64 << 20) as f64;
     let b = b as f64;
