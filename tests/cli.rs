@@ -417,3 +417,26 @@ fn sim_hands_what_only_linuxcnc_reads_to_linuxcnc() {
     assert_eq!(code, 0);
     assert!(out.contains("\"reader\": \"linuxcnc\""), "{out}");
 }
+
+#[test]
+fn sim_reads_a_linuxcnc_tool_table() {
+    let run = |tool: &[&str]| {
+        let args = [
+            &[
+                "sim",
+                "tests/fixtures/gcode/groove.ngc",
+                "--stock",
+                "40x40x10",
+                "--json",
+            ][..],
+            tool,
+        ]
+        .concat();
+        let (code, out, err) = mgr(&args);
+        assert_eq!(code, 0, "{err}");
+        sim_json_number(&out, "removed_volume")
+    };
+    let by_table = run(&["--tool-table", "tests/fixtures/gcode/tools.tbl"]);
+    let by_spec = run(&["--tool", "1=flat:2"]);
+    assert_eq!(by_table, by_spec);
+}

@@ -879,3 +879,22 @@ fn what_falls_beyond_the_block_is_counted_and_adds_up() {
     );
     assert!((0.7..0.8).contains(&lost), "{lost}");
 }
+
+#[test]
+fn tool_tables_give_numbers_diameters_and_kinds() {
+    let text = std::fs::read_to_string("tests/fixtures/gcode/tools.tbl").unwrap();
+    let tools = mgr::toolpath::read::parse_tool_table(&text, false).unwrap();
+    let kinds: Vec<(u32, String)> = tools.iter().map(|(n, t)| (*n, t.describe())).collect();
+    assert_eq!(
+        kinds,
+        [
+            (1, "flat end mill 2.000 mm".to_string()),
+            (2, "V-bit 6.000 mm, 60° with tip 0.000 mm".to_string()),
+            (3, "ball end mill 3.000 mm".to_string()),
+        ]
+    );
+    let inch = mgr::toolpath::read::parse_tool_table("T4 P4 D0.125 ;\n", true).unwrap();
+    assert!((inch[0].1.diameter - 3.175).abs() < 1e-12);
+    assert!(mgr::toolpath::read::parse_tool_table("T5 P5 Z0\n", false).is_err());
+    assert!(mgr::toolpath::read::parse_tool_table("P5 D1\n", false).is_err());
+}

@@ -217,11 +217,16 @@ pub fn parse_tool_table(text: &str, inch: bool) -> Result<Vec<(u32, Tool)>, Stri
         };
         let d = if inch { d * 25.4 } else { d };
         let c = comment.to_ascii_lowercase();
-        let angle = c
-            .split(|ch: char| !ch.is_ascii_digit() && ch != '.')
-            .zip(c.split(|ch: char| ch.is_ascii_digit() || ch == '.').skip(1))
-            .find(|(_, after)| after.starts_with('°') || after.starts_with("deg"))
-            .and_then(|(num, _)| num.parse::<f64>().ok());
+        // An angle: the number just before `°` or `deg`.
+        let angle = ["°", "deg"].iter().find_map(|unit| {
+            let before = c[..c.find(unit)?].trim_end();
+            let start = before
+                .char_indices()
+                .rev()
+                .find(|(_, ch)| !(ch.is_ascii_digit() || *ch == '.'))
+                .map_or(0, |(i, ch)| i + ch.len_utf8());
+            before[start..].parse::<f64>().ok()
+        });
         let kind = if c.contains("ball") {
             "ball".to_string()
         } else if c.contains("bull") {
