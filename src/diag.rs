@@ -287,3 +287,23 @@ pub fn cap(mut diags: Vec<Diagnostic>, left_out: usize) -> Vec<Diagnostic> {
     )));
     diags
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_flood_is_cut_to_the_cap_and_counted_once() {
+        let many: Vec<Diagnostic> = (0..250)
+            .map(|i| Diagnostic::error("mgr::test::x", format!("problem {i}")))
+            .collect();
+        let capped = cap(many, 7);
+        assert_eq!(capped.len(), MAX_SHOWN + 1);
+        let last = capped.last().map(|d| (d.code, d.message.clone()));
+        assert_eq!(last, Some((CODE_MORE, "and 157 more problems".to_string())));
+        // Capping again keeps the count.
+        assert_eq!(cap(capped, 0).len(), MAX_SHOWN + 1);
+        let few = vec![Diagnostic::warning("mgr::test::x", "one")];
+        assert_eq!(cap(few, 0).len(), 1);
+    }
+}

@@ -224,7 +224,8 @@ fn sim_refuses_a_resolution_beyond_the_memory_limit_and_says_what_it_needs() {
     ]);
     assert_eq!(code, 1);
     assert!(err.contains("mgr::stone::memory"), "{err}");
-    assert!(err.contains("26.8 GiB"), "{err}");
+    // The peak: 8 bytes a column of 3.6 billion, and 3 % (see BENCHMARKS.md).
+    assert!(err.contains("27.6 GiB"), "{err}");
     assert!(err.contains("1.0 GiB"), "{err}");
 }
 

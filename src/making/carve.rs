@@ -86,6 +86,11 @@ impl TooMany {
     }
 }
 
+/// Whether a count passes its limit (a count that is not a number does).
+fn over(count: f64, limit: usize) -> bool {
+    count.is_nan() || count > limit as f64
+}
+
 fn count_text(n: f64) -> String {
     if n < 1e15 {
         format!("{}", n.ceil())
@@ -101,7 +106,7 @@ pub fn passes(top: f64, depth: f64, step: Option<f64>) -> Result<Vec<f64>, TooMa
     match step {
         Some(s) if s > 0.0 && s < depth => {
             let count = (depth / s).ceil();
-            if !(count <= MAX_PASSES as f64) {
+            if over(count, MAX_PASSES) {
                 return Err(TooMany {
                     what: "step-down passes",
                     count,
@@ -131,7 +136,7 @@ pub fn check_rings(boundary: &Path, first: f64, step: f64) -> Result<(), TooMany
     let (lo, hi) = vertex_box(boundary);
     let half = 0.5 * (hi - lo).min_element();
     let count = ((half - first).max(0.0) / step).floor() + 1.0;
-    if !(count <= MAX_RINGS as f64) {
+    if over(count, MAX_RINGS) {
         return Err(TooMany {
             what: "rings",
             count,
@@ -146,7 +151,7 @@ pub fn check_rings(boundary: &Path, first: f64, step: f64) -> Result<(), TooMany
 pub fn check_lines(boundary: &Path, step: f64) -> Result<(), TooMany> {
     let (lo, hi) = vertex_box(boundary);
     let count = ((hi - lo).length() / step).floor() + 1.0;
-    if !(count <= MAX_RINGS as f64) {
+    if over(count, MAX_RINGS) {
         return Err(TooMany {
             what: "parallel passes",
             count,
@@ -162,7 +167,7 @@ pub fn check_moves(cut: &Cut) -> Result<(), TooMany> {
     let pieces: usize =
         cut.paths.iter().map(|p| p.vertex_count()).sum::<usize>() + cut.points.len();
     let count = pieces as f64 * cut.depths.len().max(1) as f64;
-    if !(count <= MAX_MOVES as f64) {
+    if over(count, MAX_MOVES) {
         return Err(TooMany {
             what: "moves",
             count,
@@ -703,5 +708,58 @@ impl EndIndex {
         self.done[i] = true;
         self.left -= 1;
         Some((i, rev))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(side: f64) -> Path {
+        use cavalier_contours::polyline::{PlineSourceMut, Polyline};
+        let mut p: Polyline<f64> = Polyline::new_closed();
+        for (x, y) in [(0.0, 0.0), (side, 0.0), (side, side), (0.0, side)] {
+            p.add(x, y, 0.0);
+        }
+        p
+    }
+
+    #[test]
+    fn passes_are_counted_before_they_are_made() {
+        assert_eq!(passes(0.0, 9.0, Some(3.0)).map(|p| p.len()).ok(), Some(3));
+        let e = passes(0.0, 9.0, Some(1e-7)).unwrap_err();
+        assert_eq!((e.count, e.limit), (9e7, MAX_PASSES));
+        assert!(
+            e.message().contains("90000000 step-down passes"),
+            "{}",
+            e.message()
+        );
+        // At the limit exactly, the passes are made.
+        assert_eq!(
+            passes(0.0, 10.0, Some(10.0 / MAX_PASSES as f64))
+                .map(|p| p.len())
+                .ok(),
+            Some(MAX_PASSES)
+        );
+    }
+
+    #[test]
+    fn rings_and_parallel_passes_are_counted_from_the_boundary() {
+        // Half of 50 mm, less the tool's radius of 1 mm, every 1e-6 mm: 24 million rings.
+        let e = check_rings(&square(50.0), 1.0, 1e-6).unwrap_err();
+        assert_eq!(e.count, 24_000_001.0);
+        assert!(check_rings(&square(50.0), 1.0, 0.5).is_ok());
+        let e = check_lines(&square(50.0), 1e-6).unwrap_err();
+        assert!(e.count > 7e7 && e.what == "parallel passes", "{e:?}");
+        assert!(check_lines(&square(50.0), 0.5).is_ok());
+    }
+
+    #[test]
+    fn a_pocket_at_its_ring_cap_says_what_was_cut() {
+        let mut notes = Vec::new();
+        let rings = pocket_paths(&square(20.0), 1.0, 4.0, &mut notes).unwrap_or_default();
+        assert!(!rings.is_empty() && notes.is_empty(), "{notes:?}");
+        cut_short(&mut notes, "pocket's rings", MAX_RINGS);
+        assert!(notes[0].contains("stopped at 100000"), "{notes:?}");
     }
 }

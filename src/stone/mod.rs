@@ -405,7 +405,7 @@ impl Reads {
     /// its figure is for an engraved and pocketed panel (see BENCHMARKS.md).
     fn extra(&self) -> (f64, f64) {
         let each = [
-            (self.json, 6.1, 28e6),
+            (self.json, 7.4, 28e6),
             (self.height_map, 12.0, 0.0),
             (self.png, 8.0, 41e6),
             (self.stl, 11.8, 73e6),
@@ -425,8 +425,10 @@ impl Stone {
         let (nx, ny) = grid_size(stock, res);
         let columns = nx as f64 * ny as f64;
         let (per_column, fixed) = reads.extra();
-        let peak =
-            held as f64 + PEAK_FIXED + fixed + columns * (BYTES_PER_COLUMN as f64 + per_column);
+        // 3 % above the measured terms, so that the estimate stays above the peak it was
+        // measured against (it came within 1 % of it).
+        let peak = 1.03
+            * (held as f64 + PEAK_FIXED + fixed + columns * (BYTES_PER_COLUMN as f64 + per_column));
         if peak < u64::MAX as f64 {
             peak as u64
         } else {
@@ -461,7 +463,7 @@ pub fn check_resolution(stock: &Stock, res: f64) -> Result<(), Diagnostic> {
     // Below 0.1 µm the column count overflows long before memory is asked for (1e-320 mm
     // made one column); far above any stone a column's area overflows (1e308 mm made its
     // volume NaN).
-    if res < MIN_RESOLUTION || res > MAX_RESOLUTION {
+    if !(MIN_RESOLUTION..=MAX_RESOLUTION).contains(&res) {
         return Err(Diagnostic::error(
             "mgr::stone::resolution",
             format!(
