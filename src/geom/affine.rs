@@ -11,7 +11,8 @@ pub fn from_triples(a: [DVec2; 3], c: [DVec2; 3]) -> Option<Similarity> {
     let src = DMat2::from_cols(a[1] - a[0], a[2] - a[0]);
     let det = src.determinant();
     let size = (a[1] - a[0]).length() * (a[2] - a[0]).length();
-    if !(det.abs() > 1e-12 * size) {
+    // NaN fails the comparison too.
+    if det.abs().partial_cmp(&(1e-12 * size)) != Some(std::cmp::Ordering::Greater) {
         return None;
     }
     let dst = DMat2::from_cols(c[1] - c[0], c[2] - c[0]);
