@@ -43,7 +43,7 @@ impl RegPoint {
 }
 
 /// The registration points of a shape, deduplicated within the tolerance and in canonical
-/// (x, then y) order, with for each line carrier the indices of the points on it, sorted along
+/// order (see [`registration`]), with for each line carrier the indices of the points on it, sorted along
 /// the carrier.
 pub struct Registration {
     pub points: Vec<RegPoint>,
