@@ -443,7 +443,24 @@ pub fn mesh(stone: &Stone, opts: &StlOptions) -> Mesh {
         nx: g.nx as i64,
         ny: g.ny as i64,
     };
-    let loops: Vec<Vec<LoopCorner>> = boundary_loops(&f).iter().map(|l| kept_corners(l)).collect();
+    let (boundary, segments) = boundary_of(&f);
+    if boundary.is_empty() {
+        return Mesh::default();
+    }
+    let (mut kept, interior) = first_centres(&f, &g, opts, tol);
+    let mut top_vertices = boundary.clone();
+    top_vertices.extend(interior);
+    let Some(mut top) = build_cdt(top_vertices, &segments) else {
+        return Mesh::default();
+    };
+    refine_top(&mut top, &segments, &f, tol, &mut kept);
+    let bottom_z = -(stone.stock.thickness() as f32);
+    triangles(&top, &boundary, &segments, &g, bottom_z)
+}
+
+/// The corners of the field's boundary loops, and the segments that join them round each loop.
+fn boundary_of(f: &Field) -> (Vec<Vert>, Vec<[usize; 2]>) {
+    let loops: Vec<Vec<LoopCorner>> = boundary_loops(f).iter().map(|l| kept_corners(l)).collect();
     let mut boundary: Vec<Vert> = Vec::new();
     let mut segments: Vec<[usize; 2]> = Vec::new();
     for l in &loops {
@@ -458,11 +475,17 @@ pub fn mesh(stone: &Stone, opts: &StlOptions) -> Mesh {
             segments.push([base + k, base + (k + 1) % l.len()]);
         }
     }
-    if boundary.is_empty() {
-        return Mesh::default();
-    }
+    (boundary, segments)
+}
 
-    // Centres that stay at first: where the neighbourhood is not planar.
+/// Centres that stay at first: where the neighbourhood is not planar, and those on the lattice
+/// if one is asked for; which columns they are, and their vertices.
+fn first_centres(
+    f: &Field,
+    g: &super::Grid,
+    opts: &StlOptions,
+    tol: f64,
+) -> (Vec<bool>, Vec<Vert>) {
     let mut kept = vec![false; g.len()];
     let mut interior = Vec::new();
     // Columns on the lattice, if one is asked for: every `every` columns each way.
@@ -481,15 +504,14 @@ pub fn mesh(stone: &Stone, opts: &StlOptions) -> Mesh {
             }
         }
     }
-    let mut top_vertices = boundary.clone();
-    top_vertices.extend(interior);
-    let Some(mut top) = build_cdt(top_vertices, &segments) else {
-        return Mesh::default();
-    };
-    // Check every centre against the triangle over it; put the worst of each triangle back.
-    // A triangle checked once stays good until an insertion replaces it, and every triangle an
-    // insertion makes has the new vertex as a corner: later rounds check only those.
-    let inside = inside_faces(&top, &segments);
+    (kept, interior)
+}
+
+/// Check every centre against the triangle over it; put the worst of each triangle back.
+/// A triangle checked once stays good until an insertion replaces it, and every triangle an
+/// insertion makes has the new vertex as a corner: later rounds check only those.
+fn refine_top(top: &mut Cdt, segments: &[[usize; 2]], f: &Field, tol: f64, kept: &mut [bool]) {
+    let inside = inside_faces(top, segments);
     let mut to_check: Vec<FaceId> = top
         .inner_faces()
         .map(|face| face.fix())
@@ -530,10 +552,19 @@ pub fn mesh(stone: &Stone, opts: &StlOptions) -> Mesh {
         to_check.sort_unstable_by_key(|f| f.index());
         to_check.dedup_by_key(|f| f.index());
     }
+}
 
+/// The mesh: the top's triangles inside the boundary, the walls down from each boundary
+/// segment, and the bottom at `bottom_z`.
+fn triangles(
+    top: &Cdt,
+    boundary: &[Vert],
+    segments: &[[usize; 2]],
+    g: &super::Grid,
+    bottom_z: f32,
+) -> Mesh {
     let origin = g.origin;
     let q = g.res / 4.0;
-    let bottom_z = -(stone.stock.thickness() as f32);
     let pos = |v: &Vert, z: f32| -> [f32; 3] {
         [
             (origin.x + v.p.x * q) as f32,
@@ -542,7 +573,7 @@ pub fn mesh(stone: &Stone, opts: &StlOptions) -> Mesh {
         ]
     };
     let mut m = Mesh::default();
-    let inside = inside_faces(&top, &segments);
+    let inside = inside_faces(top, segments);
     for face in top.inner_faces() {
         if inside[face.fix().index()] {
             let [a, b, c] = face.vertices().map(|v| *v.data());
@@ -554,7 +585,7 @@ pub fn mesh(stone: &Stone, opts: &StlOptions) -> Mesh {
         }
     }
     m.top = m.triangles.len();
-    for &[a, b] in &segments {
+    for &[a, b] in segments {
         let (a, b) = (&boundary[a], &boundary[b]);
         let (at, bt) = (pos(a, a.z as f32), pos(b, b.z as f32));
         let (ab, bb) = (pos(a, bottom_z), pos(b, bottom_z));
@@ -562,8 +593,8 @@ pub fn mesh(stone: &Stone, opts: &StlOptions) -> Mesh {
         m.triangles.push([ab, bt, at]);
     }
     m.walls = m.triangles.len() - m.top;
-    if let Some(under) = build_cdt(boundary.clone(), &segments) {
-        let inside = inside_faces(&under, &segments);
+    if let Some(under) = build_cdt(boundary.to_vec(), segments) {
+        let inside = inside_faces(&under, segments);
         for face in under.inner_faces() {
             if inside[face.fix().index()] {
                 let [a, b, c] = face.vertices().map(|v| *v.data());
