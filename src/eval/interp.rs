@@ -12,6 +12,7 @@ use std::sync::Arc;
 
 use glam::DVec2;
 
+use super::bind::{bind, Bound, Misfit};
 use super::builtins::{self, ArgVal, Args};
 use super::modules::{Loader, ModuleSource};
 use super::value::{Dim, Number, Value};
@@ -824,52 +825,40 @@ impl Interp {
             .with_help("a function that calls itself needs a case that stops"));
         }
         let scope = c.env.child();
-        let mut given: Vec<Option<Value>> = vec![None; c.params.len()];
-        let mut positional = 0usize;
-        for (name, a) in args {
-            let slot = match name {
-                Some(n) => match c.params.iter().position(|p| p.name.name == n.name) {
-                    Some(i) => i,
-                    None => {
-                        return Err(err(
-                            "mgr::eval::unknown-argument",
-                            format!("`{}` has no parameter `{}`", c.name, n.name),
-                            n.span,
-                            "unknown parameter",
-                        )
-                        .with_help(format!("the parameters are {}", param_list(&c.params))))
-                    }
-                },
-                None => {
-                    while positional < given.len() && given[positional].is_some() {
-                        positional += 1;
-                    }
-                    if positional >= given.len() {
-                        return Err(err(
-                            "mgr::eval::arity",
-                            format!(
-                                "`{}` takes {} argument{}, but more were given",
-                                c.name,
-                                c.params.len(),
-                                if c.params.len() == 1 { "" } else { "s" }
-                            ),
-                            a.span,
-                            "one too many",
-                        ));
-                    }
-                    positional
-                }
-            };
-            if given[slot].is_some() {
+        let names: Vec<&str> = c.params.iter().map(|p| p.name.name.as_str()).collect();
+        let given: Vec<Option<Value>> = match bind(&names, false, args) {
+            Ok(b) => b.slots.into_iter().map(|s| s.map(|a| a.value)).collect(),
+            Err(Misfit::Unknown(n)) => {
+                return Err(err(
+                    "mgr::eval::unknown-argument",
+                    format!("`{}` has no parameter `{}`", c.name, n.name),
+                    n.span,
+                    "unknown parameter",
+                )
+                .with_help(format!("the parameters are {}", param_list(&c.params))))
+            }
+            Err(Misfit::TooMany(at)) => {
                 return Err(err(
                     "mgr::eval::arity",
-                    format!("`{}` is given twice", c.params[slot].name.name),
-                    a.span,
-                    "given again",
-                ));
+                    format!(
+                        "`{}` takes {} argument{}, but more were given",
+                        c.name,
+                        c.params.len(),
+                        if c.params.len() == 1 { "" } else { "s" }
+                    ),
+                    at,
+                    "one too many",
+                ))
             }
-            given[slot] = Some(a.value);
-        }
+            Err(Misfit::Twice { name, arg }) => {
+                return Err(err(
+                    "mgr::eval::arity",
+                    format!("`{}` is given twice", name.name),
+                    arg,
+                    "given again",
+                ))
+            }
+        };
         self.calls.push((c.name.clone(), span, self.file()));
         self.files.push(c.file.clone());
         self.depth += 1;
@@ -1020,61 +1009,38 @@ fn bind_builtin(
     args: Vec<(Option<ast::Ident>, ArgVal)>,
     span: Span,
 ) -> R<Args> {
-    let mut slots: Vec<Option<ArgVal>> = vec![None; b.params.len()];
-    let mut rest = Vec::new();
-    let mut next = 0usize;
-    for (name, a) in args {
-        match name {
-            Some(n) => {
-                let Some(i) = b.params.iter().position(|p| p.name == n.name) else {
-                    return Err(err(
-                        "mgr::eval::unknown-argument",
-                        format!("`{}` has no parameter `{}`", b.name, n.name),
-                        n.span,
-                        "unknown parameter",
-                    )
-                    .with_help(format!("the signature is `{}`", b.signature())));
-                };
-                if slots[i].is_some() {
-                    return Err(err(
-                        "mgr::eval::arity",
-                        format!("`{}` is given twice", n.name),
-                        n.span,
-                        "given again",
-                    ));
-                }
-                slots[i] = Some(a);
-            }
-            None => {
-                while next < slots.len() && slots[next].is_some() {
-                    next += 1;
-                }
-                if next < slots.len() {
-                    slots[next] = Some(a);
-                    next += 1;
-                } else if b.variadic {
-                    rest.push(a);
-                } else {
-                    return Err(err(
-                        "mgr::eval::arity",
-                        format!(
-                            "`{}` takes at most {} argument{}",
-                            b.name,
-                            b.params.len(),
-                            if b.params.len() == 1 { "" } else { "s" }
-                        ),
-                        a.span,
-                        "one too many",
-                    )
-                    .with_help(format!("the signature is `{}`", b.signature())));
-                }
-            }
-        }
+    let names: Vec<&str> = b.params.iter().map(|p| p.name).collect();
+    match bind(&names, b.variadic, args) {
+        Ok(Bound { slots, rest }) => Ok(Args {
+            call: span,
+            builtin: b,
+            slots,
+            rest,
+        }),
+        Err(Misfit::Unknown(n)) => Err(err(
+            "mgr::eval::unknown-argument",
+            format!("`{}` has no parameter `{}`", b.name, n.name),
+            n.span,
+            "unknown parameter",
+        )
+        .with_help(format!("the signature is `{}`", b.signature()))),
+        Err(Misfit::Twice { name, .. }) => Err(err(
+            "mgr::eval::arity",
+            format!("`{}` is given twice", name.name),
+            name.span,
+            "given again",
+        )),
+        Err(Misfit::TooMany(at)) => Err(err(
+            "mgr::eval::arity",
+            format!(
+                "`{}` takes at most {} argument{}",
+                b.name,
+                b.params.len(),
+                if b.params.len() == 1 { "" } else { "s" }
+            ),
+            at,
+            "one too many",
+        )
+        .with_help(format!("the signature is `{}`", b.signature()))),
     }
-    Ok(Args {
-        call: span,
-        builtin: b,
-        slots,
-        rest,
-    })
 }

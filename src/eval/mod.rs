@@ -4,6 +4,7 @@
 //! (evaluation, with run-time checks and spans) → an [`Outcome`]: the `emit`ted values, the
 //! printed lines, the diagnostics.
 
+mod bind;
 pub mod builtins;
 pub mod check;
 mod fields;

@@ -136,9 +136,18 @@ fn vbit(_: &mut Interp, a: &Args) -> R {
         ));
     }
     let d = positive(a, 1, "diameter")?;
-    let tip = if a.has(6) { a.length(6)? } else { 0.0 };
+    let at_tip = a.slot("tip");
+    let tip = if a.has(at_tip) {
+        a.length(at_tip)?
+    } else {
+        0.0
+    };
     if !(0.0..d).contains(&tip) {
-        return Err(a.error(6, RANGE, "`tip` must be from 0 to less than the diameter"));
+        return Err(a.error(
+            at_tip,
+            RANGE,
+            "`tip` must be from 0 to less than the diameter",
+        ));
     }
     tool(a, ToolKind::V { angle, tip }, d, 2)
 }
@@ -278,7 +287,7 @@ fn engrave(_: &mut Interp, a: &Args) -> R {
         floors: Vec::new(),
         surface: None,
     };
-    relative(a, 6, cut, tool, depth)
+    relative(a, a.slot("surface"), cut, tool, depth)
 }
 
 /// `pocket(shape, tool, depth, stepover, stepover_ratio, stepdown)`: clear the inside of each
@@ -323,15 +332,20 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
         return Err(a.error(0, DEGENERATE, "a pocket needs closed shapes: there is no closed loop in this one")
             .with_help("a planar part is bounded by a closed chain of lines and arcs, e.g. `polygon(...)` or `circle(...)`"));
     }
-    let pattern = if a.has(6) {
-        a.string(6)?.to_string()
+    let (at_pattern, at_angle) = (a.slot("pattern"), a.slot("angle"));
+    let pattern = if a.has(at_pattern) {
+        a.string(at_pattern)?.to_string()
     } else {
         "offset".into()
     };
-    let angle = if a.has(7) { a.angle(7)? } else { 0.0 };
+    let angle = if a.has(at_angle) {
+        a.angle(at_angle)?
+    } else {
+        0.0
+    };
     if !matches!(pattern.as_str(), "offset" | "spiral" | "zigzag" | "linear") {
         return Err(a.error(
-            6,
+            at_pattern,
             RANGE,
             format!("`pattern` is \"offset\", \"spiral\", \"zigzag\" or \"linear\", found \"{pattern}\""),
         ));
@@ -375,7 +389,7 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
         floors: Vec::new(),
         surface: None,
     };
-    relative(a, 8, cut, tool, depth)
+    relative(a, a.slot("surface"), cut, tool, depth)
 }
 
 /// The operation, with its depth measured from the surface of the carved stone given as

@@ -222,6 +222,19 @@ impl Args {
         self.slots.get(i).and_then(|s| s.as_ref()).map(|a| &a.value)
     }
 
+    /// The position of the parameter `name` in this builtin's table, so that a builtin reads
+    /// its arguments by name (`a.length(a.slot("tip"))`) and never depends on where a parameter
+    /// sits. A name the table lacks (a bug, not an input) reads as an argument never given.
+    pub fn slot(&self, name: &str) -> usize {
+        let i = self.builtin.params.iter().position(|p| p.name == name);
+        debug_assert!(
+            i.is_some(),
+            "`{}` has no parameter `{name}`",
+            self.builtin.name
+        );
+        i.unwrap_or(usize::MAX)
+    }
+
     fn pname(&self, i: usize) -> &'static str {
         self.builtin.params.get(i).map_or("argument", |p| p.name)
     }

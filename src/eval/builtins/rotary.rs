@@ -44,21 +44,22 @@ fn carve_column(_: &mut Interp, a: &Args) -> R {
         }
         None => return Err(a.error(0, TYPE, "a column is needed")),
     };
-    let layout = a.shape(1)?;
-    let tool = super::making::tool_arg(a, 2)?;
-    let depth = super::making::depth_arg(a, 3, &tool)?;
+    let layout = a.shape(a.slot("layout"))?;
+    let tool = super::making::tool_arg(a, a.slot("tool"))?;
+    let depth = super::making::depth_arg(a, a.slot("depth"), &tool)?;
+    let (stepdown, safe, a_axis) = (a.slot("stepdown"), a.slot("safe"), a.slot("a_axis"));
     let mut spec = Wrap::on(&column, tool, depth);
-    if a.has(4) {
-        spec.stepdown = Some(a.positive_length(4)?);
+    if a.has(stepdown) {
+        spec.stepdown = Some(a.positive_length(stepdown)?);
     }
-    if a.has(5) {
-        spec.safe = a.positive_length(5)?;
+    if a.has(safe) {
+        spec.safe = a.positive_length(safe)?;
     }
-    if a.has(6) {
-        let name = a.string(6)?;
+    if a.has(a_axis) {
+        let name = a.string(a_axis)?;
         spec.a_sense = ASense::parse(&name).ok_or_else(|| {
             a.error(
-                6,
+                a_axis,
                 RANGE,
                 format!("`a_axis` is \"stock-ccw\" or \"stock-cw\", found \"{name}\""),
             )
@@ -66,7 +67,7 @@ fn carve_column(_: &mut Interp, a: &Args) -> R {
         })?;
     }
     let job = rotary::wrap(&rotary::from_column_layout(&layout), &spec)
-        .map_err(|d| d.with_label(a.span(1), "this layout"))?;
+        .map_err(|d| d.with_label(a.span(a.slot("layout")), "this layout"))?;
     Ok(Value::Making(Rc::new(Making::RotaryJob(Box::new(job)))))
 }
 
