@@ -118,9 +118,16 @@ fn pattern_xviii_pairs_of_pentagons() {
 }
 
 #[test]
-fn pattern_xix_star_twelve_pointed_figure_and_six_hexagons() {
+fn pattern_xix_star_hexagons_and_pairs_of_pentagons() {
+    // Every closed part is one of the three kinds the thesis names: the star at the centre, the
+    // six ring hexagons, and the six pairs of pentagons between the star's points — 13 parts.
     let out = run("pattern-19");
-    assert_eq!(counts(&out), [1, 1, 6, 6]);
+    assert_eq!(counts(&out), [1, 6, 6]);
+    assert!(
+        printed(&out).contains("closed parts 13"),
+        "{}",
+        printed(&out)
+    );
 }
 
 #[test]
