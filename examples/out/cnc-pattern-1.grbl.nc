@@ -1,5 +1,6 @@
 (mgr toolpath, dialect grbl)
 (stock: block 300 x 300 x 18 mm of MDF)
+(the material is a name for the record: it changes no feed, speed or depth)
 (tool 1: flat end mill 2.000 mm)
 (phase 1: engrave along the lines - tool 1)
 (phase 2: pocket inside the new boundaries - tool 1)
