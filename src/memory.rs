@@ -128,9 +128,9 @@ pub fn exceeded(what: &str, wanted: usize) -> Diagnostic {
         CODE,
         format!(
             "{what} needs {} more memory, but {} of the limit of {} is in use",
-            crate::stone::human_bytes(wanted as u64),
-            crate::stone::human_bytes(live() as u64),
-            crate::stone::human_bytes(limit() as u64),
+            human_bytes(wanted as u64),
+            human_bytes(live() as u64),
+            human_bytes(limit() as u64),
         ),
     )
     .with_help(raise_help())
@@ -152,4 +152,18 @@ pub fn reserve(what: &str, wanted: usize) -> Result<(), Diagnostic> {
 /// Whether more is held than the limit allows.
 pub fn over() -> bool {
     live() > limit()
+}
+
+/// Bytes for people: "72.0 MB", "4.0 GiB".
+pub fn human_bytes(b: u64) -> String {
+    const GIB: f64 = (1u64 << 30) as f64;
+    const MIB: f64 = (1u64 << 20) as f64;
+    let b = b as f64;
+    if b >= GIB {
+        format!("{:.1} GiB", b / GIB)
+    } else if b >= MIB {
+        format!("{:.1} MiB", b / MIB)
+    } else {
+        format!("{:.0} KiB", b / 1024.0)
+    }
 }

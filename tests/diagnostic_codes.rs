@@ -13,7 +13,9 @@ fn codes_in(text: &str) -> BTreeSet<String> {
             .find(|c: char| !(c.is_ascii_alphanumeric() || c == ':' || c == '-' || c == '_'))
             .unwrap_or(tail.len());
         let code = &tail[..end];
-        if tail[end..].starts_with('"') && code.matches("::").count() == 2 {
+        // A prefix such as `"mgr::sim::"` (stripped from codes to make keys) is not a code.
+        if tail[end..].starts_with('"') && code.matches("::").count() == 2 && !code.ends_with("::")
+        {
             out.insert(code.to_string());
         }
         rest = &tail[end..];

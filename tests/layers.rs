@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 /// them itself (the row is a set of independent modules).
 const LAYERS: &[&[&str]] = &[
     &["diag", "geom"],
+    &["memory"],
     &["shape", "syntax"],
     &["rules", "render", "io"],
     &["toolpath"],

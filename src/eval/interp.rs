@@ -590,8 +590,8 @@ impl Interp {
                 crate::memory::CODE,
                 format!(
                     "the program holds {} of memory, over the limit of {}",
-                    crate::stone::human_bytes(crate::memory::live() as u64),
-                    crate::stone::human_bytes(crate::memory::limit() as u64)
+                    crate::memory::human_bytes(crate::memory::live() as u64),
+                    crate::memory::human_bytes(crate::memory::limit() as u64)
                 ),
                 span,
                 "still evaluating here",

@@ -128,8 +128,8 @@ fn check_size(file: &Arc<SourceFile>) -> Result<(), Diagnostic> {
         return Err(too_large(
             format!(
                 "the drawing's entities expand it to {}, over the limit of {}",
-                crate::stone::human_bytes(expanded),
-                crate::stone::human_bytes(MAX_EXPANDED)
+                crate::memory::human_bytes(expanded),
+                crate::memory::human_bytes(MAX_EXPANDED)
             ),
             "expand the entities once with an editor, or save the drawing without them",
         ));

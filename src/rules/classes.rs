@@ -16,8 +16,56 @@
 
 use glam::DVec2;
 
-use super::matcher::{ClassRule, Matches};
 use crate::geom::Similarity;
+
+/// A symmetry `s` of `A` (`s(A) = A`, other than the identity), with the permutation it makes
+/// of `A`'s registration points when the lookup finds every image.
+#[derive(Debug, Clone)]
+pub struct Symmetry {
+    pub s: Similarity,
+    pub perm: Option<Vec<usize>>,
+}
+
+/// An image is a match only when its registration points are this many tolerances apart:
+/// nearer, the tolerance cannot tell its parts apart (the lookups and containment checks
+/// use 4 `eps` of slack each way).
+pub(super) const MIN_IMAGE: f64 = 8.0;
+
+/// The matches of a left side in a design, in canonical order: subshape by subshape, and
+/// within each by the design's registration points the frame lands on.
+#[derive(Debug, Clone)]
+pub struct Matches {
+    pub transforms: Vec<Similarity>,
+    /// For each transformation, the index of the distinct subshape (image) it gives.
+    pub subshape_of: Vec<usize>,
+    pub subshapes: usize,
+}
+
+impl Matches {
+    /// One transformation per distinct subshape: the first of each, in canonical order.
+    pub fn first_of_each(&self) -> Vec<Similarity> {
+        let mut out = Vec::with_capacity(self.subshapes);
+        for (i, t) in self.transforms.iter().enumerate() {
+            if i == 0 || self.subshape_of[i] != self.subshape_of[i - 1] {
+                out.push(*t);
+            }
+        }
+        out
+    }
+}
+
+/// What the subshape classes are decided with: the symmetries of `A`, points of `A` whose
+/// images fix a transformation, and the design's tolerance.
+pub(super) struct ClassRule<'s> {
+    pub syms: &'s [Symmetry],
+    pub probes: Vec<DVec2>,
+    pub eps: f64,
+    /// The size of a subshape's class when every member was found by expanding one verified
+    /// transformation by the symmetries; such a class is complete and never merged.
+    pub full: Option<usize>,
+    /// Registration points per root key.
+    pub k: usize,
+}
 
 /// One transformation found, by the frame it came from (the design's registration points it
 /// maps the frame onto, and the orientation or candidate number) and its class's root. The
@@ -90,7 +138,7 @@ fn find(parent: &mut [u32], mut i: u32) -> u32 {
 
 /// Whether `u` is `t∘s` for a symmetry `s` of `A` (or the identity), judged on the probes.
 fn same_subshape(t: &Similarity, u: &Similarity, rule: &ClassRule) -> bool {
-    let slack = 2.0 * super::matcher::MIN_IMAGE * rule.eps;
+    let slack = 2.0 * MIN_IMAGE * rule.eps;
     let agrees = |s: Option<&Similarity>| {
         let orient = s.is_some_and(|s| s.is_reflection());
         (t.is_reflection() != orient) == u.is_reflection()

@@ -15,43 +15,16 @@ use std::sync::Mutex;
 use glam::DVec2;
 use rayon::prelude::*;
 
-use super::classes::{order, Found, Item};
+pub use super::classes::Matches;
+use super::classes::Symmetry;
+use super::classes::{ClassRule, Found, Item, MIN_IMAGE};
 use super::frame::{frame, Frame};
 use super::group::{Group, GroupKind, Indeterminate};
 use super::index::{canonical_angle, covers, DesignIndex};
 use super::registration::{registration, PointLookup, RegPoint, Registration};
-use super::symmetry::{symmetries_in, Symmetry};
 use crate::geom::tol::REL;
 use crate::geom::{affine, Similarity, Tol};
 use crate::shape::{Geometry, Label, Shape};
-
-/// An image is a match only when its registration points are this many tolerances apart:
-/// nearer, the tolerance cannot tell its parts apart (the lookups and containment checks
-/// use 4 `eps` of slack each way).
-pub(super) const MIN_IMAGE: f64 = 8.0;
-
-/// The matches of a left side in a design, in canonical order: subshape by subshape, and
-/// within each by the design's registration points the frame lands on.
-#[derive(Debug, Clone)]
-pub struct Matches {
-    pub transforms: Vec<Similarity>,
-    /// For each transformation, the index of the distinct subshape (image) it gives.
-    pub subshape_of: Vec<usize>,
-    pub subshapes: usize,
-}
-
-impl Matches {
-    /// One transformation per distinct subshape: the first of each, in canonical order.
-    pub fn first_of_each(&self) -> Vec<Similarity> {
-        let mut out = Vec::with_capacity(self.subshapes);
-        for (i, t) in self.transforms.iter().enumerate() {
-            if i == 0 || self.subshape_of[i] != self.subshape_of[i - 1] {
-                out.push(*t);
-            }
-        }
-        out
-    }
-}
 
 /// What one element of `A` must find in `C`.
 pub(super) enum Need {
@@ -138,17 +111,6 @@ pub fn check_determinate(a: &Shape, group: &Group) -> Result<(), Indeterminate> 
     frame(a, &reg, group).map(|_| ())
 }
 
-/// Every transformation in `group` that embeds `a` in `c`, in canonical order, with the
-/// distinct subshape each gives.
-pub fn find_matches(a: &Shape, c: &Shape, group: &Group) -> Result<Matches, Indeterminate> {
-    let syms = symmetries_in(a, group);
-    let search = Search::new(a, c, group, &syms)?;
-    let found = search.run();
-    Ok(order(found, &search.classes(), |it, roots| {
-        search.transform(it, roots)
-    }))
-}
-
 /// Every transformation in `group` that embeds `a` in `c`, unordered and without the help
 /// of `a`'s symmetries: what the symmetries themselves are found with.
 pub(super) fn embeddings(
@@ -165,21 +127,8 @@ pub(super) fn embeddings(
         .collect())
 }
 
-/// What the subshape classes are decided with: the symmetries of `A`, points of `A` whose
-/// images fix a transformation, and the design's tolerance.
-pub(super) struct ClassRule<'s> {
-    pub syms: &'s [Symmetry],
-    pub probes: Vec<DVec2>,
-    pub eps: f64,
-    /// The size of a subshape's class when every member was found by expanding one verified
-    /// transformation by the symmetries; such a class is complete and never merged.
-    pub full: Option<usize>,
-    /// Registration points per root key.
-    pub k: usize,
-}
-
 /// One search of `A` in `C`: everything the candidate generators share.
-struct Search<'a> {
+pub(super) struct Search<'a> {
     a: &'a Shape,
     c: &'a Shape,
     group: &'a Group,
@@ -204,7 +153,7 @@ struct Search<'a> {
 }
 
 impl<'a> Search<'a> {
-    fn new(
+    pub(super) fn new(
         a: &'a Shape,
         c: &'a Shape,
         group: &'a Group,
@@ -279,7 +228,7 @@ impl<'a> Search<'a> {
         })
     }
 
-    fn classes(&self) -> ClassRule<'a> {
+    pub(super) fn classes(&self) -> ClassRule<'a> {
         let pts = &self.reg_a.points;
         let mut probes: Vec<DVec2> = pts.iter().map(|p| p.pos).collect();
         if let Frame::PointDir { a1, line, .. } = self.fr {
@@ -299,7 +248,7 @@ impl<'a> Search<'a> {
     }
 
     /// Every candidate of the frame, verified; in parallel over the design where it pays.
-    fn run(&self) -> Found {
+    pub(super) fn run(&self) -> Found {
         let parts: Vec<Found> = match self.fr {
             Frame::OnLine { line, a1, a2 } => self.each(self.reg_c.on_line.len(), |m, out| {
                 self.on_line_candidates(m, line, a1, a2, out)
@@ -477,7 +426,7 @@ impl<'a> Search<'a> {
     /// The transformation of an item: for a pair frame rebuilt from the frame's images, as a
     /// verification builds it, so it comes out the same whichever way it was reached; else
     /// its root's (`roots` holds the root, or all of them).
-    fn transform(&self, it: &Item, roots: &[Similarity]) -> Similarity {
+    pub(super) fn transform(&self, it: &Item, roots: &[Similarity]) -> Similarity {
         let root = roots.get(it.root as usize).or(roots.first());
         match self.fr.pair() {
             Some((fa1, fa2)) => {

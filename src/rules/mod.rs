@@ -2,6 +2,7 @@
 
 pub mod budget;
 mod classes;
+mod find;
 mod frame;
 pub mod group;
 pub mod index;
@@ -9,8 +10,10 @@ pub mod matcher;
 pub mod registration;
 pub mod symmetry;
 
+pub use classes::Matches;
+pub use find::find_matches;
 pub use group::{Group, GroupKind, Indeterminate};
-pub use matcher::{check_determinate, find_matches, Matches};
+pub use matcher::check_determinate;
 pub use symmetry::{results_per_subshape, symmetries_in};
 
 use crate::geom::Similarity;

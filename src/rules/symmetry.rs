@@ -1,19 +1,12 @@
 //! The symmetries of a left side, and whether a rule's right side shares them.
 
+pub use super::classes::Symmetry;
 use super::group::Group;
 use super::matcher::embeddings;
 use super::registration::{registration, PointLookup};
 use crate::geom::tol::REL;
 use crate::geom::Similarity;
 use crate::shape::Shape;
-
-/// A symmetry `s` of `A` (`s(A) = A`, other than the identity), with the permutation it makes
-/// of `A`'s registration points when the lookup finds every image.
-#[derive(Debug, Clone)]
-pub struct Symmetry {
-    pub s: Similarity,
-    pub perm: Option<Vec<usize>>,
-}
 
 /// The symmetries of `a` within `group`, the identity left out: its embeddings in itself that
 /// keep its size (so `s(A) ≤ A` is `s(A) = A`), checked once more as shapes.

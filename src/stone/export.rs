@@ -521,7 +521,7 @@ fn refine_top(top: &mut Cdt, segments: &[[usize; 2]], f: &Field, tol: f64, kept:
         let mut add: Vec<(i64, i64)> = Vec::new();
         for &id in &to_check {
             let vs = top.face(id).vertices().map(|v| *v.data());
-            if let Some(w) = check_face(&vs, &f, tol, round >= 16, &mut add) {
+            if let Some(w) = check_face(&vs, f, tol, round >= 16, &mut add) {
                 add.push(w);
             }
         }

@@ -500,13 +500,13 @@ fn check_memory(
         format!(
             "a stone of {} at {res} mm needs {} of memory, over the limit of {}",
             stock.describe(),
-            human_bytes(needed),
-            human_bytes(limit)
+            crate::memory::human_bytes(needed),
+            crate::memory::human_bytes(limit)
         ),
     )
     .with_help(format!(
         "use a coarser resolution (at {coarse} mm it needs {}) or raise the limit",
-        human_bytes(need(coarse))
+        crate::memory::human_bytes(need(coarse))
     )))
 }
 
@@ -547,20 +547,6 @@ fn cells(len: f64, res: f64) -> usize {
         n.min(usize::MAX as f64 / 2.0) as usize
     } else {
         1
-    }
-}
-
-/// Bytes for people: "72.0 MB", "4.0 GiB".
-pub(crate) fn human_bytes(b: u64) -> String {
-    const GIB: f64 = (1u64 << 30) as f64;
-    const MIB: f64 = (1u64 << 20) as f64;
-    let b = b as f64;
-    if b >= GIB {
-        format!("{:.1} GiB", b / GIB)
-    } else if b >= MIB {
-        format!("{:.1} MiB", b / MIB)
-    } else {
-        format!("{:.0} KiB", b / 1024.0)
     }
 }
 

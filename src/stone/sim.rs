@@ -57,7 +57,9 @@ use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
 use super::job::{profiles, Progress};
-pub use super::job::{set_progress_reporter, Profile, ProgressReporter, SimOptions, SimProgress, SimReport};
+pub use super::job::{
+    set_progress_reporter, Profile, ProgressReporter, SimOptions, SimProgress, SimReport,
+};
 use super::{Grid, Run, Stone};
 use crate::diag::Diagnostic;
 use crate::toolpath::ir::{Block, Move, Tool, Toolpath};

@@ -336,7 +336,7 @@ fn derive(i: &mut Interp, a: &Args) -> R {
             let changing = (0..count).map(|i| (start + i) % count).find_map(|k| {
                 let t = &m.transforms[k];
                 let after = apply_once(&current, &rule.lhs, &rule.rhs, t);
-                (!after.same_as(&current)).then(|| (k, *t, after))
+                (!after.same_as(&current)).then_some((k, *t, after))
             });
             let Some((k, transform, after)) = changing else {
                 return Err(unchanged());
