@@ -319,3 +319,9 @@ pub fn faces(s: &Shape) -> Vec<Face> {
     });
     found
 }
+
+/// The arrangement's pieces as elements: every line and arc cut where another crosses it
+/// (the plane algebra classifies each piece by what lies on either side of it).
+pub(crate) fn pieces(s: &Shape) -> Vec<Element> {
+    pieces_of(s, &s.tol()).iter().map(Edge::element).collect()
+}

@@ -12,6 +12,7 @@ pub mod element;
 pub mod intervals;
 mod listing;
 mod reduce;
+pub mod region;
 
 use glam::DVec2;
 

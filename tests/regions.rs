@@ -1,0 +1,319 @@
+//! U22: the plane algebra, checked from outside — exact area formulas, point membership against
+//! the primitives' own formulas, and the boolean-algebra laws on random regions with arcs.
+
+use std::f64::consts::PI;
+
+use glam::DVec2;
+use mgr::geom::Similarity;
+use mgr::shape::element::rectangle;
+use mgr::shape::region::Region;
+use mgr::shape::{Element, Shape};
+use proptest::prelude::*;
+
+fn v(x: f64, y: f64) -> DVec2 {
+    DVec2::new(x, y)
+}
+
+fn rect(lo: DVec2, hi: DVec2) -> Region {
+    Region::fill(&Shape::from_elements(rectangle(lo, hi)))
+}
+
+fn disc(c: DVec2, r: f64) -> Region {
+    Region::fill(&Shape::from_elements([Element::circle(c, r)]))
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs().max(1.0)
+}
+
+#[test]
+fn areas_match_exact_formulas() {
+    assert!(close(rect(v(0., 0.), v(10., 10.)).area(), 100.0, 1e-12));
+    assert!(close(disc(v(1., 2.), 3.0).area(), 9.0 * PI, 1e-12));
+    let a = rect(v(0., 0.), v(1., 1.));
+    let b = rect(v(0.5, 0.5), v(1.5, 1.5));
+    assert!(close(a.sum(&b).area(), 1.75, 1e-12));
+    assert!(close(a.product(&b).area(), 0.25, 1e-12));
+    assert!(close(a.difference(&b).area(), 0.75, 1e-12));
+    // The lens of two unit discs one radius apart: 2π/3 − √3/2.
+    let lens = disc(v(0., 0.), 1.0).product(&disc(v(1., 0.), 1.0));
+    assert!(close(
+        lens.area(),
+        2.0 * PI / 3.0 - 3f64.sqrt() / 2.0,
+        1e-12
+    ));
+    assert_eq!(lens.boundary().element_count(), 2, "a lens is two arcs");
+    // A square with a quarter disc bitten out of a corner: 4 − π.
+    let bitten = rect(v(0., 0.), v(2., 2.)).difference(&disc(v(2., 2.), 2.0));
+    assert!(close(bitten.area(), 4.0 - PI, 1e-12));
+}
+
+#[test]
+fn holes_are_kept() {
+    let ring = disc(v(0., 0.), 5.0).difference(&disc(v(0., 0.), 2.0));
+    assert!(close(ring.area(), 21.0 * PI, 1e-12));
+    assert!(!ring.contains(v(0., 0.)));
+    assert!(ring.contains(v(3., 0.)));
+    assert_eq!(ring.boundary().element_count(), 2);
+    // Filling it back closes the hole.
+    let full = ring.sum(&disc(v(0., 0.), 2.0));
+    assert!(full.same_as(&disc(v(0., 0.), 5.0)));
+    assert_eq!(full.boundary().element_count(), 1);
+}
+
+#[test]
+fn touching_regions_fuse_into_maximal_form() {
+    let a = rect(v(0., 0.), v(1., 1.));
+    let b = rect(v(1., 0.), v(2., 1.));
+    let u = a.sum(&b);
+    assert_eq!(
+        u.boundary().element_count(),
+        4,
+        "{}",
+        u.boundary().listing()
+    );
+    assert!(u
+        .boundary()
+        .same_as(&Shape::from_elements(rectangle(v(0., 0.), v(2., 1.)))));
+    // Squares meeting at a corner stay two squares; in U12 their collinear sides fuse.
+    let c = rect(v(1., 1.), v(2., 2.));
+    assert_eq!(a.sum(&c).boundary().element_count(), 6);
+    assert!(close(a.sum(&c).area(), 2.0, 1e-12));
+    assert!(a.product(&c).is_empty());
+}
+
+#[test]
+fn fill_ignores_loose_ends_and_inner_lines() {
+    let mut els = rectangle(v(0., 0.), v(4., 4.));
+    els.push(Element::segment(v(2., 0.), v(2., 4.))); // a divider
+    els.push(Element::segment(v(1., 1.), v(1., 3.))); // a loose line inside
+    els.push(Element::segment(v(4., 2.), v(6., 2.))); // a whisker outside
+    let r = Region::fill(&Shape::from_elements(els));
+    assert!(close(r.area(), 16.0, 1e-12));
+    assert_eq!(r.boundary().element_count(), 4);
+}
+
+/// An eight-pointed star (outline only), points on the axes and diagonals.
+fn star(c: DVec2, outer: f64, inner: f64) -> Shape {
+    let pts: Vec<DVec2> = (0..16)
+        .map(|k| {
+            let a = k as f64 * PI / 8.0;
+            let r = if k % 2 == 0 { outer } else { inner };
+            c + r * DVec2::new(a.cos(), a.sin())
+        })
+        .collect();
+    Shape::from_elements((0..16).map(|k| Element::segment(pts[k], pts[(k + 1) % 16])))
+}
+
+#[test]
+fn sixteen_touching_stars_are_sixteen_regions_not_their_crosses() {
+    let (outer, inner) = (1.0, 0.55);
+    let one = Region::fill(&star(v(0., 0.), outer, inner)).area();
+    let two = Region::fill(&star(v(0., 0.), outer, inner)).sum(&Region::fill(&star(
+        v(2., 0.),
+        outer,
+        inner,
+    )));
+    assert!(close(two.area(), 2.0 * one, 1e-9), "{} {}", two.area(), one);
+    let mut all = Region::empty();
+    for i in 0..4 {
+        for j in 0..4 {
+            let c = v(2.0 * outer * i as f64, 2.0 * outer * j as f64);
+            all = all.sum(&Region::fill(&star(c, outer, inner)));
+        }
+    }
+    assert!(close(all.area(), 16.0 * one, 1e-9), "{}", all.area());
+    // The cross between four stars is empty; each star's centre is filled.
+    assert!(!all.contains(v(outer, outer)));
+    assert!(all.contains(v(2.0, 2.0)));
+    // Stars touching at a point make an X there: their edges through it fuse (U12 maximal
+    // form), two elements for each of the 24 touching points.
+    assert_eq!(all.boundary().element_count(), 16 * 16 - 24 * 2);
+}
+
+#[test]
+fn labels_partition_and_weights_combine() {
+    let a = rect(v(0., 0.), v(2., 2.));
+    let b = rect(v(1., 0.), v(3., 2.)).with_label(Some("x".into()));
+    let s = a.sum(&b);
+    assert_eq!(s.layers().len(), 2);
+    assert!(close(s.area(), 8.0, 1e-12), "labels do not fuse: areas add");
+    let heavy = rect(v(1., 0.), v(3., 2.)).with_weight(2.0);
+    let s = a.sum(&heavy);
+    assert_eq!(s.layers().len(), 2);
+    assert!(close(s.area(), 6.0, 1e-12));
+    let w2: f64 = s
+        .layers()
+        .iter()
+        .filter(|l| l.weight == 2.0)
+        .map(|l| Region::fill(&l.boundary).area())
+        .sum();
+    assert!(close(w2, 4.0, 1e-12), "sum takes the larger weight");
+    let p = a.product(&heavy);
+    assert_eq!(p.layers().len(), 1);
+    assert_eq!(p.layers()[0].weight, 1.0, "product takes the smaller");
+    assert!(close(p.area(), 2.0, 1e-12));
+    // Difference keeps a where b is lighter.
+    assert!(close(heavy.difference(&a).area(), 4.0, 1e-12));
+    assert!(close(a.difference(&heavy).area(), 2.0, 1e-12));
+}
+
+#[test]
+fn boundary_and_region_round_trip() {
+    let r = disc(v(0., 0.), 3.0).sum(&rect(v(0., -1.), v(5., 1.)));
+    let back = Region::even_odd(&r.boundary(), None, 1.0);
+    assert!(back.same_as(&r));
+    assert!(close(back.area(), r.area(), 1e-12));
+}
+
+// ---- property tests: random regions of discs and rectangles -------------------------------
+
+#[derive(Debug, Clone)]
+enum Prim {
+    Rect(DVec2, DVec2),
+    Disc(DVec2, f64),
+}
+
+impl Prim {
+    fn region(&self) -> Region {
+        match *self {
+            Prim::Rect(lo, hi) => rect(lo, hi),
+            Prim::Disc(c, r) => disc(c, r),
+        }
+    }
+    /// Signed distance to the primitive's outline (negative inside), by its own formula.
+    fn sdf(&self, p: DVec2) -> f64 {
+        match *self {
+            Prim::Rect(lo, hi) => {
+                let c = 0.5 * (lo + hi);
+                let h = 0.5 * (hi - lo);
+                let q = (p - c).abs() - h;
+                q.max(DVec2::ZERO).length() + q.x.max(q.y).min(0.0)
+            }
+            Prim::Disc(c, r) => (p - c).length() - r,
+        }
+    }
+}
+
+fn prim() -> impl Strategy<Value = Prim> {
+    // Coordinates on a 1/8 grid plus an irrational offset so arcs and lines cross generically
+    // but also often share carriers (touching and overlapping edges).
+    let coord = (0i32..40).prop_map(|k| k as f64 * 0.25);
+    prop_oneof![
+        (coord.clone(), coord.clone(), 1i32..20, 1i32..20).prop_map(|(x, y, w, h)| Prim::Rect(
+            v(x, y),
+            v(x + w as f64 * 0.5, y + h as f64 * 0.5)
+        )),
+        (coord.clone(), coord, 2i32..20).prop_map(|(x, y, r)| Prim::Disc(v(x, y), r as f64 * 0.4)),
+    ]
+}
+
+/// A region as a union of primitives, with its own membership test.
+#[derive(Debug, Clone)]
+struct Blob(Vec<Prim>);
+
+impl Blob {
+    fn region(&self) -> Region {
+        self.0
+            .iter()
+            .fold(Region::empty(), |acc, p| acc.sum(&p.region()))
+    }
+    fn sdf(&self, p: DVec2) -> f64 {
+        self.0
+            .iter()
+            .map(|q| q.sdf(p))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+fn blob() -> impl Strategy<Value = Blob> {
+    prop::collection::vec(prim(), 1..4).prop_map(Blob)
+}
+
+/// Sample points where every primitive is clearly decided (not within 1e-6 of an outline).
+fn samples(blobs: &[&Blob]) -> Vec<DVec2> {
+    let mut out = Vec::new();
+    for i in 0..40 {
+        for j in 0..40 {
+            let p = v(-2.0 + i as f64 * 0.3517, -2.0 + j as f64 * 0.3491);
+            if blobs
+                .iter()
+                .flat_map(|b| b.0.iter())
+                .all(|q| q.sdf(p).abs() > 1e-6)
+            {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+fn check_membership(
+    r: &Region,
+    pts: &[DVec2],
+    expect: impl Fn(DVec2) -> bool,
+) -> Result<(), TestCaseError> {
+    for &p in pts {
+        prop_assert_eq!(r.contains(p), expect(p), "at {:?}", p);
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn operations_agree_with_the_primitives(a in blob(), b in blob()) {
+        let (ra, rb) = (a.region(), b.region());
+        let pts = samples(&[&a, &b]);
+        let ina = |p| a.sdf(p) < 0.0;
+        let inb = |p| b.sdf(p) < 0.0;
+        check_membership(&ra, &pts, ina)?;
+        check_membership(&ra.sum(&rb), &pts, |p| ina(p) || inb(p))?;
+        check_membership(&ra.product(&rb), &pts, |p| ina(p) && inb(p))?;
+        check_membership(&ra.difference(&rb), &pts, |p| ina(p) && !inb(p))?;
+    }
+
+    #[test]
+    fn boolean_algebra_laws(a in blob(), b in blob(), c in blob()) {
+        let (a, b, c) = (a.region(), b.region(), c.region());
+        prop_assert!(a.sum(&b).same_as(&b.sum(&a)));
+        prop_assert!(a.product(&b).same_as(&b.product(&a)));
+        prop_assert!(a.sum(&b).sum(&c).same_as(&a.sum(&b.sum(&c))));
+        prop_assert!(a.product(&b).product(&c).same_as(&a.product(&b.product(&c))));
+        prop_assert!(a.sum(&a).same_as(&a));
+        prop_assert!(a.product(&a).same_as(&a));
+        prop_assert!(a.difference(&b).is_part_of(&a));
+        prop_assert!(a.difference(&b).sum(&a.product(&b)).same_as(&a));
+        // Areas: inclusion–exclusion, and a − b and a · b split a.
+        let (sa, sb) = (a.area(), b.area());
+        prop_assert!(close(a.sum(&b).area() + a.product(&b).area(), sa + sb, 1e-9));
+        prop_assert!(close(a.difference(&b).area() + a.product(&b).area(), sa, 1e-9));
+    }
+
+    #[test]
+    fn transformations_preserve_the_part_relation(a in blob(), b in blob(), angle in 0.0..6.3f64, k in 0.2..5.0f64) {
+        let (a, b) = (a.region(), b.region());
+        let part = a.product(&b);
+        let t = Similarity::rotate(angle, v(1.0, 2.0)).then(&Similarity::scale(k, v(-3.0, 0.5)));
+        prop_assert!(part.transform(&t).is_part_of(&a.transform(&t)));
+        prop_assert!(close(a.transform(&t).area(), k * k * a.area(), 1e-9));
+    }
+
+    #[test]
+    fn scale_and_jitter_invariance(a in blob(), b in blob(), jx in -1.0..1.0f64, jy in -1.0..1.0f64) {
+        let base = a.region().sum(&b.region());
+        let n = base.boundary().element_count();
+        for k in [1e-3, 1e3] {
+            let t = Similarity::scale(k, DVec2::ZERO);
+            let scaled = a.region().transform(&t).sum(&b.region().transform(&t));
+            prop_assert_eq!(scaled.boundary().element_count(), n);
+            prop_assert!(close(scaled.area(), k * k * base.area(), 1e-9));
+        }
+        let size = (base.bounds().hi - base.bounds().lo).length();
+        let t = Similarity::translate(v(jx, jy) * 1e-9 * size);
+        let jittered = a.region().sum(&b.region().transform(&t));
+        prop_assert_eq!(jittered.boundary().element_count(), n);
+        prop_assert!(jittered.same_as(&base));
+    }
+}
