@@ -317,3 +317,62 @@ proptest! {
         prop_assert!(jittered.same_as(&base));
     }
 }
+
+// ---- the language ---------------------------------------------------------------------------
+
+fn run(src: &str) -> (bool, String) {
+    let dir = std::env::temp_dir().join(format!("mgr-regions-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join(format!("t{}.mgr", src.len()));
+    std::fs::write(&file, src).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mgr"))
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (out.status.success(), text)
+}
+
+#[test]
+fn regions_in_the_language() {
+    let (ok, out) = run(concat!(
+        "let a = region(polygon([point(0, 0), point(10, 0), point(10, 10), point(0, 10)]))\n",
+        "let b = region(circle(point(10, 10), 5))\n",
+        "print(area(a + b))\nprint(area(a * b))\nprint(area(a - b))\n",
+        "print(a * b <= a)\nprint(a <= b)\nprint(boundary(a * b))\n",
+    ));
+    assert!(ok, "{out}");
+    // 100 + 25π·3/4, 25π/4, 100 − 25π/4 (exact formulas).
+    let pi = std::f64::consts::PI;
+    let printed: Vec<f64> = out
+        .lines()
+        .take(3)
+        .filter_map(|l| l.split_whitespace().next()?.parse().ok())
+        .collect();
+    let expect = [100.0 + 18.75 * pi, 6.25 * pi, 100.0 - 6.25 * pi];
+    assert_eq!(printed.len(), 3, "{out}");
+    for (x, y) in printed.iter().zip(expect) {
+        assert!(close(*x, y, 1e-9), "{x} vs {y} in {out}");
+    }
+    assert!(out.contains("true\nfalse\nU12: 2 segments, 1 arc"), "{out}");
+}
+
+#[test]
+fn mixing_regions_and_lines_is_a_diagnostic() {
+    let (ok, out) = run(concat!(
+        "let s = polygon([point(0, 0), point(10, 0), point(10, 10)])\n",
+        "print(region(s) + s)\n",
+    ));
+    assert!(!ok);
+    assert!(out.contains("mgr::eval::algebra-mismatch"), "{out}");
+    assert!(out.contains("boundary(r)"), "{out}");
+}

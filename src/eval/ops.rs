@@ -277,6 +277,7 @@ pub fn binary(op: BinOp, a: Value, b: Value, span: Span) -> R<Value> {
             };
             shape_op(op, &x, &y, span)
         }
+        (V::Region(_), _) | (_, V::Region(_)) => super::builtins::regions::binop(op, &a, &b, span),
         _ if matches!(op, BinOp::Eq | BinOp::Ne) => match values_equal(&a, &b) {
             Some(eq) => Ok(V::Bool(eq == (op == BinOp::Eq))),
             None => Err(mismatch(op, &a, &b, span)),

@@ -99,6 +99,8 @@ pub enum Value {
     Point(DVec2),
     Vector(DVec2),
     Shape(Arc<Shape>),
+    /// A plane shape (U22).
+    Region(Arc<crate::shape::region::Region>),
     List(Rc<Vec<Value>>),
     Func(Rc<Closure>),
     Builtin(&'static super::builtins::Builtin),
@@ -126,6 +128,7 @@ impl Value {
             Value::Point(_) => "a point".into(),
             Value::Vector(_) => "a vector".into(),
             Value::Shape(_) => "a shape".into(),
+            Value::Region(_) => "a region (U22)".into(),
             Value::List(_) => "a list".into(),
             Value::Func(_) | Value::Builtin(_) => "a function".into(),
             Value::Rule(_) => "a rule".into(),
@@ -145,6 +148,7 @@ impl fmt::Display for Value {
             Value::Point(p) => write!(f, "point({}, {})", num(p.x), num(p.y)),
             Value::Vector(v) => write!(f, "vec({}, {})", num(v.x), num(v.y)),
             Value::Shape(s) => f.write_str(&s.summary()),
+            Value::Region(r) => f.write_str(&r.summary()),
             Value::List(items) => {
                 f.write_str("[")?;
                 for (i, v) in items.iter().enumerate() {

@@ -141,6 +141,9 @@ fn enclosing(_: &mut Interp, a: &Args) -> R {
 
 /// `area(shape)`: the area enclosed by the closed chains of a shape.
 fn area(_: &mut Interp, a: &Args) -> R {
+    if let Some(Value::Region(r)) = a.value(0) {
+        return Ok(super::regions::area_value(r.area()));
+    }
     let s = a.shape(0)?;
     let total: f64 = paths::chains(&s)
         .iter()
@@ -158,5 +161,5 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "face_at", params: &[req("shape", Ty::Shape), req("point", Ty::Point)], variadic: false, ret: Ty::Shape, doc: "definition rule: the smallest face of the arrangement holding the point", run: face_at },
     Builtin { name: "inset", params: &[req("shape", Ty::Shape), req("distance", Ty::Length)], variadic: false, ret: Ty::Shape, doc: "definition rule: the closed loops moved inward by a distance (negative: outward); vanished loops are dropped", run: inset },
     Builtin { name: "enclosing", params: &[req("parts", Ty::List), req("points", Ty::Any)], variadic: false, ret: Ty::List, doc: "definition rule: the parts (closed boundaries) holding at least one of the points (a list, or a shape's points)", run: enclosing },
-    Builtin { name: "area", params: &[req("shape", Ty::Shape)], variadic: false, ret: Ty::Number, doc: "the area enclosed by a shape's closed chains (mm²)", run: area },
+    Builtin { name: "area", params: &[req("shape", Ty::Any)], variadic: false, ret: Ty::Number, doc: "the area of a region (U22), or the area enclosed by a shape's closed chains (mm²)", run: area },
 ];

@@ -6,6 +6,7 @@ mod core;
 mod definition;
 pub mod making;
 mod place;
+pub mod regions;
 mod rotary;
 pub mod rules;
 pub mod schemas;
@@ -150,6 +151,7 @@ fn all() -> Vec<&'static Builtin> {
     v.extend(stone::BUILTINS.iter());
     v.extend(rotary::BUILTINS.iter());
     v.extend(place::BUILTINS.iter());
+    v.extend(regions::BUILTINS.iter());
     v
 }
 
