@@ -62,6 +62,11 @@ pub fn steps_strip(shapes: &[Arc<Shape>], separators: Vec<String>) -> Strip {
 pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
     let over = e.over.as_ref().and_then(shape_of);
     match &e.value {
+        // Regions are drawn by their boundaries for now (filling is still to come).
+        Value::Region(r) => Ok((
+            Drawing::Picture(picture_over(&r.boundary(), over.as_deref())),
+            r.listing(),
+        )),
         Value::Rule(r) => {
             let lhs = picture_over(&r.lhs, None);
             let rhs = picture_over(&r.rhs, None);

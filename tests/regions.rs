@@ -376,3 +376,22 @@ fn mixing_regions_and_lines_is_a_diagnostic() {
     assert!(out.contains("mgr::eval::algebra-mismatch"), "{out}");
     assert!(out.contains("boundary(r)"), "{out}");
 }
+
+#[test]
+fn emitted_regions_are_listed_and_drawn_by_their_boundary() {
+    let src = concat!(
+        "let a = region(polygon([point(0, 0), point(10, 0), point(10, 10), point(0, 10)]))\n",
+        "let b = region(circle(point(10, 10), 5))\n",
+        "emit a - b as \"bitten\"\n",
+    );
+    let (ok, out) = run(src);
+    assert!(ok, "{out}");
+    let dir = std::env::temp_dir().join(format!("mgr-regions-{}", std::process::id()));
+    let listing = std::fs::read_to_string(dir.join("bitten.txt")).unwrap();
+    assert!(
+        listing.starts_with("region label=- weight=1.0000 area=80.3650\n  U12: 4 segments, 1 arc"),
+        "{listing}"
+    );
+    let svg = std::fs::read_to_string(dir.join("bitten.svg")).unwrap();
+    assert!(svg.contains("<path") || svg.contains("<line"), "{svg}");
+}

@@ -909,6 +909,7 @@ fn param_list(ps: &[ast::Param]) -> String {
 fn check_emittable(v: &Value, span: Span) -> R<()> {
     match v {
         Value::Shape(_) | Value::Point(_) | Value::Rule(_) | Value::Derivation(_) => Ok(()),
+        Value::Region(_) => Ok(()),
         Value::Making(m)
             if matches!(
                 m.as_ref(),
