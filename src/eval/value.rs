@@ -108,6 +108,8 @@ pub enum Value {
     Point(DVec2),
     Vector(DVec2),
     Shape(Arc<Shape>),
+    /// A plane shape (U22).
+    Region(Arc<crate::shape::region::Region>),
     List(Rc<Vec<Value>>),
     Func(Rc<Closure>),
     Builtin(&'static super::builtins::Builtin),
@@ -135,6 +137,7 @@ impl Value {
             Value::Point(_) => "a point".into(),
             Value::Vector(_) => "a vector".into(),
             Value::Shape(_) => "a shape".into(),
+            Value::Region(_) => "a region (U22)".into(),
             Value::List(_) => "a list".into(),
             Value::Func(_) | Value::Builtin(_) => "a function".into(),
             Value::Rule(_) => "a rule".into(),
@@ -154,6 +157,7 @@ impl fmt::Display for Value {
             Value::Point(p) => write!(f, "point({}, {})", trim(p.x), trim(p.y)),
             Value::Vector(v) => write!(f, "vec({}, {})", trim(v.x), trim(v.y)),
             Value::Shape(s) => f.write_str(&s.summary()),
+            Value::Region(r) => f.write_str(&r.summary()),
             Value::List(items) => {
                 f.write_str("[")?;
                 for (i, v) in items.iter().enumerate() {
