@@ -360,8 +360,9 @@ fn regions_in_the_language() {
         .collect();
     let expect = [100.0 + 18.75 * pi, 6.25 * pi, 100.0 - 6.25 * pi];
     assert_eq!(printed.len(), 3, "{out}");
+    // Printed numbers carry four decimals.
     for (x, y) in printed.iter().zip(expect) {
-        assert!(close(*x, y, 1e-9), "{x} vs {y} in {out}");
+        assert!((x - y).abs() <= 5e-5, "{x} vs {y} in {out}");
     }
     assert!(out.contains("true\nfalse\nU12: 2 segments, 1 arc"), "{out}");
 }
