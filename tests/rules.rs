@@ -140,6 +140,16 @@ apply_all(inset, two)"
         panic!("a shape");
     };
     assert!(d.last().same_as(&sequential));
+    // `apply` takes the parallel form the same way, never as the plain rule.
+    let applied = ok(&format!(
+        "{SQUARES}
+let two = sq + translate(sq, vec(5, 5))
+apply(all(inset), two)"
+    ));
+    let Some(Value::Shape(applied)) = applied.value else {
+        panic!("a shape");
+    };
+    assert!(applied.same_as(&sequential));
     let dir = std::env::temp_dir().join(format!("mgr-parallel-{}", std::process::id()));
     mgr::output::write_emits(&out.emits, &dir).unwrap();
     let replay = std::fs::read_to_string(dir.join("p.replay.mgr")).unwrap();

@@ -125,10 +125,35 @@ pub fn step(rule: &Rc<Rule>, design: &Arc<Shape>, k: usize) -> Result<Step, Stri
     })
 }
 
-/// `apply(rule, shape, k)`: apply the k-th match (default the first).
+/// `apply(rule, shape, k)`: apply the k-th match (default the first). A parallel rule
+/// (`all(rule)`) applies every distinct match at once, as it does as a step of `derive`.
 fn apply(i: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
     let design = a.shape(1)?;
+    if rule.parallel {
+        if a.has(2) {
+            return Err(a
+                .error(
+                    2,
+                    RANGE,
+                    format!(
+                        "`{}` applies every distinct match at once: it takes no match number",
+                        rule.name
+                    ),
+                )
+                .with_help("to apply one match, give the rule itself: `apply(r, s, k)`"));
+        }
+        let m = matches_of(i, a, &rule, &design, 1)?;
+        if m.transforms.is_empty() {
+            return Err(no_match(a, &rule));
+        }
+        return Ok(Value::shape(apply_parallel(
+            &design,
+            &rule.lhs,
+            &rule.rhs,
+            &m.first_of_each(),
+        )));
+    }
     let k = if a.has(2) {
         a.int_in(2, 0, i64::MAX / 2)? as usize
     } else {
@@ -354,7 +379,8 @@ fn derive(i: &mut Interp, a: &Args) -> R {
     Ok(Value::Derivation(Rc::new(d)))
 }
 
-/// `all(rule)`: the rule as a parallel step of `derive` (every distinct match at once).
+/// `all(rule)`: the rule as a parallel step (every distinct match at once), in `derive` and
+/// `apply`.
 fn all(_: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
     Ok(Value::Rule(Rc::new(Rule {
@@ -379,7 +405,7 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "repeat", params: &[req("rule", Ty::Any), req("shape", Ty::Shape), opt("limit", Ty::Number)], variadic: false, ret: Ty::Shape, doc: "apply the first match until there is none (at most `limit` steps, default 100)", run: repeat },
     Builtin { name: "apply_random", params: &[req("rule", Ty::Any), req("shape", Ty::Shape), req("seed", Ty::Number)], variadic: false, ret: Ty::Shape, doc: "apply a match chosen by the seed (the same seed, the same match)", run: apply_random },
     Builtin { name: "derive", params: &[req("shape", Ty::Shape), req("rules", Ty::List), opt("mode", Ty::Str), opt("seed", Ty::Number)], variadic: false, ret: Ty::Any, doc: "apply the rules in order, one step each, recording the derivation: the first match (`mode` \"first\") or a seeded one (\"random\") whose application changes the shape; `all(rule)` applies every distinct match at once", run: derive },
-    Builtin { name: "all", params: &[req("rule", Ty::Any)], variadic: false, ret: Ty::Any, doc: "a rule as a parallel step of `derive`: every distinct match at once", run: all },
+    Builtin { name: "all", params: &[req("rule", Ty::Any)], variadic: false, ret: Ty::Any, doc: "a rule as a parallel step of `derive` or `apply`: every distinct match at once", run: all },
     Builtin { name: "lhs", params: &[req("rule", Ty::Any)], variadic: false, ret: Ty::Shape, doc: "a rule's left side", run: lhs },
     Builtin { name: "rhs", params: &[req("rule", Ty::Any)], variadic: false, ret: Ty::Shape, doc: "a rule's right side", run: rhs },
 ];

@@ -136,15 +136,19 @@ impl Builder {
         self.tools.get(n).is_some()
     }
 
+    /// The tools the specs list, as `T<n>`, for messages about a tool that is not there.
+    fn defined_tools(&self) -> Vec<String> {
+        self.tools
+            .listed
+            .iter()
+            .map(|(m, _)| format!("T{m}"))
+            .collect()
+    }
+
     /// `T n`: select a tool (0 unloads on the next change). A problem when it is not defined.
     pub fn select(&mut self, n: u32, span: (usize, usize)) -> Result<(), Problem> {
         if n != 0 && !self.has_tool(n) {
-            let defined: Vec<String> = self
-                .tools
-                .listed
-                .iter()
-                .map(|(m, _)| format!("T{m}"))
-                .collect();
+            let defined = self.defined_tools();
             let how = format!("define this one as `{n}=KIND:DIAMETER` (e.g. `{n}=flat:2`), or every tool not listed as `*=KIND:DIAMETER`");
             let help = if defined.is_empty() {
                 format!("no tools are defined: {how}")
@@ -219,12 +223,7 @@ impl Builder {
             self.start_block(t, line);
             return Ok(t);
         }
-        let defined: Vec<String> = self
-            .tools
-            .listed
-            .iter()
-            .map(|(m, _)| format!("T{m}"))
-            .collect();
+        let defined = self.defined_tools();
         let (msg, help) = if self.selected == Some(0) {
             (
                 "a cutting move with no tool in the spindle (after `T0 M6`)".to_string(),
