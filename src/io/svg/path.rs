@@ -75,151 +75,29 @@ impl Reader<'_> {
                 .with_help(help)
                 .in_file(self.file)
         };
-        let mut pieces: Vec<Piece> = Vec::new();
-        let mut cur = DVec2::ZERO;
-        let mut start = DVec2::ZERO;
-        // The last handle of a curve command, which `S` and `T` mirror.
-        let mut control = Control::None;
         let who = describe(node);
-        let det_positive = t.matrix2.determinant() > 0.0;
+        let mut pen = Pen {
+            pieces: Vec::new(),
+            cur: DVec2::ZERO,
+            start: DVec2::ZERO,
+            control: Control::None,
+            t,
+        };
         for seg in PathParser::from(d) {
             let seg = seg.map_err(|e| {
                 d_error(
                     "mgr::svg::attribute",
-                    format!("the path data of {} is malformed: {e}", describe(node)),
+                    format!("the path data of {who} is malformed: {e}"),
                     "in this path data",
                     "path data is commands (`M`, `L`, `A`, ...) each followed by its numbers",
                 )
             })?;
-            let rel = |abs: bool, p: DVec2, cur: DVec2| if abs { p } else { cur + p };
-            match seg {
-                PathSegment::MoveTo { abs, x, y } => {
-                    cur = rel(abs, DVec2::new(x, y), cur);
-                    start = cur;
-                }
-                PathSegment::LineTo { abs, x, y } => {
-                    let p = rel(abs, DVec2::new(x, y), cur);
-                    push_segment(&mut pieces, t, cur, p);
-                    cur = p;
-                }
-                PathSegment::HorizontalLineTo { abs, x } => {
-                    let p = DVec2::new(if abs { x } else { cur.x + x }, cur.y);
-                    push_segment(&mut pieces, t, cur, p);
-                    cur = p;
-                }
-                PathSegment::VerticalLineTo { abs, y } => {
-                    let p = DVec2::new(cur.x, if abs { y } else { cur.y + y });
-                    push_segment(&mut pieces, t, cur, p);
-                    cur = p;
-                }
-                PathSegment::ClosePath { .. } => {
-                    // Relative commands summed in floating point may miss the start by a
-                    // rounding: that gap is no side of the figure.
-                    let scale = cur.abs().max(start.abs()).max_element();
-                    if (cur - start).length() > 1e-12 * scale {
-                        push_segment(&mut pieces, t, cur, start);
-                    }
-                    cur = start;
-                }
-                PathSegment::EllipticalArc {
-                    abs,
-                    rx,
-                    ry,
-                    x_axis_rotation,
-                    large_arc,
-                    sweep,
-                    x,
-                    y,
-                } => {
-                    let p = rel(abs, DVec2::new(x, y), cur);
-                    let (rx, ry) = (rx.abs(), ry.abs());
-                    if p == cur {
-                        // The SVG rules: an arc to its own start draws nothing.
-                    } else if rx == 0.0 || ry == 0.0 {
-                        // ... and an arc with a zero radius is a straight line.
-                        push_segment(&mut pieces, t, cur, p);
-                    } else {
-                        let phi = x_axis_rotation.to_radians();
-                        let Some(radius) = circle_image(t.matrix2, rx, ry, phi) else {
-                            let (ellipse, why) = not_circular_why(t.matrix2, rx, ry);
-                            let what = if ellipse {
-                                "has an elliptical arc"
-                            } else {
-                                "has an arc that cannot be read as circular"
-                            };
-                            return Err(d_error(
-                                "mgr::svg::not-circular",
-                                format!("{} {what}: {why}", describe(node)),
-                                "in this path data",
-                                "mgr shapes are made of lines and circular arcs: give `A` equal \
-                                 radii and use only translations, rotations, reflections and \
-                                 uniform scales",
-                            ));
-                        };
-                        let (a, b) = (to_mgr(t, cur), to_mgr(t, p));
-                        // In mgr space (y up) sweep flag 1 is counter-clockwise exactly when the
-                        // file's transform reverses orientation (the y flip reverses it once).
-                        let ccw = sweep != det_positive;
-                        if let Some(arc) = arc_from_endpoints(a, b, radius, large_arc, ccw) {
-                            pieces.push(Piece::Arc(arc));
-                        }
-                    }
-                    cur = p;
-                }
-                PathSegment::CurveTo {
-                    abs,
-                    x1,
-                    y1,
-                    x2,
-                    y2,
-                    x,
-                    y,
-                } => {
-                    let c1 = rel(abs, DVec2::new(x1, y1), cur);
-                    let c2 = rel(abs, DVec2::new(x2, y2), cur);
-                    let p = rel(abs, DVec2::new(x, y), cur);
-                    let cmd = if abs { "C" } else { "c" };
-                    self.curve(&mut pieces, &who, t, [cur, c1, c2, p], cmd, &d_error)?;
-                    (cur, control) = (p, Control::Cubic(c2));
-                    continue;
-                }
-                PathSegment::SmoothCurveTo { abs, x2, y2, x, y } => {
-                    // The first handle mirrors the last one of a cubic just before.
-                    let c1 = match control {
-                        Control::Cubic(c) => cur * 2.0 - c,
-                        _ => cur,
-                    };
-                    let c2 = rel(abs, DVec2::new(x2, y2), cur);
-                    let p = rel(abs, DVec2::new(x, y), cur);
-                    let cmd = if abs { "S" } else { "s" };
-                    self.curve(&mut pieces, &who, t, [cur, c1, c2, p], cmd, &d_error)?;
-                    (cur, control) = (p, Control::Cubic(c2));
-                    continue;
-                }
-                PathSegment::Quadratic { abs, x1, y1, x, y } => {
-                    let c = rel(abs, DVec2::new(x1, y1), cur);
-                    let p = rel(abs, DVec2::new(x, y), cur);
-                    let cmd = if abs { "Q" } else { "q" };
-                    let cubic = Cubic::from_quadratic(cur, c, p).0;
-                    self.curve(&mut pieces, &who, t, cubic, cmd, &d_error)?;
-                    (cur, control) = (p, Control::Quadratic(c));
-                    continue;
-                }
-                PathSegment::SmoothQuadratic { abs, x, y } => {
-                    let c = match control {
-                        Control::Quadratic(c) => cur * 2.0 - c,
-                        _ => cur,
-                    };
-                    let p = rel(abs, DVec2::new(x, y), cur);
-                    let cmd = if abs { "T" } else { "t" };
-                    let cubic = Cubic::from_quadratic(cur, c, p).0;
-                    self.curve(&mut pieces, &who, t, cubic, cmd, &d_error)?;
-                    (cur, control) = (p, Control::Quadratic(c));
-                    continue;
-                }
-            }
-            control = Control::None;
+            pen.control = match self.command(&mut pen, seg, &who, &d_error)? {
+                Some(handle) => handle,
+                None => Control::None,
+            };
         }
+        let mut pieces = pen.pieces;
         if let [Piece::Arc(arc)] = pieces.as_mut_slice() {
             self.recorded_center(node, t, arc)?;
         }
@@ -235,6 +113,170 @@ impl Reader<'_> {
             self.emit(node, g)?;
         }
         Ok(())
+    }
+
+    /// Trace one path command with the pen; a curve command gives back its last handle (which
+    /// a following `S` or `T` mirrors), any other command none.
+    fn command(
+        &self,
+        pen: &mut Pen,
+        seg: PathSegment,
+        who: &str,
+        d_error: &DError,
+    ) -> Result<Option<Control>, Diagnostic> {
+        let cur = pen.cur;
+        let rel = |abs: bool, x: f64, y: f64| {
+            if abs {
+                DVec2::new(x, y)
+            } else {
+                cur + DVec2::new(x, y)
+            }
+        };
+        match seg {
+            PathSegment::MoveTo { abs, x, y } => {
+                pen.cur = rel(abs, x, y);
+                pen.start = pen.cur;
+            }
+            PathSegment::LineTo { abs, x, y } => pen.line_to(rel(abs, x, y)),
+            PathSegment::HorizontalLineTo { abs, x } => {
+                pen.line_to(DVec2::new(if abs { x } else { cur.x + x }, cur.y));
+            }
+            PathSegment::VerticalLineTo { abs, y } => {
+                pen.line_to(DVec2::new(cur.x, if abs { y } else { cur.y + y }));
+            }
+            PathSegment::ClosePath { .. } => {
+                // Relative commands summed in floating point may miss the start by a rounding:
+                // that gap is no side of the figure.
+                let scale = cur.abs().max(pen.start.abs()).max_element();
+                if (cur - pen.start).length() > 1e-12 * scale {
+                    pen.line_to(pen.start);
+                }
+                pen.cur = pen.start;
+            }
+            PathSegment::EllipticalArc {
+                abs,
+                rx,
+                ry,
+                x_axis_rotation,
+                large_arc,
+                sweep,
+                x,
+                y,
+            } => {
+                let to = rel(abs, x, y);
+                let flags = (large_arc, sweep);
+                self.arc_command(pen, to, (rx, ry, x_axis_rotation), flags, who, d_error)?;
+            }
+            PathSegment::CurveTo {
+                abs,
+                x1,
+                y1,
+                x2,
+                y2,
+                x,
+                y,
+            } => {
+                let (c1, c2) = (rel(abs, x1, y1), rel(abs, x2, y2));
+                let cubic = [cur, c1, c2, rel(abs, x, y)];
+                self.curve(pen, cubic, if abs { "C" } else { "c" }, who, d_error)?;
+                return Ok(Some(Control::Cubic(c2)));
+            }
+            PathSegment::SmoothCurveTo { abs, x2, y2, x, y } => {
+                // The first handle mirrors the last one of a cubic just before.
+                let c1 = match pen.control {
+                    Control::Cubic(c) => cur * 2.0 - c,
+                    _ => cur,
+                };
+                let c2 = rel(abs, x2, y2);
+                let cubic = [cur, c1, c2, rel(abs, x, y)];
+                self.curve(pen, cubic, if abs { "S" } else { "s" }, who, d_error)?;
+                return Ok(Some(Control::Cubic(c2)));
+            }
+            PathSegment::Quadratic { abs, x1, y1, x, y } => {
+                let c = rel(abs, x1, y1);
+                let cubic = Cubic::from_quadratic(cur, c, rel(abs, x, y)).0;
+                self.curve(pen, cubic, if abs { "Q" } else { "q" }, who, d_error)?;
+                return Ok(Some(Control::Quadratic(c)));
+            }
+            PathSegment::SmoothQuadratic { abs, x, y } => {
+                let c = match pen.control {
+                    Control::Quadratic(c) => cur * 2.0 - c,
+                    _ => cur,
+                };
+                let cubic = Cubic::from_quadratic(cur, c, rel(abs, x, y)).0;
+                self.curve(pen, cubic, if abs { "T" } else { "t" }, who, d_error)?;
+                return Ok(Some(Control::Quadratic(c)));
+            }
+        }
+        Ok(None)
+    }
+
+    /// An `A` command to `to`: a circular arc in mgr space (the transform must keep the
+    /// ellipse a circle), a line when a radius is zero, nothing when it ends where it starts.
+    fn arc_command(
+        &self,
+        pen: &mut Pen,
+        to: DVec2,
+        (rx, ry, rotation): (f64, f64, f64),
+        (large_arc, sweep): (bool, bool),
+        who: &str,
+        d_error: &DError,
+    ) -> Result<(), Diagnostic> {
+        let (rx, ry) = (rx.abs(), ry.abs());
+        if to == pen.cur {
+            // The SVG rules: an arc to its own start draws nothing ...
+            return Ok(());
+        }
+        if rx == 0.0 || ry == 0.0 {
+            // ... and an arc with a zero radius is a straight line.
+            pen.line_to(to);
+            return Ok(());
+        }
+        let t = pen.t;
+        let Some(radius) = circle_image(t.matrix2, rx, ry, rotation.to_radians()) else {
+            let (ellipse, why) = not_circular_why(t.matrix2, rx, ry);
+            let what = if ellipse {
+                "has an elliptical arc"
+            } else {
+                "has an arc that cannot be read as circular"
+            };
+            return Err(d_error(
+                "mgr::svg::not-circular",
+                format!("{who} {what}: {why}"),
+                "in this path data",
+                "mgr shapes are made of lines and circular arcs: give `A` equal radii and use \
+                 only translations, rotations, reflections and uniform scales",
+            ));
+        };
+        let (a, b) = (to_mgr(t, pen.cur), to_mgr(t, to));
+        // In mgr space (y up) sweep flag 1 is counter-clockwise exactly when the file's
+        // transform reverses orientation (the y flip reverses it once).
+        let ccw = sweep != (t.matrix2.determinant() > 0.0);
+        if let Some(arc) = arc_from_endpoints(a, b, radius, large_arc, ccw) {
+            pen.pieces.push(Piece::Arc(arc));
+        }
+        pen.cur = to;
+        Ok(())
+    }
+}
+
+/// A diagnostic on the path data: code, message, label, help.
+type DError<'a> = dyn Fn(&'static str, String, &str, &str) -> Diagnostic + 'a;
+
+/// Where a path's tracing stands: the pieces so far (in mgr space), the current point and the
+/// subpath's start (in the file's user space), the handle `S`/`T` mirror, and the transform.
+struct Pen {
+    pieces: Vec<Piece>,
+    cur: DVec2,
+    start: DVec2,
+    control: Control,
+    t: DAffine2,
+}
+
+impl Pen {
+    fn line_to(&mut self, p: DVec2) {
+        push_segment(&mut self.pieces, self.t, self.cur, p);
+        self.cur = p;
     }
 }
 
@@ -259,13 +301,13 @@ impl Reader<'_> {
     /// tolerance, else refused.
     fn curve(
         &self,
-        pieces: &mut Vec<Piece>,
-        who: &str,
-        t: DAffine2,
+        pen: &mut Pen,
         points: [DVec2; 4],
         cmd: &str,
-        d_error: &dyn Fn(&'static str, String, &str, &str) -> Diagnostic,
+        who: &str,
+        d_error: &DError,
     ) -> Result<(), Diagnostic> {
+        let t = pen.t;
         let c = Cubic(points.map(|p| to_mgr(t, p)));
         let (lo, hi) =
             c.0.iter()
@@ -294,7 +336,8 @@ impl Reader<'_> {
                 "give a larger fitting tolerance",
             ),
         })?;
-        crate::io::arcs::push_fitted(pieces, c.0[0], c.0[3], &fitted);
+        crate::io::arcs::push_fitted(&mut pen.pieces, c.0[0], c.0[3], &fitted);
+        pen.cur = points[3];
         Ok(())
     }
 }
