@@ -135,7 +135,11 @@ impl Builtin {
                 }
             })
             .collect();
-        let dots = if self.variadic { ", ..." } else { "" };
+        let dots = match (self.variadic, ps.is_empty()) {
+            (false, _) => "",
+            (true, true) => "...",
+            (true, false) => ", ...",
+        };
         format!("{}({}{})", self.name, ps.join(", "), dots)
     }
 }
@@ -431,5 +435,21 @@ pub fn to_shape(v: &Value) -> Option<Arc<Shape>> {
         Value::Shape(s) => Some(s.clone()),
         Value::Point(p) => Some(Arc::new(Shape::from_elements([Element::point(*p)]))),
         _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lookup;
+
+    #[test]
+    fn signatures_name_every_parameter_and_the_variadic_tail() {
+        let sig = |name| lookup(name).map(|b| b.signature());
+        assert_eq!(sig("print").as_deref(), Some("print(...)"));
+        let circle = sig("circle").unwrap_or_default();
+        assert!(
+            circle.starts_with("circle(") && !circle.contains("(,"),
+            "{circle}"
+        );
     }
 }
