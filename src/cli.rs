@@ -596,3 +596,55 @@ pub fn explore_derive(req: &crate::explore::DeriveRequest, color: bool) -> ExitC
         Err(diags) => exit(report(&diags, color)),
     }
 }
+
+/// `mgr restore`: a carved surface back to its making; the program, the report, the residual
+/// picture and the G-code written into `out`.
+pub fn restore(surface: &Path, out: &Path, res: f64, color: bool) -> ExitCode {
+    match restore_inner(surface, out, res) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(d) => exit(report(&[d], color)),
+    }
+}
+
+fn restore_inner(surface: &Path, out: &Path, res: f64) -> Result<(), Diagnostic> {
+    use crate::restore;
+    let seen = restore::input::read(surface, res)?;
+    let name = surface
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "a surface".into());
+    let r = restore::restore(seen, &format!("`{name}`"), crate::memory::limit() as u64)?;
+    let write = |file: &str, bytes: &[u8]| -> Result<(), Diagnostic> {
+        let path = out.join(file);
+        std::fs::write(&path, bytes).map_err(|e| {
+            Diagnostic::error(
+                "mgr::restore::write",
+                format!("cannot write `{}`: {e}", path.display()),
+            )
+        })?;
+        eprintln!("wrote {}", path.display());
+        Ok(())
+    };
+    std::fs::create_dir_all(out).map_err(|e| {
+        Diagnostic::error(
+            "mgr::restore::write",
+            format!("cannot create `{}`: {e}", out.display()),
+        )
+    })?;
+    write("restored.mgr", r.program.as_bytes())?;
+    let text = restore::report::text(&r);
+    print!("{text}");
+    write("restore-report.txt", text.as_bytes())?;
+    let scale = (3.0 * r.seen.res).max(0.3);
+    write(
+        "restore-residual.png",
+        &restore::report::residual_png(&r.seen, &r.remade, scale)?,
+    )?;
+    // The program's own emits: the layout's pictures and the job's G-code.
+    let file = SourceFile::new("restored.mgr", r.program.clone());
+    let outcome = eval::run_source(&file, Loader::default());
+    for w in output::write_emits(&outcome.emits, out)? {
+        eprintln!("wrote {}", w.display());
+    }
+    Ok(())
+}

@@ -20,6 +20,7 @@ pub mod output;
 pub mod place;
 pub mod render;
 pub mod repl;
+pub mod restore;
 pub mod rules;
 pub mod shape;
 pub mod stone;

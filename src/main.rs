@@ -229,6 +229,21 @@ enum Command {
         #[arg(long)]
         serve: Option<String>,
     },
+    /// Restore a carved stone's making from its surface: levels, grooves and their tools,
+    /// depths, the layout (on a circular grid when one fits, completed by its symmetry where
+    /// parts are missing), the cut order; writes `restored.mgr`, a report, a residual picture
+    /// and the G-code that remakes it.
+    Restore {
+        /// The surface: a height map `.npy` (with its `.json` beside it, as `mgr sim
+        /// --heightmap` writes; NaN where missing) or a binary `.stl` of a flat stone.
+        surface: PathBuf,
+        /// The folder to write into (created if missing).
+        #[arg(long, short, default_value = "restored")]
+        out: PathBuf,
+        /// Column width for an STL, in mm.
+        #[arg(long, default_value_t = 0.2, allow_hyphen_values = true, value_parser = positive_mm)]
+        resolution: f64,
+    },
     /// Explore derivations: define shapes and rules, list and picture matches, apply, undo, save.
     Repl {
         /// A `.mgr` program to load first; the last shape it emits starts the derivation.
@@ -449,6 +464,11 @@ fn main() -> ExitCode {
                 color,
             }),
             Command::Lsp => mgr::lsp::serve(),
+            Command::Restore {
+                surface,
+                out,
+                resolution,
+            } => cli::restore(&surface, &out, resolution, color),
             Command::Sim {
                 gcode,
                 stock,

@@ -18,6 +18,7 @@ const LAYERS: &[&[&str]] = &[
     &["place"],
     &["making"],
     &["eval"],
+    &["restore"],
     &["output", "assist"],
     &["explore"],
     &["host"],

@@ -21,18 +21,40 @@ pub(super) fn union(parent: &mut [usize], a: usize, b: usize) {
     }
 }
 
+/// One run of one loop, as the merging sees it.
+struct Item {
+    lp: usize,
+    run: usize,
+    curve: Curve,
+    /// Ends of the fitted run (on its own carrier).
+    a: DVec2,
+    b: DVec2,
+    moments: Moments,
+    weight: f64,
+}
+
 /// Give runs on one carrier (within `tol`) one common carrier (pass 4); returns the carriers.
 pub(super) fn merge_carriers(loops: &mut [Loop], ft: &FitTol) -> Vec<Curve> {
-    struct Item {
-        lp: usize,
-        run: usize,
-        curve: Curve,
-        /// Ends of the fitted run (on its own carrier).
-        a: DVec2,
-        b: DVec2,
-        moments: Moments,
-        weight: f64,
+    let items = items_of(loops);
+    let mut parent: Vec<usize> = (0..items.len()).collect();
+    union_lines(&items, &mut parent, ft);
+    union_circles(&items, &mut parent, ft);
+    let (carriers, carrier_of_root) = common_carriers(&items, &mut parent);
+    for (i, it) in items.iter().enumerate() {
+        let r = find(&mut parent, i);
+        let k = carrier_of_root[r];
+        let run = &mut loops[it.lp].runs[it.run];
+        run.carrier = k;
+        run.curve = carriers[k];
     }
+    for lp in loops.iter_mut() {
+        fuse_neighbours(lp);
+    }
+    carriers
+}
+
+/// Every run of every loop with its ends, moments and weight.
+fn items_of(loops: &[Loop]) -> Vec<Item> {
     let mut items: Vec<Item> = Vec::new();
     for (li, lp) in loops.iter().enumerate() {
         for (ri, run) in lp.runs.iter().enumerate() {
@@ -60,8 +82,12 @@ pub(super) fn merge_carriers(loops: &mut [Loop], ft: &FitTol) -> Vec<Curve> {
             });
         }
     }
-    let mut parent: Vec<usize> = (0..items.len()).collect();
-    // Lines, by direction angle in [0, π).
+    items
+}
+
+/// Lines whose ends lie within `tol` of each other's carrier joined, found by direction angle
+/// in [0, π) (directions near π meet those near 0).
+fn union_lines(items: &[Item], parent: &mut [usize], ft: &FitTol) {
     let mut lines: Vec<(f64, usize)> = items
         .iter()
         .enumerate()
@@ -81,30 +107,31 @@ pub(super) fn merge_carriers(loops: &mut [Loop], ft: &FitTol) -> Vec<Curve> {
         }
         _ => false,
     };
-    let nl = lines.len();
-    for s in 0..nl {
+    for s in 0..lines.len() {
         let (ts, i) = lines[s];
         for &(tt, j) in &lines[s + 1..] {
             if tt - ts > MERGE_ANGLE {
                 break;
             }
             if same_line(&items[i], &items[j]) {
-                union(&mut parent, i, j);
+                union(parent, i, j);
             }
         }
-        // Directions near π meet those near 0.
         if ts > PI - MERGE_ANGLE {
             for &(tt, j) in &lines[..s] {
                 if tt + PI - ts > MERGE_ANGLE {
                     break;
                 }
                 if same_line(&items[i], &items[j]) {
-                    union(&mut parent, i, j);
+                    union(parent, i, j);
                 }
             }
         }
     }
-    // Circles, by centre x.
+}
+
+/// Circles with centres and radii within `tol` joined, found by centre x.
+fn union_circles(items: &[Item], parent: &mut [usize], ft: &FitTol) {
     let mut circles: Vec<(f64, usize)> = items
         .iter()
         .enumerate()
@@ -124,17 +151,21 @@ pub(super) fn merge_carriers(loops: &mut [Loop], ft: &FitTol) -> Vec<Curve> {
                 (items[i].curve, items[j].curve)
             {
                 if (ci - cj).length() <= ft.tol && (ri - rj).abs() <= ft.tol {
-                    union(&mut parent, i, j);
+                    union(parent, i, j);
                 }
             }
         }
     }
-    // One carrier per root, from all its members.
+}
+
+/// One carrier per root, fitted to all its members (lines from their summed moments, circles
+/// as weighted means); with the carrier of each root.
+fn common_carriers(items: &[Item], parent: &mut [usize]) -> (Vec<Curve>, Vec<usize>) {
     let mut carrier_of_root = vec![usize::MAX; items.len()];
     let mut carriers: Vec<Curve> = Vec::new();
     let mut members: Vec<Vec<usize>> = Vec::new();
     for (i, item) in items.iter().enumerate() {
-        let r = find(&mut parent, i);
+        let r = find(parent, i);
         if carrier_of_root[r] == usize::MAX {
             carrier_of_root[r] = carriers.len();
             carriers.push(item.curve);
@@ -171,28 +202,22 @@ pub(super) fn merge_carriers(loops: &mut [Loop], ft: &FitTol) -> Vec<Curve> {
             }
         }
     }
-    for (i, it) in items.iter().enumerate() {
-        let r = find(&mut parent, i);
-        let k = carrier_of_root[r];
-        let run = &mut loops[it.lp].runs[it.run];
-        run.carrier = k;
-        run.curve = carriers[k];
-    }
-    // Neighbouring runs of a loop on one carrier are one run.
-    for lp in loops.iter_mut() {
-        let mut runs: Vec<RunFit> = Vec::with_capacity(lp.runs.len());
-        for run in lp.runs.drain(..) {
-            match runs.last_mut() {
-                Some(last) if last.carrier == run.carrier => last.hi += run.hi - run.lo,
-                _ => runs.push(run),
-            }
+    (carriers, carrier_of_root)
+}
+
+/// Neighbouring runs of a loop on one carrier made one run (across the start too).
+fn fuse_neighbours(lp: &mut Loop) {
+    let mut runs: Vec<RunFit> = Vec::with_capacity(lp.runs.len());
+    for run in lp.runs.drain(..) {
+        match runs.last_mut() {
+            Some(last) if last.carrier == run.carrier => last.hi += run.hi - run.lo,
+            _ => runs.push(run),
         }
-        if runs.len() >= 2 && runs[0].carrier == runs[runs.len() - 1].carrier {
-            let first = runs.remove(0);
-            let l = runs.len() - 1;
-            runs[l].hi += first.hi - first.lo;
-        }
-        lp.runs = runs;
     }
-    carriers
+    if runs.len() >= 2 && runs[0].carrier == runs[runs.len() - 1].carrier {
+        let first = runs.remove(0);
+        let l = runs.len() - 1;
+        runs[l].hi += first.hi - first.lo;
+    }
+    lp.runs = runs;
 }

@@ -91,6 +91,19 @@ pub(super) fn clean(pts: &[DVec2], eps: f64) -> Vec<DVec2> {
 
 /// Read one loop into runs (passes 1–3 of the module notes); `None` for a degenerate loop.
 pub(super) fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
+    let (mut lp, rmax) = break_candidates(raw, ft)?;
+    let line_to = line_reach(&lp, ft);
+    let pieces = fewest_runs(&lp, &line_to, ft, rmax);
+    let runs = fitted_runs(&lp, &pieces);
+    lp.runs = joined_across_start(&lp, runs, ft);
+    refine_runs(&mut lp, ft);
+    Some(lp)
+}
+
+/// Pass 1: the loop cleaned and densified, its simplified vertices (where runs may break), the
+/// points numbered from the start of the longest simplified step, the turns at the vertices and
+/// the prefix moments; with the largest radius an arc of it may have.
+fn break_candidates(raw: &[DVec2], ft: &FitTol) -> Option<(Loop, f64)> {
     let pts = clean(raw, 1e-9 * ft.tol.max(f64::MIN_POSITIVE));
     if pts.len() < 3 {
         return None;
@@ -141,10 +154,14 @@ pub(super) fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
         acc.add_segment(lp.pt(i) - lp.origin, lp.pt(i + 1) - lp.origin);
         lp.prefix.push(acc);
     }
+    Some((lp, rmax))
+}
 
-    // Where a line from each vertex can reach (two pointers: a line that fits from k to j
-    // fits from k + 1 to j), looking past a vertex or two that fail (a staircase's jog can
-    // spoil one end); and every vertex an arc from each vertex can end at.
+/// Where a line from each vertex can reach (two pointers: a line that fits from k to j fits
+/// from k + 1 to j), looking past a vertex or two that fail (a staircase's jog can spoil one
+/// end).
+fn line_reach(lp: &Loop, ft: &FitTol) -> Vec<usize> {
+    let m = lp.verts.len();
     let mut line_to = vec![0usize; m];
     let mut reach = 1;
     for (k, to) in line_to.iter_mut().enumerate() {
@@ -159,68 +176,75 @@ pub(super) fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
         *to = jl;
         reach = jl;
     }
-    // The ends an arc from vertex k can reach, from `floor` on. Kåsa's sums grow with the arc:
-    // each candidate end costs a solve and a check.
+    line_to
+}
+
+/// The ends an arc from vertex k can reach, from `floor` on, with the radius of each. Kåsa's
+/// sums grow with the arc: each candidate end costs a solve and a check.
+fn arc_ends(lp: &Loop, k: usize, floor: usize, ft: &FitTol, rmax: f64) -> Vec<(usize, f64)> {
+    let m = lp.verts.len();
     let half = FitTol {
         tol: 0.5 * ft.tol,
         ..*ft
     };
-    let arc_ends = |k: usize, floor: usize| -> Vec<(usize, f64)> {
-        let mut ends = Vec::new();
-        let first = floor.max(k + 2);
-        if first > m {
-            return ends;
-        }
-        let mut kasa = Kasa::new(lp.pt(lp.vert(k)));
-        for i in lp.vert(k)..lp.vert(first - 1) {
+    let mut ends = Vec::new();
+    let first = floor.max(k + 2);
+    if first > m {
+        return ends;
+    }
+    let mut kasa = Kasa::new(lp.pt(lp.vert(k)));
+    for i in lp.vert(k)..lp.vert(first - 1) {
+        kasa.add(lp.pt(i));
+    }
+    let mut last = first - 1;
+    let mut j = first;
+    while j <= m && j <= last + LOOKAHEAD {
+        for i in lp.vert(j - 1)..lp.vert(j) {
             kasa.add(lp.pt(i));
         }
-        let mut last = first - 1;
-        let mut j = first;
-        while j <= m && j <= last + LOOKAHEAD {
-            for i in lp.vert(j - 1)..lp.vert(j) {
-                kasa.add(lp.pt(i));
-            }
-            let (lo, hi) = (lp.vert(k), lp.vert(j));
-            let mut with_end = kasa.clone();
-            with_end.add(lp.pt(hi));
-            let mut fit = with_end.solve();
-            // Kåsa's fit is biased on short arcs: polish it there, and where it misses
-            // narrowly.
-            if let Some((c, r)) = fit {
-                // Not for what is plainly a line (a huge circle, or one that hardly bends).
-                let bends = r <= 2.0 * rmax && {
-                    let (u, v) = (lp.pt(lo) - c, lp.pt(hi) - c);
-                    let chord = u.perp_dot(v).atan2(u.dot(v)).abs();
-                    hi - lo > lp.n() / 2 || arc_enough(r, chord, &half)
+        let (lo, hi) = (lp.vert(k), lp.vert(j));
+        let mut with_end = kasa.clone();
+        with_end.add(lp.pt(hi));
+        let mut fit = with_end.solve();
+        // Kåsa's fit is biased on short arcs: polish it there, and where it misses narrowly.
+        if let Some((c, r)) = fit {
+            // Not for what is plainly a line (a huge circle, or one that hardly bends).
+            let bends = r <= 2.0 * rmax && {
+                let (u, v) = (lp.pt(lo) - c, lp.pt(hi) - c);
+                let chord = u.perp_dot(v).atan2(u.dot(v)).abs();
+                hi - lo > lp.n() / 2 || arc_enough(r, chord, &half)
+            };
+            let miss = lp.max_distance(&Curve::Circle { c, r }, lo, hi);
+            if bends && miss <= 2.0 * ft.tol && (miss > ft.tol || hi - lo <= POLISH_POINTS) {
+                fit = match lp.fit_circle(lo, hi, false) {
+                    Some(Curve::Circle { c, r }) => Some((c, r)),
+                    _ => None,
                 };
-                let miss = lp.max_distance(&Curve::Circle { c, r }, lo, hi);
-                if bends && miss <= 2.0 * ft.tol && (miss > ft.tol || hi - lo <= POLISH_POINTS) {
-                    fit = match lp.fit_circle(lo, hi, false) {
-                        Some(Curve::Circle { c, r }) => Some((c, r)),
-                        _ => None,
-                    };
-                }
             }
-            if let Some((c, r)) = fit {
-                if lp.arc_over(k, j, c, r, ft, rmax) {
-                    ends.push((j, r));
-                    last = j;
-                }
-            }
-            j += 1;
         }
-        ends
-    };
-    // The fewest runs from vertex 0 round to vertex m. A line costs 1; an arc costs a little
-    // more, so lines win a tie, unless it leaves and ends the way the loop runs on either side
-    // (a tool's round corner, which at the tolerance two or three lines may cover as well) —
-    // a blunted sharp corner is then a short step and a line, not an arc.
-    //
-    // An arc from a vertex inside an arc already found (from a start no dearer) lies on the same
-    // circle, so only its ends beyond that one's can help: `cover` skips the rest, which keeps
-    // a big circle from being fitted again from each of its vertices.
+        if let Some((c, r)) = fit {
+            if lp.arc_over(k, j, c, r, ft, rmax) {
+                ends.push((j, r));
+                last = j;
+            }
+        }
+        j += 1;
+    }
+    ends
+}
+
+/// Pass 2: the fewest runs from vertex 0 round to vertex m, as `(from, to, is_arc)` vertex
+/// ranges. A line costs 1; an arc costs a little more, so lines win a tie, unless it leaves and
+/// ends the way the loop runs on either side (a tool's round corner, which at the tolerance two
+/// or three lines may cover as well) — a blunted sharp corner is then a short step and a line,
+/// not an arc.
+///
+/// An arc from a vertex inside an arc already found (from a start no dearer) lies on the same
+/// circle, so only its ends beyond that one's can help: `cover` skips the rest, which keeps a
+/// big circle from being fitted again from each of its vertices.
+fn fewest_runs(lp: &Loop, line_to: &[usize], ft: &FitTol, rmax: f64) -> Vec<(usize, usize, bool)> {
     const NONE: usize = usize::MAX;
+    let m = lp.verts.len();
     let mut best = vec![(f64::INFINITY, NONE, false); m + 1];
     best[0] = (0.0, NONE, false);
     let mut cover: Option<(f64, usize)> = None;
@@ -238,7 +262,7 @@ pub(super) fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
             Some((cost, end)) if cost <= here && end > k => end + 1,
             _ => 0,
         };
-        let ends = arc_ends(k, floor);
+        let ends = arc_ends(lp, k, floor, ft, rmax);
         if let Some(&(far, _)) = ends.last() {
             if cover.is_none_or(|(cost, end)| far > end || here < cost) {
                 cover = Some((here, far));
@@ -263,8 +287,13 @@ pub(super) fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
         j = k;
     }
     pieces.reverse();
+    pieces
+}
+
+/// Each chosen piece fitted (trimmed where it has points enough) to its line or circle.
+fn fitted_runs(lp: &Loop, pieces: &[(usize, usize, bool)]) -> Vec<RunFit> {
     let mut runs: Vec<RunFit> = Vec::new();
-    for (k, j, arc) in pieces {
+    for &(k, j, arc) in pieces {
         let (lo, hi) = (lp.vert(k), lp.vert(j));
         let curve = if arc {
             lp.fit_circle(lo, hi, true)
@@ -281,35 +310,38 @@ pub(super) fn read_loop(raw: &[DVec2], ft: &FitTol) -> Option<Loop> {
             });
         }
     }
-    // Join the last run and the first across the start when one curve fits both.
-    if runs.len() >= 2 {
-        let (first, last) = (runs[0], runs[runs.len() - 1]);
-        let (lo, hi) = (last.lo, first.hi + n);
-        let fits = |c: &Curve| lp.within(c, lo, hi, ft.tol);
-        let joined = match (first.curve, last.curve) {
-            (Curve::Line { .. }, Curve::Line { .. }) => lp
-                .line_within(lo, hi, ft.tol)
-                .and(lp.fit_line(lo, hi, true)),
-            (Curve::Circle { .. }, Curve::Circle { .. }) => lp
-                .fit_circle(lo, hi, false)
-                .filter(fits)
-                .and(lp.fit_circle(lo, hi, true)),
-            _ => None,
-        };
-        if let Some(curve) = joined {
-            runs.remove(0);
-            let l = runs.len() - 1;
-            runs[l] = RunFit {
-                curve,
-                lo,
-                hi,
-                carrier: 0,
-            };
-        }
+    runs
+}
+
+/// The last run and the first joined across the start when one curve fits both.
+fn joined_across_start(lp: &Loop, mut runs: Vec<RunFit>, ft: &FitTol) -> Vec<RunFit> {
+    if runs.len() < 2 {
+        return runs;
     }
-    lp.runs = runs;
-    refine_runs(&mut lp, ft);
-    Some(lp)
+    let (first, last) = (runs[0], runs[runs.len() - 1]);
+    let (lo, hi) = (last.lo, first.hi + lp.n());
+    let fits = |c: &Curve| lp.within(c, lo, hi, ft.tol);
+    let joined = match (first.curve, last.curve) {
+        (Curve::Line { .. }, Curve::Line { .. }) => lp
+            .line_within(lo, hi, ft.tol)
+            .and(lp.fit_line(lo, hi, true)),
+        (Curve::Circle { .. }, Curve::Circle { .. }) => lp
+            .fit_circle(lo, hi, false)
+            .filter(fits)
+            .and(lp.fit_circle(lo, hi, true)),
+        _ => None,
+    };
+    if let Some(curve) = joined {
+        runs.remove(0);
+        let l = runs.len() - 1;
+        runs[l] = RunFit {
+            curve,
+            lo,
+            hi,
+            carrier: 0,
+        };
+    }
+    runs
 }
 
 /// The loop with steps longer than `step` divided evenly, so that fits see every stretch.

@@ -1,0 +1,343 @@
+//! Restoration: from a carved surface back to its making, and the job that remakes it.
+//!
+//! The passes, in order (each its own file):
+//! 1. `input`: the surface as a height map (an `.npy` with its sidecar, or an STL rasterised);
+//!    missing parts are NaN.
+//! 2. `levels`: the noise, and the depths of the groove bottoms (the lowest points, clustered).
+//! 3. `grooves`: per level, a section just above its bottom; the grooves' walls in it paired
+//!    into centre carriers, and each carrier's extent where the surface along it is at the level.
+//! 4. `tools`: per level, cross-sections across the centres fitted by a flat end mill, a V-bit or
+//!    a ball, which gives the depth too; extents read again knowing the tool's round end.
+//! 5. `symmetry`: where parts are missing, the layout's rotation read from the rest and the
+//!    layout completed by it.
+//! 6. `layout`: passes at a distance m on both sides of a line paired into the line; `grid`:
+//!    circles snapped to an n-fold circular grid.
+//! 7. `order`: the phases, deepest and widest first.
+//! 8. `program`: the `.mgr` program; it is run and simulated (the simulator in the loop), each
+//!    phase's depth corrected by what its bottom misses, and run again.
+//! 9. `report`: RMS and maximum deviation, per phase, and the residual picture.
+//!
+//! Tolerances are in columns of the map: what the surface can tell.
+
+pub mod grid;
+pub mod grooves;
+pub mod input;
+pub mod layout;
+pub mod levels;
+pub mod order;
+pub mod program;
+pub mod report;
+pub mod symmetry;
+pub mod tools;
+
+use glam::DVec2;
+
+use crate::diag::{Diagnostic, SourceFile};
+use crate::eval::{Loader, Value};
+use crate::making::Making;
+use crate::stone::sim::{self, SimOptions};
+use crate::stone::Stone;
+use crate::toolpath::ir::Toolpath;
+use input::HeightMap;
+use report::Deviation;
+use tools::{Piece, ToolFit};
+
+/// One phase of the restored making: a level, its tool, and the centre lines cut to it.
+#[derive(Debug, Clone)]
+pub struct Group {
+    pub number: u32,
+    pub depth: f64,
+    pub tool: ToolFit,
+    /// Centre lines engraved on the line.
+    pub pieces: Vec<Piece>,
+    /// Lines engraved at `distance` on both sides.
+    pub paired: Vec<Piece>,
+    pub distance: f64,
+    pub grid: Option<grid::GridFit>,
+}
+
+/// What restoration found and how well it remakes the stone.
+pub struct Restoration {
+    pub seen: HeightMap,
+    pub noise: f64,
+    pub levels: Vec<f64>,
+    pub groups: Vec<Group>,
+    pub symmetry: Option<symmetry::Symmetry>,
+    pub program: String,
+    /// The job the program makes.
+    pub job: Toolpath,
+    /// The remade surface, column by column.
+    pub remade: Vec<f32>,
+    pub deviation: Deviation,
+    pub per_phase: Vec<(u32, Deviation)>,
+    pub simulations: usize,
+    pub corrections: Vec<f64>,
+}
+
+impl Restoration {
+    /// All centre lines of all phases, as one shape (grids drawn as their circles).
+    pub fn layout(&self) -> crate::shape::Shape {
+        let mut pieces = Vec::new();
+        for g in &self.groups {
+            pieces.extend(g.pieces.iter().copied());
+            pieces.extend(g.paired.iter().copied());
+            if let Some(gr) = g.grid {
+                pieces.extend(grid_pieces(&gr));
+            }
+        }
+        layout::shape_of(&pieces)
+    }
+}
+
+fn grid_pieces(g: &grid::GridFit) -> Vec<Piece> {
+    let tau = std::f64::consts::TAU;
+    let circle = |c: DVec2| Piece {
+        carrier: grooves::Carrier::Circle { c, r: g.radius },
+        lo: 0.0,
+        hi: tau,
+    };
+    let mut out = vec![circle(g.centre)];
+    for k in 0..g.n {
+        let a = g.angle + tau * k as f64 / g.n as f64;
+        out.push(circle(g.centre + g.radius * DVec2::new(a.cos(), a.sin())));
+    }
+    out
+}
+
+/// Restore a surface; `source` names it in the program and the report.
+pub fn restore(seen: HeightMap, source: &str, memory: u64) -> Result<Restoration, Diagnostic> {
+    let res = seen.res;
+    let sm = levels::smoothed(&seen);
+    let noise = levels::noise(&seen, &sm);
+    let depths = levels::groove_depths(&seen, &sm, noise);
+    let stone = seen.to_stone(memory)?;
+    let tol = (2.0 * res).max(0.3);
+    // Centre carriers per level, deepest first.
+    let mut found: Vec<(f64, Vec<grooves::Centre>, f64)> = Vec::new();
+    for (k, &d) in depths.iter().enumerate() {
+        let next = depths.get(k + 1).copied().unwrap_or(0.0);
+        let delta = (0.5 * (d - next)).min(0.5 * d);
+        let tol_d = (0.25f64)
+            .max(5.0 * noise)
+            .max(0.1 * d)
+            .min(0.45 * (d - next));
+        found.push((
+            d,
+            grooves::centres(&stone, &seen, -(d - delta), 30.0),
+            tol_d,
+        ));
+    }
+    drop(stone);
+    let first_pieces = |d: f64, cs: &[grooves::Centre], tol_d: f64, overrun: f64| -> Vec<Piece> {
+        let mut out = Vec::new();
+        for c in cs {
+            for (lo, hi) in grooves::extents(&seen, &c.carrier, d, tol_d, overrun) {
+                layout::add_piece(
+                    &mut out,
+                    Piece {
+                        carrier: c.carrier,
+                        lo,
+                        hi,
+                    },
+                    tol,
+                );
+            }
+        }
+        out
+    };
+    let rough: Vec<Vec<Piece>> = found
+        .iter()
+        .map(|(d, cs, t)| first_pieces(*d, cs, *t, 0.0))
+        .collect();
+    let mut groups: Vec<Group> = Vec::new();
+    for (k, (d, cs, tol_d)) in found.iter().enumerate() {
+        if rough[k].is_empty() {
+            continue;
+        }
+        let half = cs.iter().fold(0.0f64, |m, c| m.max(c.half));
+        let others: Vec<Piece> = rough
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != k)
+            .flat_map(|(_, p)| p.iter().copied())
+            .collect();
+        let samples = tools::profile_samples(
+            &seen,
+            &rough[k],
+            &others,
+            3.0 * half + 3.0 * res + 0.1 * d,
+            2.0 * half + 2.0 * res + 0.2 * d,
+            0.1 + 4.0 * noise,
+        );
+        let Some((tool, depth)) = tools::fit_tool(&samples, *d, res) else {
+            continue;
+        };
+        let pieces = first_pieces(depth, cs, *tol_d, tool.overrun(*tol_d));
+        groups.push(Group {
+            number: 0,
+            depth,
+            tool,
+            pieces,
+            paired: Vec::new(),
+            distance: 0.0,
+            grid: None,
+        });
+    }
+    // Symmetry: about the centre of the largest grid-like circle set, or the middle of the map.
+    let mut centres = vec![DVec2::new(0.5 * seen.width(), 0.5 * seen.depth())];
+    for g in &groups {
+        if let (Some(gr), _) = grid::snap(&g.pieces, tol) {
+            centres.insert(0, gr.centre);
+        }
+    }
+    let all: Vec<Piece> = groups
+        .iter()
+        .flat_map(|g| g.pieces.iter().copied())
+        .collect();
+    let symmetry = symmetry::find(&seen, &all, &centres, tol);
+    if let (Some(sy), true) = (symmetry, seen.missing_fraction() > 0.0) {
+        for g in &mut groups {
+            g.pieces = symmetry::complete(&g.pieces, &sy, tol);
+        }
+    }
+    for g in &mut groups {
+        let w = g.tool.width(g.depth);
+        let (paired, m, single) = layout::pairs_at_distance(&seen, &g.pieces, 0.45 * w, 1.5 * w);
+        if !paired.is_empty() && paired.len() * 2 >= single.len() {
+            g.paired = paired;
+            g.distance = m;
+            g.pieces = single;
+        }
+        let (gr, rest) = grid::snap(&g.pieces, tol);
+        g.grid = gr;
+        g.pieces = rest;
+    }
+    let keys: Vec<(f64, ToolFit)> = groups.iter().map(|g| (g.depth, g.tool)).collect();
+    let order = order::order(&keys);
+    let mut groups: Vec<Group> = order.iter().map(|&i| groups[i].clone()).collect();
+    for (i, g) in groups.iter_mut().enumerate() {
+        g.number = i as u32 + 1;
+    }
+    let stock = (
+        seen.width(),
+        seen.depth(),
+        seen.thickness,
+        seen.material.as_str(),
+    );
+    // The simulator in the loop: each phase's depth corrected by what its bottom misses.
+    let mut simulations = 0;
+    let mut corrections = vec![0.0; groups.len()];
+    let mut program = program::write(source, stock, &groups, res);
+    let (mut job, mut remade, mut phase_of) = remake(&program, &seen, memory)?;
+    simulations += 1;
+    let mut changed = false;
+    for (g, corr) in groups.iter_mut().zip(corrections.iter_mut()) {
+        let (mut s, mut n) = (0.0, 0usize);
+        for (i, &z) in seen.z.iter().enumerate() {
+            if z.is_finite()
+                && phase_of[i] == g.number
+                && ((-remade[i] as f64) - g.depth).abs() < 0.05
+            {
+                s += (-z as f64) - (-remade[i] as f64);
+                n += 1;
+            }
+        }
+        if n > 20 {
+            let c = s / n as f64;
+            if c.abs() > 0.005 {
+                g.depth += c;
+                *corr = c;
+                changed = true;
+            }
+        }
+    }
+    if changed {
+        // Kept only when the remade stone comes closer.
+        let rms = |r: &[f32]| report::deviations(&seen, r, &phase_of, &[]).0.rms;
+        let before = rms(&remade);
+        let text = program::write(source, stock, &groups, res);
+        let (j2, r2, p2) = remake(&text, &seen, memory)?;
+        simulations += 1;
+        if rms(&r2) < before {
+            (program, job, remade, phase_of) = (text, j2, r2, p2);
+        } else {
+            for (g, c) in groups.iter_mut().zip(corrections.iter_mut()) {
+                g.depth -= *c;
+                *c = 0.0;
+            }
+        }
+    }
+    let phases: Vec<u32> = groups.iter().map(|g| g.number).collect();
+    let (deviation, per_phase) = report::deviations(&seen, &remade, &phase_of, &phases);
+    Ok(Restoration {
+        seen,
+        noise,
+        levels: depths,
+        groups,
+        symmetry,
+        program,
+        job,
+        remade,
+        deviation,
+        per_phase,
+        simulations,
+        corrections,
+    })
+}
+
+/// Run a restored program and simulate its job phase by phase on the map's columns: the job,
+/// the remade surface, and which phase last lowered each column (0: none).
+pub fn remake(
+    program: &str,
+    seen: &HeightMap,
+    memory: u64,
+) -> Result<(Toolpath, Vec<f32>, Vec<u32>), Diagnostic> {
+    let job = job_of(program)?;
+    let mut stone = Stone::new(&job.stock, seen.res, memory)?;
+    let mut before = crate::stone::read::height_field(&stone);
+    let mut phase_of = vec![0u32; before.len()];
+    let mut at = glam::DVec3::new(0.0, 0.0, job.safe_z);
+    let mut numbers: Vec<u32> = job.blocks.iter().map(|b| b.phase).collect();
+    numbers.dedup();
+    for p in numbers {
+        let blocks: Vec<_> = job
+            .blocks
+            .iter()
+            .filter(|b| b.phase == p)
+            .cloned()
+            .collect();
+        let (_, end) =
+            sim::simulate_blocks(&mut stone, &job.tools, &blocks, at, &SimOptions::quiet())?;
+        at = end;
+        let after = crate::stone::read::height_field(&stone);
+        for i in 0..after.len() {
+            if after[i] < before[i] {
+                phase_of[i] = p;
+            }
+        }
+        before = after;
+    }
+    Ok((job, before, phase_of))
+}
+
+/// The job a restored program makes (its emit `restored`).
+pub fn job_of(program: &str) -> Result<Toolpath, Diagnostic> {
+    let file = SourceFile::new("restored.mgr", program.to_string());
+    let outcome = crate::eval::run_source(&file, Loader::default());
+    if let Some(d) = outcome.diagnostics.into_iter().find(Diagnostic::is_error) {
+        return Err(d);
+    }
+    outcome
+        .emits
+        .iter()
+        .find_map(|e| match (&e.name[..], &e.value) {
+            ("restored", Value::Making(m)) => match m.as_ref() {
+                Making::Job(tp) => Some(tp.clone()),
+                _ => None,
+            },
+            _ => None,
+        })
+        .ok_or_else(|| {
+            Diagnostic::error("mgr::restore::program", "the restored program made no job")
+        })
+}

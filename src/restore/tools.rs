@@ -1,0 +1,270 @@
+//! The tool of a level, read from its grooves' cross-sections: profiles sampled across the
+//! centre carriers (away from crossings and ends), fitted by a flat end mill (vertical walls),
+//! a V-bit (walls straight at the half angle) and a ball (walls on a circle); the one that
+//! leaves the least residual wins, the flat one whenever the walls are vertical within a column.
+
+use glam::DVec2;
+
+use super::grooves::Carrier;
+use super::input::HeightMap;
+use super::levels::median;
+
+/// The kind of tool a groove was cut with, and its size.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ToolFit {
+    Flat {
+        diameter: f64,
+    },
+    /// Included angle (radians).
+    V {
+        angle: f64,
+    },
+    Ball {
+        radius: f64,
+    },
+}
+
+impl ToolFit {
+    /// The groove's width at the top for a cut `depth` deep.
+    pub fn width(&self, depth: f64) -> f64 {
+        match *self {
+            ToolFit::Flat { diameter } => diameter,
+            ToolFit::V { angle } => 2.0 * depth * (0.5 * angle).tan(),
+            ToolFit::Ball { radius } => {
+                let h = depth.min(radius);
+                2.0 * (2.0 * radius * h - h * h).max(0.0).sqrt()
+            }
+        }
+    }
+
+    /// How far past a groove's end the bottom stays within `tol` of the level (the tool's
+    /// round end): what an extent read at the bottom is longer than the centre line.
+    pub fn overrun(&self, tol: f64) -> f64 {
+        match *self {
+            ToolFit::Flat { diameter } => 0.5 * diameter,
+            ToolFit::V { angle } => tol * (0.5 * angle).tan(),
+            ToolFit::Ball { radius } => (2.0 * radius * tol - tol * tol).max(0.0).sqrt(),
+        }
+    }
+
+    pub fn describe(&self) -> String {
+        match *self {
+            ToolFit::Flat { diameter } => format!("flat end mill {diameter:.2} mm"),
+            ToolFit::V { angle } => format!("V-bit {:.1}°", angle.to_degrees()),
+            ToolFit::Ball { radius } => format!("ball end mill {:.2} mm", 2.0 * radius),
+        }
+    }
+}
+
+/// A piece of centre line: a carrier and a parameter range on it.
+#[derive(Debug, Clone, Copy)]
+pub struct Piece {
+    pub carrier: Carrier,
+    pub lo: f64,
+    pub hi: f64,
+}
+
+/// Cross-section samples (distance from the centre, depth) of the pieces of one level, every
+/// millimetre along them, out to `reach` each side and on each side only as far as the groove
+/// goes (until the surface comes back to the top); none within `keep_off` of another piece.
+pub fn profile_samples(
+    hm: &HeightMap,
+    mine: &[Piece],
+    others: &[Piece],
+    reach: f64,
+    keep_off: f64,
+    rise: f64,
+) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let step = 0.25 * hm.res;
+    let near_other = |q: DVec2, me: usize| {
+        others
+            .iter()
+            .chain(mine.iter())
+            .enumerate()
+            .any(|(k, o)| k != me + others.len() && within(o, q, keep_off))
+    };
+    for (i, pc) in mine.iter().enumerate() {
+        let len = (pc.hi - pc.lo) * pc.carrier.speed();
+        let count = (len / 1.0).floor() as usize;
+        for j in 1..count {
+            let t = pc.lo + (pc.hi - pc.lo) * j as f64 / count as f64;
+            let along = (t - pc.lo).min(pc.hi - t) * pc.carrier.speed();
+            if along < keep_off {
+                continue;
+            }
+            let (p, n) = (pc.carrier.at(t), pc.carrier.normal(t));
+            if near_other(p, i) {
+                continue;
+            }
+            for side in [1.0, -1.0] {
+                let mut s = 0.0;
+                let mut least = f64::INFINITY;
+                while s <= reach {
+                    let z = hm.z_at(p + n * (side * s));
+                    // Off the map, missing, or going down again into another groove.
+                    if !z.is_finite() || -z > least + rise {
+                        break;
+                    }
+                    least = least.min(-z);
+                    out.push((s, -z));
+                    if -z < 0.02 && s > hm.res {
+                        break;
+                    }
+                    s += step;
+                }
+            }
+        }
+    }
+    out
+}
+
+fn within(pc: &Piece, q: DVec2, d: f64) -> bool {
+    if pc.carrier.distance(q) > d {
+        return false;
+    }
+    let t = pc.carrier.param(q);
+    let (lo, hi) = (pc.lo, pc.hi);
+    let slack = d / pc.carrier.speed();
+    match pc.carrier {
+        Carrier::Line { .. } => t >= lo - slack && t <= hi + slack,
+        Carrier::Circle { .. } => {
+            let tau = std::f64::consts::TAU;
+            [t, t + tau, t - tau]
+                .iter()
+                .any(|&u| u >= lo - slack && u <= hi + slack)
+        }
+    }
+}
+
+/// The tool and the depth that best explain the samples; `None` when there are too few.
+pub fn fit_tool(samples: &[(f64, f64)], level: f64, res: f64) -> Option<(ToolFit, f64)> {
+    let walls: Vec<(f64, f64)> = samples
+        .iter()
+        .copied()
+        .filter(|&(_, z)| z > 0.15 * level && z < 0.85 * level)
+        .collect();
+    if walls.len() < 8 {
+        return None;
+    }
+    // The walls' distance from the centre against the height above the bottom: a flat tool's
+    // does not change with it.
+    let (mut sh, mut sr, mut shh, mut shr) = (0.0, 0.0, 0.0, 0.0);
+    for &(r, z) in &walls {
+        let h = level - z;
+        sh += h;
+        sr += r;
+        shh += h * h;
+        shr += h * r;
+    }
+    let nw = walls.len() as f64;
+    let var = shh - sh * sh / nw;
+    let slope = if var > 1e-12 {
+        (shr - sh * sr / nw) / var
+    } else {
+        0.0
+    };
+    if (slope * level).abs() < 1.5 * res {
+        let mut mid: Vec<f64> = walls
+            .iter()
+            .filter(|&&(_, z)| z > 0.35 * level && z < 0.65 * level)
+            .map(|s| s.0)
+            .collect();
+        if mid.is_empty() {
+            mid = walls.iter().map(|s| s.0).collect();
+        }
+        let half = median(&mut mid);
+        let mut floor: Vec<f64> = samples
+            .iter()
+            .filter(|s| s.0 < half - res)
+            .map(|s| s.1)
+            .collect();
+        let depth = if floor.is_empty() {
+            level
+        } else {
+            median(&mut floor)
+        };
+        return Some((
+            ToolFit::Flat {
+                diameter: 2.0 * half,
+            },
+            depth,
+        ));
+    }
+    // A V: depth = d − k·ρ over the walls (and the bottom, away from its sharp line).
+    let fitting: Vec<(f64, f64)> = samples
+        .iter()
+        .copied()
+        .filter(|&(r, z)| z > 0.1 * level && r > res)
+        .collect();
+    let v = line_fit(&fitting);
+    let ball = ball_fit(&fitting, level);
+    match (v, ball) {
+        (Some((d, k, ev)), Some((r, db, eb))) if eb < 0.8 * ev => {
+            let _ = (d, k);
+            Some((ToolFit::Ball { radius: r }, db))
+        }
+        (Some((d, k, _)), _) if k > 0.0 => Some((
+            ToolFit::V {
+                angle: 2.0 * (1.0 / k).atan(),
+            },
+            d,
+        )),
+        (_, Some((r, db, _))) => Some((ToolFit::Ball { radius: r }, db)),
+        _ => None,
+    }
+}
+
+/// Least squares z = d − k·ρ: `(d, k, rms)`.
+fn line_fit(s: &[(f64, f64)]) -> Option<(f64, f64, f64)> {
+    let n = s.len() as f64;
+    if s.len() < 4 {
+        return None;
+    }
+    let (mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0);
+    for &(x, y) in s {
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        sxy += x * y;
+    }
+    let var = sxx - sx * sx / n;
+    if var <= 1e-12 {
+        return None;
+    }
+    let b = (sxy - sx * sy / n) / var;
+    let a = (sy - b * sx) / n;
+    let rms = (s.iter().map(|&(x, y)| (y - a - b * x).powi(2)).sum::<f64>() / n).sqrt();
+    Some((a, -b, rms))
+}
+
+/// The ball z = d − R + √(R² − ρ²) that fits best: `(R, d, rms)`.
+fn ball_fit(s: &[(f64, f64)], level: f64) -> Option<(f64, f64, f64)> {
+    let rmax = s.iter().fold(0.0f64, |m, p| m.max(p.0));
+    if s.len() < 4 || rmax <= 0.0 {
+        return None;
+    }
+    let cost = |r: f64| {
+        let pts: Vec<f64> = s
+            .iter()
+            .map(|&(x, z)| z + r - (r * r - x * x).max(0.0).sqrt())
+            .collect();
+        let d = pts.iter().sum::<f64>() / pts.len() as f64;
+        let rms = (pts.iter().map(|v| (v - d).powi(2)).sum::<f64>() / pts.len() as f64).sqrt();
+        (d, rms)
+    };
+    let lo = rmax.max(0.5 * level);
+    let (mut a, mut b) = (lo, 20.0 * lo);
+    let g = 0.618_033_988_75;
+    for _ in 0..60 {
+        let (c, d) = (b - g * (b - a), a + g * (b - a));
+        if cost(c).1 < cost(d).1 {
+            b = d;
+        } else {
+            a = c;
+        }
+    }
+    let r = 0.5 * (a + b);
+    let (d, rms) = cost(r);
+    Some((r, d, rms))
+}
