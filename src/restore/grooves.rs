@@ -277,39 +277,43 @@ pub fn extents(
             }
         })
         .collect();
-    // Runs of On, bridged over Deeper and Missing between two of them (and over two Off samples).
-    let mut runs: Vec<(usize, usize)> = Vec::new();
+    // Runs of On (over up to two Off samples), each at least a millimetre long; then joined
+    // across Deeper and Missing stretches between two of them.
+    let least = ((4.0 * hm.res).max(1.0) / step).ceil() as usize;
+    let mut on_runs: Vec<(usize, usize)> = Vec::new();
     let mut k = 0;
     while k <= n {
         if states[k] != S::On {
             k += 1;
             continue;
         }
-        let start = k;
-        let mut end = k;
-        let mut j = k + 1;
+        let (start, mut end, mut j) = (k, k, k + 1);
         while j <= n {
-            match states[j] {
-                S::On => {
-                    end = j;
-                    j += 1;
-                }
-                S::Off => {
-                    let mut l = j;
-                    while l <= n && states[l] == S::Off {
-                        l += 1;
-                    }
-                    if l - j <= 2 && l <= n && states[l] != S::Off {
-                        j = l;
-                    } else {
-                        break;
-                    }
-                }
-                _ => j += 1,
+            if states[j] == S::On {
+                end = j;
+                j += 1;
+            } else if states[j] == S::Off
+                && j + 2 <= n
+                && (states[j + 1] == S::On || states[j + 2] == S::On)
+            {
+                j += 1;
+            } else {
+                break;
             }
         }
-        runs.push((start, end));
-        k = j.max(end + 1);
+        if end - start >= least {
+            on_runs.push((start, end));
+        }
+        k = end + 1;
+    }
+    let mut runs: Vec<(usize, usize)> = Vec::new();
+    for (s, e) in on_runs {
+        match runs.last_mut() {
+            Some(last) if (last.1 + 1..s).all(|i| matches!(states[i], S::Deeper | S::Missing)) => {
+                last.1 = e
+            }
+            _ => runs.push((s, e)),
+        }
     }
     let cut_back = |i: usize, fwd: bool| -> f64 {
         // Pulled back where the run ends on shallower stone (not at a deeper groove or a gap).

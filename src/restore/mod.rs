@@ -110,6 +110,9 @@ pub fn restore(seen: HeightMap, source: &str, memory: u64) -> Result<Restoration
     let sm = levels::smoothed(&seen);
     let noise = levels::noise(&seen, &sm);
     let depths = levels::groove_depths(&seen, &sm, noise);
+    if std::env::var_os("MGR_RESTORE_DEBUG").is_some() {
+        eprintln!("noise {noise}, depths {depths:?}");
+    }
     let stone = seen.to_stone(memory)?;
     let tol = (2.0 * res).max(0.3);
     // Centre carriers per level, deepest first.
@@ -166,12 +169,34 @@ pub fn restore(seen: HeightMap, source: &str, memory: u64) -> Result<Restoration
             &rough[k],
             &others,
             3.0 * half + 3.0 * res + 0.1 * d,
-            2.0 * half + 2.0 * res + 0.2 * d,
+            1.2 * half + 2.0 * res + 0.1 * d,
             0.1 + 4.0 * noise,
         );
+        if std::env::var_os("MGR_RESTORE_DEBUG").is_some() {
+            eprintln!(
+                "level {d}: {} centres, {} pieces, {} samples, fit {:?}",
+                cs.len(),
+                rough[k].len(),
+                samples.len(),
+                tools::fit_tool(&samples, *d, res)
+            );
+            for pc in &rough[k] {
+                let m = pc.carrier.at(0.5 * (pc.lo + pc.hi));
+                eprintln!(
+                    "  piece {:?} {} {} mid {m} z {}",
+                    pc.carrier,
+                    pc.lo,
+                    pc.hi,
+                    seen.z_at(m)
+                );
+            }
+        }
         let Some((tool, depth)) = tools::fit_tool(&samples, *d, res) else {
             continue;
         };
+        if depth < 0.05 || (depth - d).abs() > *tol_d {
+            continue;
+        }
         let pieces = first_pieces(depth, cs, *tol_d, tool.overrun(*tol_d));
         groups.push(Group {
             number: 0,

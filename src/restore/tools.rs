@@ -77,14 +77,14 @@ pub fn profile_samples(
 ) -> Vec<(f64, f64)> {
     let mut out = Vec::new();
     let step = 0.25 * hm.res;
-    let near_other = |q: DVec2, me: usize| {
+    // Near a crossing: another piece close by that is not on this one's carrier.
+    let near_other = |q: DVec2, me: &Piece| {
         others
             .iter()
             .chain(mine.iter())
-            .enumerate()
-            .any(|(k, o)| k != me + others.len() && within(o, q, keep_off))
+            .any(|o| !o.carrier.same(&me.carrier, keep_off) && within(o, q, keep_off))
     };
-    for (i, pc) in mine.iter().enumerate() {
+    for pc in mine {
         let len = (pc.hi - pc.lo) * pc.carrier.speed();
         let count = (len / 1.0).floor() as usize;
         for j in 1..count {
@@ -94,7 +94,7 @@ pub fn profile_samples(
                 continue;
             }
             let (p, n) = (pc.carrier.at(t), pc.carrier.normal(t));
-            if near_other(p, i) {
+            if near_other(p, pc) {
                 continue;
             }
             for side in [1.0, -1.0] {
