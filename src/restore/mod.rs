@@ -106,13 +106,11 @@ fn grid_pieces(g: &grid::GridFit) -> Vec<Piece> {
 
 /// Restore a surface; `source` names it in the program and the report.
 pub fn restore(seen: HeightMap, source: &str, memory: u64) -> Result<Restoration, Diagnostic> {
+    check_surface(&seen)?;
     let res = seen.res;
     let sm = levels::smoothed(&seen);
     let noise = levels::noise(&seen, &sm);
     let depths = levels::groove_depths(&seen, &sm, noise);
-    if std::env::var_os("MGR_RESTORE_DEBUG").is_some() {
-        eprintln!("noise {noise}, depths {depths:?}");
-    }
     let stone = seen.to_stone(memory)?;
     let tol = (2.0 * res).max(0.3);
     // Centre carriers per level, deepest first.
@@ -172,25 +170,6 @@ pub fn restore(seen: HeightMap, source: &str, memory: u64) -> Result<Restoration
             1.2 * half + 2.0 * res + 0.1 * d,
             0.1 + 4.0 * noise,
         );
-        if std::env::var_os("MGR_RESTORE_DEBUG").is_some() {
-            eprintln!(
-                "level {d}: {} centres, {} pieces, {} samples, fit {:?}",
-                cs.len(),
-                rough[k].len(),
-                samples.len(),
-                tools::fit_tool(&samples, *d, res)
-            );
-            for pc in &rough[k] {
-                let m = pc.carrier.at(0.5 * (pc.lo + pc.hi));
-                eprintln!(
-                    "  piece {:?} {} {} mid {m} z {}",
-                    pc.carrier,
-                    pc.lo,
-                    pc.hi,
-                    seen.z_at(m)
-                );
-            }
-        }
         let Some((tool, depth)) = tools::fit_tool(&samples, *d, res) else {
             continue;
         };
@@ -207,6 +186,15 @@ pub fn restore(seen: HeightMap, source: &str, memory: u64) -> Result<Restoration
             distance: 0.0,
             grid: None,
         });
+    }
+    if groups.is_empty() {
+        return Err(Diagnostic::error(
+            "mgr::restore::no-grooves",
+            "no groove was found on the surface: it is flat, or its cuts fit no tool",
+        )
+        .with_help(
+            "restoration reads stones carved with flat, ball and V-bit grooves below a flat top",
+        ));
     }
     // Symmetry: about the centre of the largest grid-like circle set, or the middle of the map.
     let mut centres = vec![DVec2::new(0.5 * seen.width(), 0.5 * seen.depth())];
@@ -310,6 +298,38 @@ pub fn restore(seen: HeightMap, source: &str, memory: u64) -> Result<Restoration
     })
 }
 
+/// The surface must have columns, and a flat top: a carved stone is mostly its uncut face.
+fn check_surface(seen: &HeightMap) -> Result<(), Diagnostic> {
+    let known = seen.z.iter().filter(|z| z.is_finite()).count();
+    if known == 0 {
+        return Err(Diagnostic::error(
+            "mgr::restore::empty",
+            "the surface has no known column: all of it is missing",
+        )
+        .with_help("a mask or NaN marks missing parts; some of the stone must be left"));
+    }
+    let top = seen
+        .z
+        .iter()
+        .filter(|z| z.is_finite() && z.abs() <= 0.05)
+        .count();
+    if (top as f64) < TOP_SHARE * known as f64 {
+        return Err(Diagnostic::error(
+            "mgr::restore::not-flat",
+            format!(
+                "the surface is not a carved flat stone: {:.1} % of it lies at its top, less than {:.0} %",
+                100.0 * top as f64 / known as f64,
+                100.0 * TOP_SHARE
+            ),
+        )
+        .with_help("restoration reads the grooves cut into a flat face, its top at z = 0"));
+    }
+    Ok(())
+}
+
+/// The least share of the known columns at the top for a surface to be a carved flat stone.
+const TOP_SHARE: f64 = 0.05;
+
 /// Run a restored program and simulate its job phase by phase on the map's columns: the job,
 /// the remade surface, and which phase last lowered each column (0: none).
 pub fn remake(
@@ -357,7 +377,7 @@ pub fn job_of(program: &str) -> Result<Toolpath, Diagnostic> {
         .iter()
         .find_map(|e| match (&e.name[..], &e.value) {
             ("restored", Value::Making(m)) => match m.as_ref() {
-                Making::Job(tp) => Some(tp.clone()),
+                Making::Job(tp, _) => Some(tp.clone()),
                 _ => None,
             },
             _ => None,

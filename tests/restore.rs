@@ -1,0 +1,352 @@
+//! Restoration round trips: a known program is simulated into a height map, restored, and the
+//! restored program simulated again. The oracle is the program the test started from: its
+//! surface (RMS within the resolution), its tools (kind exact, diameter within a column, angle
+//! within 2°) and its layout (every point of each within the tolerance of the other). Bad
+//! surfaces are diagnostics with a code and exit status 1.
+
+mod common;
+
+use std::f64::consts::TAU;
+
+use glam::DVec2;
+use mgr::eval::Value;
+use mgr::making::Making;
+use mgr::restore::input::HeightMap;
+use mgr::restore::tools::ToolFit;
+use mgr::restore::Restoration;
+use mgr::shape::{Geometry, Shape};
+use mgr::stone::sim::{simulate, SimOptions};
+use mgr::stone::Stone;
+use mgr::toolpath::ir::{ToolKind, Toolpath};
+
+const MEMORY: u64 = 1 << 30;
+
+/// The program's `layout` and `job` emits.
+fn original(src: &str) -> (Shape, Toolpath) {
+    let out = common::program::ok(src);
+    let mut layout = None;
+    let mut job = None;
+    for e in &out.emits {
+        match (&e.name[..], &e.value) {
+            ("layout", Value::Shape(s)) => layout = Some(Shape::clone(s)),
+            ("job", Value::Making(m)) => {
+                if let Making::Job(tp, _) = m.as_ref() {
+                    job = Some(tp.clone());
+                }
+            }
+            _ => {}
+        }
+    }
+    (
+        layout.expect("the program emits its layout"),
+        job.expect("the program emits its job"),
+    )
+}
+
+/// The surface a job carves, at `res`.
+fn carved(job: &Toolpath, res: f64) -> HeightMap {
+    let mut stone = Stone::new(&job.stock, res, MEMORY).expect("a stone");
+    simulate(&mut stone, job, &SimOptions::quiet()).expect("the job simulates");
+    HeightMap::of_stone(&stone, "MDF")
+}
+
+/// The surface the restored program carves, simulated here from its text.
+fn remade(r: &Restoration) -> Vec<f32> {
+    let job = mgr::restore::job_of(&r.program).expect("the restored program makes a job");
+    carved(&job, r.seen.res).z
+}
+
+fn rms_against(seen: &HeightMap, z: &[f32]) -> f64 {
+    let (mut s, mut n) = (0.0, 0usize);
+    for (a, b) in seen.z.iter().zip(z) {
+        if a.is_finite() {
+            s += ((a - b) as f64).powi(2);
+            n += 1;
+        }
+    }
+    (s / n as f64).sqrt()
+}
+
+/// Points along each element, about every `step` mm.
+fn samples(shape: &Shape, step: f64) -> Vec<DVec2> {
+    let mut out = Vec::new();
+    for e in shape.elements() {
+        match e.geometry {
+            Geometry::Segment { a, b } => {
+                let n = ((b - a).length() / step).ceil().max(1.0) as usize;
+                out.extend((0..=n).map(|k| a.lerp(b, k as f64 / n as f64)));
+            }
+            Geometry::Circle { center, radius } => {
+                let n = (TAU * radius / step).ceil().max(8.0) as usize;
+                out.extend((0..n).map(|k| {
+                    let t = TAU * k as f64 / n as f64;
+                    center + radius * DVec2::new(t.cos(), t.sin())
+                }));
+            }
+            Geometry::Arc {
+                center,
+                radius,
+                start,
+                end,
+            } => {
+                let sweep = (end - start).rem_euclid(TAU);
+                let n = (sweep * radius / step).ceil().max(2.0) as usize;
+                out.extend((0..=n).map(|k| {
+                    let t = start + sweep * k as f64 / n as f64;
+                    center + radius * DVec2::new(t.cos(), t.sin())
+                }));
+            }
+            Geometry::Point(p) => out.push(p),
+        }
+    }
+    out
+}
+
+/// The distance from `p` to the nearest element of `shape`.
+fn distance(shape: &Shape, p: DVec2) -> f64 {
+    let mut best = f64::INFINITY;
+    for e in shape.elements() {
+        let d = match e.geometry {
+            Geometry::Segment { a, b } => {
+                let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+                (a.lerp(b, t) - p).length()
+            }
+            Geometry::Circle { center, radius } => ((p - center).length() - radius).abs(),
+            Geometry::Arc {
+                center,
+                radius,
+                start,
+                end,
+            } => {
+                let sweep = (end - start).rem_euclid(TAU);
+                let q = p - center;
+                let t = (q.y.atan2(q.x) - start).rem_euclid(TAU);
+                if t <= sweep {
+                    (q.length() - radius).abs()
+                } else {
+                    let at = |a: f64| center + radius * DVec2::new(a.cos(), a.sin());
+                    (at(start) - p).length().min((at(end) - p).length())
+                }
+            }
+            Geometry::Point(q) => (q - p).length(),
+        };
+        best = best.min(d);
+    }
+    best
+}
+
+/// The largest distance from a point of `a` to `b`.
+fn one_way(a: &Shape, b: &Shape) -> f64 {
+    samples(a, 0.5)
+        .into_iter()
+        .map(|p| distance(b, p))
+        .fold(0.0, f64::max)
+}
+
+/// The restored tools against the job's: kind exact, diameter within a column, angle within 2°.
+fn assert_tools(job: &Toolpath, r: &Restoration) {
+    let res = r.seen.res;
+    let mut found: Vec<ToolFit> = r.groups.iter().map(|g| g.tool).collect();
+    found.dedup();
+    assert_eq!(
+        found.len(),
+        job.tools.len(),
+        "one tool per original: {found:?}"
+    );
+    for t in &job.tools {
+        let hit = found.iter().any(|f| match (t.kind, *f) {
+            (ToolKind::Flat, ToolFit::Flat { diameter }) => (diameter - t.diameter).abs() <= res,
+            (ToolKind::Ball, ToolFit::Ball { radius }) => (2.0 * radius - t.diameter).abs() <= res,
+            (ToolKind::V { angle, .. }, ToolFit::V { angle: a }) => {
+                (a - angle).abs().to_degrees() <= 2.0
+            }
+            _ => false,
+        });
+        assert!(hit, "the original {t:?} is not among {found:?}");
+    }
+}
+
+/// The whole round trip: restore the job's surface; the remade surface, tools and layout
+/// against the original's.
+fn round_trip(src: &str, res: f64, tol: f64) -> Restoration {
+    let (layout, job) = original(src);
+    let seen = carved(&job, res);
+    let r = mgr::restore::restore(seen, "a test surface", MEMORY).expect("restores");
+    let report = mgr::restore::report::text(&r);
+    let rms = rms_against(&r.seen, &remade(&r));
+    assert!(
+        rms <= res,
+        "RMS {rms} mm above the resolution {res} mm\n{report}{}",
+        r.program
+    );
+    assert_tools(&job, &r);
+    let back = r.layout();
+    let (to, from) = (one_way(&layout, &back), one_way(&back, &layout));
+    assert!(
+        to <= tol,
+        "an original line is {to} mm from the restored layout"
+    );
+    assert!(
+        from <= tol,
+        "a restored line is {from} mm from the original layout"
+    );
+    r
+}
+
+const V_GRID: &str = r#"
+let layout = grid((50, 50), 20mm, 6)
+let stone = block(100mm, 100mm, 10mm, "MDF")
+let job = carve(stone, [phase(1, "V-engrave the grid", [engrave(layout, vbit(60deg, 6mm), 3mm)])])
+emit layout as "layout"
+emit job as "job"
+"#;
+
+#[test]
+fn a_v_engraved_grid_comes_back_as_its_grid_and_bit() {
+    let r = round_trip(V_GRID, 0.25, 0.5);
+    let g = r.groups[0].grid.expect("a circular grid");
+    assert_eq!(g.n, 6);
+    assert!((g.radius - 20.0).abs() <= 0.25, "radius {}", g.radius);
+    assert!((g.centre - DVec2::new(50.0, 50.0)).length() <= 0.25);
+    assert!((r.groups[0].depth - 3.0).abs() <= 0.25);
+    insta::assert_snapshot!("v_grid_report", mgr::restore::report::text(&r));
+    insta::assert_snapshot!("v_grid_program", r.program);
+}
+
+/// A scratch folder for one test's files.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("restore-{name}"));
+    std::fs::create_dir_all(&dir).expect("a scratch folder");
+    dir
+}
+
+/// An NPY (version 1, little-endian f4, C order) of `nx × ny` values.
+fn npy(nx: usize, ny: usize, z: &[f32]) -> Vec<u8> {
+    let mut header = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': ({ny}, {nx}), }}");
+    while (10 + header.len() + 1) % 64 != 0 {
+        header.push(' ');
+    }
+    header.push('\n');
+    let mut out = b"\x93NUMPY\x01\x00".to_vec();
+    out.extend((header.len() as u16).to_le_bytes());
+    out.extend(header.as_bytes());
+    for v in z {
+        out.extend(v.to_le_bytes());
+    }
+    out
+}
+
+const SIDECAR: &str = r#"{"resolution": 0.5, "z_bottom": -10}"#;
+
+/// `mgr restore` on a file written into a scratch folder: its exit status and what it printed.
+fn restore_file(name: &str, file: &str, bytes: &[u8], sidecar: Option<&str>) -> (i32, String) {
+    let dir = scratch(name);
+    let path = dir.join(file);
+    std::fs::write(&path, bytes).expect("the surface is written");
+    if let Some(json) = sidecar {
+        std::fs::write(path.with_extension("json"), json).expect("the sidecar is written");
+    }
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mgr"))
+        .arg("restore")
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .output()
+        .expect("mgr runs");
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!err.contains("panicked"), "{err}");
+    (out.status.code().unwrap_or(-1), err)
+}
+
+fn assert_diagnostic(got: (i32, String), code: &str) {
+    assert_eq!(got.0, 1, "{}", got.1);
+    assert!(got.1.contains(code), "expected {code}:\n{}", got.1);
+}
+
+#[test]
+fn a_missing_surface_is_a_diagnostic() {
+    let dir = scratch("missing");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mgr"))
+        .args(["restore", "no-such-surface.npy", "--out"])
+        .arg(dir.join("out"))
+        .output()
+        .expect("mgr runs");
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_diagnostic(
+        (out.status.code().unwrap_or(-1), err),
+        "mgr::restore::input",
+    );
+}
+
+#[test]
+fn malformed_height_maps_are_diagnostics() {
+    let good = npy(16, 16, &[0.0; 256]);
+    let cases: &[(&str, &[u8], Option<&str>)] = &[
+        ("not-npy", b"not a height map", Some(SIDECAR)),
+        ("cut-short", &good[..good.len() - 100], Some(SIDECAR)),
+        ("no-sidecar", &good, None),
+        ("bad-sidecar", &good, Some("{\"resolution\": \"fine\"}")),
+        ("not-json", &good, Some("[[[")),
+    ];
+    for (name, bytes, sidecar) in cases {
+        assert_diagnostic(
+            restore_file(name, "surface.npy", bytes, *sidecar),
+            "mgr::restore::input",
+        );
+    }
+    assert_diagnostic(
+        restore_file("wrong-kind", "surface.png", &good, None),
+        "mgr::restore::input",
+    );
+}
+
+#[test]
+fn an_empty_or_flat_surface_is_a_diagnostic() {
+    let empty = npy(16, 16, &[f32::NAN; 256]);
+    assert_diagnostic(
+        restore_file("empty", "surface.npy", &empty, Some(SIDECAR)),
+        "mgr::restore::empty",
+    );
+    let flat = npy(16, 16, &[0.0; 256]);
+    assert_diagnostic(
+        restore_file("flat", "surface.npy", &flat, Some(SIDECAR)),
+        "mgr::restore::no-grooves",
+    );
+}
+
+/// A binary STL of some triangles.
+fn stl(tris: &[[[f32; 3]; 3]]) -> Vec<u8> {
+    let mut out = vec![0u8; 80];
+    out.extend((tris.len() as u32).to_le_bytes());
+    for t in tris {
+        out.extend([0u8; 12]);
+        for v in t {
+            for c in v {
+                out.extend(c.to_le_bytes());
+            }
+        }
+        out.extend([0u8; 2]);
+    }
+    out
+}
+
+#[test]
+fn a_stl_that_is_not_a_flat_stone_is_a_diagnostic() {
+    // A square pyramid 20 mm across and 10 mm high: no flat top.
+    let (a, b, c, d, apex) = (
+        [0.0, 0.0, 0.0],
+        [20.0, 0.0, 0.0],
+        [20.0, 20.0, 0.0],
+        [0.0, 20.0, 0.0],
+        [10.0, 10.0, 10.0],
+    );
+    let pyramid = stl(&[[a, b, apex], [b, c, apex], [c, d, apex], [d, a, apex]]);
+    assert_diagnostic(
+        restore_file("pyramid", "surface.stl", &pyramid, None),
+        "mgr::restore::not-flat",
+    );
+    assert_diagnostic(
+        restore_file("short-stl", "surface.stl", &pyramid[..100], None),
+        "mgr::restore::input",
+    );
+}
