@@ -46,6 +46,13 @@ enum Command {
         /// Also write each shape, region and job as `NAME.dxf` (AutoCAD 2000 DXF).
         #[arg(long)]
         dxf: bool,
+        /// Write one picture only: the PNG of EMIT (default: the first emit), with the
+        /// parameters and metrics; what `mgr explore --emit thumb` has each run write.
+        #[arg(long, value_name = "EMIT", num_args = 0..=1, default_missing_value = "", conflicts_with_all = ["dxf", "metrics_only"])]
+        thumbnail: Option<String>,
+        /// Write no emit's files, only the parameters and metrics (`FILE.run.json`).
+        #[arg(long, conflicts_with = "dxf")]
+        metrics_only: bool,
     },
     /// Sweep a program's parameters: every combination (`--grid`) or a random sample, each run
     /// a child process, results in DIR/explore.sqlite, a contact sheet and a page.
@@ -76,6 +83,13 @@ enum Command {
         /// The emit whose picture the contact sheet and page show (default: each run's first).
         #[arg(long, value_name = "EMIT")]
         sheet: Option<String>,
+        /// What each run writes: `all` (every file `mgr run` writes), `thumb` (only the PNG the
+        /// contact sheet shows: `--sheet`'s emit, or the first) or `metrics` (no pictures; the
+        /// sheet shows the labels). The parameters and metrics are always kept, so
+        /// `thumb,metrics` is `thumb`. A long sweep is faster with `thumb`: meshes, height maps
+        /// and G-code can cost more than a run's evaluation.
+        #[arg(long, value_enum, value_delimiter = ',', default_value = "all")]
+        emit: Vec<EmitArg>,
         /// Enumerate the designs the program's rules generate instead of sweeping parameters.
         #[arg(long, requires_all = ["from", "rules"], conflicts_with_all = ["grid", "random", "resume", "export"])]
         derive: bool,
@@ -241,6 +255,13 @@ enum Command {
     Lsp,
 }
 
+#[derive(Clone, Copy, PartialEq, clap::ValueEnum)]
+enum EmitArg {
+    All,
+    Thumb,
+    Metrics,
+}
+
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum ExportArg {
     Csv,
@@ -332,16 +353,25 @@ fn main() -> ExitCode {
                 set,
                 record,
                 dxf,
+                thumbnail,
+                metrics_only,
             } => {
                 if let Some(mib) = memory_limit {
                     mgr::memory::set_limit((mib as usize).saturating_mul(1 << 20));
                 }
+                use mgr::output::thumbnail::Select;
+                let select = match thumbnail {
+                    Some(name) if name.is_empty() => Select::Thumbnail(None),
+                    Some(name) => Select::Thumbnail(Some(name)),
+                    None if metrics_only => Select::Nothing,
+                    None => Select::All,
+                };
                 cli::run(
                     &file,
                     &out,
                     &set,
                     record.as_deref(),
-                    &mgr::output::Formats { dxf },
+                    &mgr::output::Formats { dxf, select },
                     color,
                 )
             }
@@ -355,6 +385,7 @@ fn main() -> ExitCode {
                 resume,
                 export,
                 sheet,
+                emit,
                 derive,
                 from,
                 rules,
@@ -389,6 +420,13 @@ fn main() -> ExitCode {
                     resume,
                     exe: &exe,
                     sheet: sheet.as_deref(),
+                    select: if emit.contains(&EmitArg::All) {
+                        mgr::output::thumbnail::Select::All
+                    } else if emit.contains(&EmitArg::Thumb) {
+                        mgr::output::thumbnail::Select::Thumbnail(sheet.clone())
+                    } else {
+                        mgr::output::thumbnail::Select::Nothing
+                    },
                 };
                 let export = export.map(|e| match e {
                     ExportArg::Csv => mgr::explore::export::Format::Csv,

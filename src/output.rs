@@ -1,6 +1,8 @@
 //! Turning what a program emits into files: a picture (SVG and PNG) and a canonical listing of
 //! the maximal elements per `emit`; a list of shapes becomes a derivation strip.
 
+pub mod thumbnail;
+
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -274,6 +276,17 @@ fn svg_of(d: &Drawing) -> String {
     }
 }
 
+/// An emit's picture as `mgr run` writes it: strips hold many panels, so a smaller panel
+/// keeps the file a sensible size.
+fn drawing_png(d: &Drawing) -> Result<Vec<u8>, Diagnostic> {
+    let size = if matches!(d, Drawing::Strip(_)) {
+        360
+    } else {
+        800
+    };
+    png_of(d, size)
+}
+
 fn png_of(d: &Drawing, size: u32) -> Result<Vec<u8>, Diagnostic> {
     let opts = PngOptions { size };
     match d {
@@ -287,11 +300,13 @@ pub fn write_emits(emits: &[Emit], dir: &Path) -> Result<Vec<PathBuf>, Diagnosti
     write_emits_as(emits, dir, &Formats::default())
 }
 
-/// What `mgr run` writes besides each emit's pictures and listing.
-#[derive(Debug, Clone, Copy, Default)]
+/// What `mgr run` writes besides each emit's pictures and listing, or instead of them.
+#[derive(Debug, Clone, Default)]
 pub struct Formats {
     /// `NAME.dxf` for every shape, region and job.
     pub dxf: bool,
+    /// Which emits' files are written at all (a sweep's runs write less).
+    pub select: thumbnail::Select,
 }
 
 /// Write every emit into `dir`, with the extra formats asked for.
@@ -306,6 +321,13 @@ pub fn write_emits_as(
             format!("cannot create `{}`: {e}", dir.display()),
         )
     })?;
+    match &formats.select {
+        thumbnail::Select::All => {}
+        thumbnail::Select::Nothing => return Ok(Vec::new()),
+        thumbnail::Select::Thumbnail(name) => {
+            return thumbnail::write(emits, name.as_deref(), dir).map(|p| vec![p])
+        }
+    }
     let mut written = Vec::new();
     for e in emits {
         if let Value::Making(m) = &e.value {
@@ -325,13 +347,7 @@ pub fn write_emits_as(
         let svg = dir.join(format!("{}.svg", e.name));
         write(&svg, svg_of(&drawing).as_bytes())?;
         let png = dir.join(format!("{}.png", e.name));
-        // Strips hold many panels: a smaller panel keeps the file a sensible size.
-        let size = if matches!(drawing, Drawing::Strip(_)) {
-            360
-        } else {
-            800
-        };
-        write(&png, &png_of(&drawing, size)?)?;
+        write(&png, &drawing_png(&drawing)?)?;
         let txt = dir.join(format!("{}.txt", e.name));
         write(&txt, listing.as_bytes())?;
         written.extend([svg, png, txt]);
@@ -686,6 +702,11 @@ pub fn stone_json(stone: &crate::stone::Stone) -> String {
 
 /// `NAME.png` (a hillshade render), `NAME.svg` (the sections between levels), `NAME.txt`, the
 /// mesh `NAME.stl`, and the height map `NAME.heightmap.npy` with its `NAME.heightmap.json`.
+/// A carved stone's picture: its height map, hill-shaded.
+fn stone_png(stone: &crate::stone::Stone) -> Result<Vec<u8>, Diagnostic> {
+    crate::stone::export::hillshade_png(stone, &crate::stone::export::ShadeOptions::default())
+}
+
 fn write_stone(
     stone: &crate::stone::Stone,
     name: &str,
@@ -694,10 +715,7 @@ fn write_stone(
     use crate::stone::export;
     let picture = stone_picture(stone);
     let mut files: Vec<(String, Vec<u8>)> = vec![
-        (
-            format!("{name}.png"),
-            export::hillshade_png(stone, &export::ShadeOptions::default())?,
-        ),
+        (format!("{name}.png"), stone_png(stone)?),
         (
             format!("{name}.svg"),
             picture_to_svg(&picture, &SvgOptions::default()).into_bytes(),
@@ -1020,6 +1038,12 @@ fn placed_listing(p: &crate::place::Placed) -> String {
 
 /// `NAME.png` (the placed curves on the stone, seen from the front and above), `NAME.svg` (the
 /// unfolded layout), `NAME.obj` (the placed curves as polylines in space, mm) and `NAME.txt`.
+/// A placed layout's picture: the stone's surface seen in space with the layout on it.
+fn placed_png(p: &crate::place::Placed) -> Result<Vec<u8>, Diagnostic> {
+    let v = crate::place::view::View::for_surface(&p.placement.surface, 800);
+    crate::place::view::png(&p.placement, &v)
+}
+
 fn write_placed(
     p: &crate::place::Placed,
     over: Option<&Shape>,
@@ -1027,9 +1051,8 @@ fn write_placed(
     dir: &Path,
 ) -> Result<Vec<PathBuf>, Diagnostic> {
     use crate::place::view;
-    let v = view::View::for_surface(&p.placement.surface, 800);
     let files: Vec<(String, Vec<u8>)> = vec![
-        (format!("{name}.png"), view::png(&p.placement, &v)?),
+        (format!("{name}.png"), placed_png(p)?),
         (
             format!("{name}.svg"),
             picture_to_svg(&placed_picture(p, over), &SvgOptions::default()).into_bytes(),

@@ -75,3 +75,22 @@ fn a_point_outside_every_face_is_a_diagnostic() {
     );
     assert_eq!(out.diagnostics[0].code, "mgr::eval::degenerate-geometry");
 }
+
+/// `face_at` and `faces` keep the faces of the shape last asked about: asking about another
+/// shape in between, or a shape equal to it but made anew, gives that shape's own faces.
+#[test]
+fn faces_of_shapes_asked_in_turn_are_each_their_own() {
+    let src = "let a = polygon([(0, 0), (2, 0), (2, 2), (0, 2)])\n\
+               let b = a + translate(a, vec(1, 1))\n\
+               let areas = for s in [a, b, a, b, a + a] { area(face_at(s, (1.5, 1.5))) }\n\
+               let counts = for s in [b, a, b] { len(faces(s)) }\n\
+               areas + counts";
+    let Value::List(items) = value(src) else {
+        panic!("a list")
+    };
+    let shown: Vec<String> = items.iter().map(|v| v.to_string()).collect();
+    assert_eq!(
+        shown,
+        ["4 mm^2", "1 mm^2", "4 mm^2", "1 mm^2", "4 mm^2", "3", "1", "3"]
+    );
+}

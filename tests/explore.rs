@@ -300,6 +300,75 @@ fn grid_sweep_records_every_run_resumes_and_exports() {
     assert_eq!(json[0]["metrics"]["side"]["unit"], "mm");
 }
 
+/// `--emit thumb` has each run write only the picture the sheet shows (the very PNG a full
+/// run writes), `--emit metrics` none; the parameters and metrics are kept either way.
+#[test]
+fn sweeps_write_only_the_thumbnail_or_the_metrics_when_asked() {
+    let files_of = |dir: &Path, id: i64| {
+        query(
+            dir,
+            &format!("SELECT path FROM emitted_files WHERE run_id = {id} ORDER BY path"),
+        )
+    };
+    for (emit, files) in [
+        (
+            "thumb",
+            &["runs/0001/polygon.png", "runs/0001/polygon.run.json"][..],
+        ),
+        (
+            "thumb,metrics",
+            &["runs/0001/polygon.png", "runs/0001/polygon.run.json"],
+        ),
+        ("metrics", &["runs/0001/polygon.run.json"]),
+    ] {
+        let dir = fresh(&format!("explore-emit-{emit}"));
+        let d = dir.to_str().unwrap();
+        let (code, _, err) = mgr(&["explore", POLYGON, "--out", d, "--emit", emit]);
+        assert_eq!(code, 0, "{err}");
+        assert!(err.contains("(6 ok, 2 failed)"), "{err}");
+        assert_eq!(files_of(&dir, 1), files, "--emit {emit}");
+        let on_disk: Vec<String> = std::fs::read_dir(dir.join("runs/0001"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n != "record.json")
+            .collect();
+        assert_eq!(on_disk.len(), files.len(), "--emit {emit}: {on_disk:?}");
+        assert_eq!(query(&dir, "SELECT count(*) FROM metrics")[0], "12");
+        assert!(dir.join("sheet.png").is_file());
+        if emit == "thumb" {
+            let full = fresh("explore-emit-full");
+            let (code, _, err) = mgr(&[
+                "run",
+                POLYGON,
+                "--out",
+                full.to_str().unwrap(),
+                "--set",
+                "n=3",
+                "--set",
+                "r=10mm",
+            ]);
+            assert_eq!(code, 0, "{err}");
+            assert_eq!(
+                std::fs::read(full.join("polygon.png")).unwrap(),
+                std::fs::read(dir.join("runs/0001/polygon.png")).unwrap()
+            );
+        }
+    }
+    let dir = fresh("explore-emit-none");
+    let (code, _, err) = mgr(&[
+        "run",
+        POLYGON,
+        "--out",
+        dir.to_str().unwrap(),
+        "--thumbnail=square",
+    ]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("mgr::run::no-such-emit") && err.contains("its emits are polygon"),
+        "{err}"
+    );
+}
+
 #[test]
 fn random_sweeps_are_seeded_and_continuous_grids_refused() {
     let src = "param a = 1mm in 0mm..10mm\nparam k = 1 in [1, 2, 3]\nmetric s = a * k\n";

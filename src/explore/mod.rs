@@ -116,6 +116,8 @@ pub struct SweepRequest<'a> {
     pub exe: &'a Path,
     /// The emit whose picture the contact sheet and page show (default: each run's first).
     pub sheet: Option<&'a str>,
+    /// What each run writes (`mgr explore --emit`).
+    pub select: crate::output::thumbnail::Select,
 }
 
 /// How a sweep went.
@@ -194,6 +196,7 @@ pub fn sweep(
         program: req.program,
         memory_mib: ((crate::memory::limit() >> 20) as u64 / jobs_n as u64).max(64),
         threads: (cores / jobs_n).max(1),
+        select: &req.select,
     };
     let todo = jobs.len();
     let mut finished = 0;

@@ -33,6 +33,8 @@ pub struct Child<'a> {
     pub memory_mib: u64,
     /// Threads each run may use for its parallel parts (`RAYON_NUM_THREADS`).
     pub threads: usize,
+    /// What each run writes.
+    pub select: &'a crate::output::thumbnail::Select,
 }
 
 /// A run made.
@@ -61,6 +63,19 @@ pub fn make(child: &Child, job: &Job) -> Done {
         .arg(child.memory_mib.to_string());
     for s in &job.point.sets {
         cmd.arg("--set").arg(s);
+    }
+    use crate::output::thumbnail::Select;
+    match child.select {
+        Select::All => {}
+        Select::Thumbnail(None) => {
+            cmd.arg("--thumbnail");
+        }
+        Select::Thumbnail(Some(name)) => {
+            cmd.arg(format!("--thumbnail={name}"));
+        }
+        Select::Nothing => {
+            cmd.arg("--metrics-only");
+        }
     }
     cmd.env("RAYON_NUM_THREADS", child.threads.to_string())
         .stdin(Stdio::null())

@@ -11,16 +11,38 @@ use crate::eval::value::{Number, Value};
 use crate::making::{paths, planes};
 use crate::shape::arrangement::{faces, Face};
 use crate::shape::region::Region;
+use crate::shape::Shape;
+use std::cell::RefCell;
+use std::rc::Rc;
 use std::sync::Arc;
 
 type R = Result<Value, Diagnostic>;
 
-fn face_list(a: &Args) -> Result<Vec<Face>, Diagnostic> {
+thread_local! {
+    /// The faces of the shape last asked about. A program that looks up the face at many points
+    /// of one shape (`for p in centres { face_at(band, p) }`) builds its arrangement once, not
+    /// once a point. Keyed by the shape's allocation, which the entry keeps alive, so a key is
+    /// never a freed shape's address reused.
+    static LAST_FACES: RefCell<Option<(Arc<Shape>, Rc<Vec<Face>>)>> = const { RefCell::new(None) };
+}
+
+fn face_list(a: &Args) -> Result<Rc<Vec<Face>>, Diagnostic> {
     let s = a.shape(0)?;
     if s.lines().is_empty() && s.circles().is_empty() {
         return Err(a.error(0, DEGENERATE, "a shape without lines or arcs has no faces"));
     }
-    Ok(faces(&s))
+    let cached = LAST_FACES.with(|c| {
+        c.borrow()
+            .as_ref()
+            .filter(|(shape, _)| Arc::ptr_eq(shape, &s))
+            .map(|(_, f)| f.clone())
+    });
+    if let Some(f) = cached {
+        return Ok(f);
+    }
+    let f = Rc::new(faces(&s));
+    LAST_FACES.with(|c| *c.borrow_mut() = Some((s, f.clone())));
+    Ok(f)
 }
 
 /// `faces(shape, sides, min_area, max_area)`: the bounded regions the shape's lines and arcs
@@ -52,9 +74,9 @@ fn faces_fn(_: &mut Interp, a: &Args) -> R {
         return Err(a.error(2, RANGE, "`min_area` is larger than `max_area`"));
     }
     Ok(Value::list(
-        all.into_iter()
+        all.iter()
             .filter(|f| sides.is_none_or(|n| f.sides == n) && f.area >= min && f.area <= max)
-            .map(|f| Value::shape(f.boundary))
+            .map(|f| Value::shape(f.boundary.clone()))
             .collect(),
     ))
 }
@@ -113,10 +135,10 @@ fn face_at(_: &mut Interp, a: &Args) -> R {
     }
     let all = face_list(a)?;
     let p = a.point(1)?;
-    all.into_iter()
+    all.iter()
         .filter(|f| inside(p, f))
         .min_by(|x, y| x.area.total_cmp(&y.area))
-        .map(|f| Value::shape(f.boundary))
+        .map(|f| Value::shape(f.boundary.clone()))
         .ok_or_else(|| {
             a.error(
                 1,
