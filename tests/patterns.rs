@@ -161,3 +161,49 @@ fn pattern_eight_has_three_symmetries() {
         vec![8.0, 25.0, 24.0]
     );
 }
+
+/// The second process written as six shape rules (`pattern-1-2-process-b-rules.mgr`), each
+/// ordered by a state label: `mgr explore --derive` reaches one design per depth, and the last
+/// has the canonical key of the first process's initial shape; the text's compass radius gives
+/// another design, with another key.
+#[test]
+fn process_b_as_rules_derives_the_first_processes_shape_by_its_canonical_key() {
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("process-b-rules");
+    let _ = std::fs::remove_dir_all(&out);
+    let rules: Vec<String> = (1..=6).map(|k| format!("step{k}")).collect();
+    let (lang, _) = mgr::explore::derive(&mgr::explore::DeriveRequest {
+        program: std::path::Path::new("examples/pattern-1-2-process-b-rules.mgr"),
+        out: &out,
+        from: "b0",
+        rules: &rules,
+        depth: 6,
+        max: 100,
+    })
+    .unwrap_or_else(|d| {
+        panic!(
+            "{:?}",
+            d.iter().map(|d| d.render_plain()).collect::<Vec<_>>()
+        )
+    });
+    assert_eq!(lang.counts, [1; 7], "one design per step");
+    let keys: Vec<&str> = lang.designs.iter().map(|d| d.key.as_str()).collect();
+    let isometry = mgr::rules::Group {
+        kind: mgr::rules::GroupKind::Isometry,
+        reflections: true,
+        scale: None,
+    };
+    let key = |s: &Shape| mgr::explore::canon::key(s, &isometry).unwrap();
+    let a = key(&final_shape(&run_example("pattern-1-2-process-a")));
+    assert_eq!(keys[6], a, "the rules reach the first process's shape");
+    assert!(!keys[..6].contains(&a.as_str()), "and no step before does");
+    let [by_text, agreeing] = final_shapes(&run_example("pattern-1-2-process-b"));
+    assert_eq!(key(&agreeing), a);
+    assert_ne!(key(&by_text), a, "another design, another key");
+    assert!(
+        std::fs::read(out.join("depth-6.png")).unwrap()
+            == std::fs::read("examples/out/pattern-1-2-process-b-rules-depth-6.png")
+                .unwrap_or_default(),
+        "examples/out/pattern-1-2-process-b-rules-depth-6.png is out of date: copy {} there",
+        out.join("depth-6.png").display()
+    );
+}
