@@ -369,6 +369,44 @@ fn sweeps_write_only_the_thumbnail_or_the_metrics_when_asked() {
     );
 }
 
+/// A run's record names each file's emit, also when the emit's name has dots in it.
+#[test]
+fn records_name_the_emit_of_files_whose_emit_has_dots() {
+    let dir = fresh("explore-dotted");
+    std::fs::create_dir_all(&dir).unwrap();
+    let program = dir.join("p.mgr");
+    std::fs::write(
+        &program,
+        "param n = 3 in [3, 4]\nlet p = inscribed(circle((0, 0), 10mm), n)\n\
+         emit p as \"tile-1.5mm\"\nemit p as \"tile\"\n",
+    )
+    .unwrap();
+    let record = dir.join("record.json");
+    let (code, _, err) = mgr(&[
+        "run",
+        program.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--record",
+        record.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&record).unwrap()).unwrap();
+    let pairs: Vec<String> = json["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| format!("{} {}", p[0].as_str().unwrap(), p[1].as_str().unwrap()))
+        .collect();
+    assert!(
+        pairs.contains(&"tile-1.5mm tile-1.5mm.png".to_string()),
+        "{pairs:?}"
+    );
+    assert!(pairs.contains(&"tile tile.png".to_string()), "{pairs:?}");
+    assert!(pairs.contains(&"run p.run.json".to_string()), "{pairs:?}");
+}
+
 #[test]
 fn random_sweeps_are_seeded_and_continuous_grids_refused() {
     let src = "param a = 1mm in 0mm..10mm\nparam k = 1 in [1, 2, 3]\nmetric s = a * k\n";

@@ -71,6 +71,22 @@ fn diag_json(d: &Diagnostic) -> String {
     )
 }
 
+/// The emit a file was written for: the longest emit name the file name continues with a dot
+/// (an emit may have dots in its name, `tile-1.5mm.png`, and a file more than one extension,
+/// `stone.heightmap.json`).
+fn emit_of(file: &str, emits: &[crate::eval::Emit]) -> String {
+    emits
+        .iter()
+        .map(|e| e.name.as_str())
+        .filter(|n| {
+            file.strip_prefix(n)
+                .is_some_and(|rest| rest.starts_with('.'))
+        })
+        .max_by_key(|n| n.len())
+        .unwrap_or_else(|| file.split('.').next().unwrap_or_default())
+        .to_string()
+}
+
 fn to_json(ok: bool, run: Option<&RunResult>, diags: &[Diagnostic], total: f64) -> String {
     let list = |items: Vec<String>| format!("[{}]", items.join(", "));
     let (params, metrics, files, timings) = match run {
@@ -87,7 +103,7 @@ fn to_json(ok: bool, run: Option<&RunResult>, diags: &[Diagnostic], total: f64) 
                     let emit = if name.ends_with(".run.json") {
                         "run".to_string()
                     } else {
-                        name.split('.').next().unwrap_or_default().to_string()
+                        emit_of(&name, &r.emits)
                     };
                     format!("[{}, {}]", json_string(&emit), json_string(&name))
                 })

@@ -18,12 +18,15 @@ use std::sync::Arc;
 
 type R = Result<Value, Diagnostic>;
 
+/// A shape with the faces of its arrangement.
+type FacesOf = (Arc<Shape>, Rc<Vec<Face>>);
+
 thread_local! {
     /// The faces of the shape last asked about. A program that looks up the face at many points
     /// of one shape (`for p in centres { face_at(band, p) }`) builds its arrangement once, not
     /// once a point. Keyed by the shape's allocation, which the entry keeps alive, so a key is
     /// never a freed shape's address reused.
-    static LAST_FACES: RefCell<Option<(Arc<Shape>, Rc<Vec<Face>>)>> = const { RefCell::new(None) };
+    static LAST_FACES: RefCell<Option<FacesOf>> = const { RefCell::new(None) };
 }
 
 fn face_list(a: &Args) -> Result<Rc<Vec<Face>>, Diagnostic> {
