@@ -91,7 +91,7 @@ enum Command {
         #[arg(long, value_enum, value_delimiter = ',', default_value = "all")]
         emit: Vec<EmitArg>,
         /// Enumerate the designs the program's rules generate instead of sweeping parameters.
-        #[arg(long, requires_all = ["from", "rules"], conflicts_with_all = ["grid", "random", "resume", "export"])]
+        #[arg(long, requires_all = ["from", "rules"], conflicts_with_all = ["grid", "random", "resume", "export", "emit"])]
         derive: bool,
         /// `--derive`: the program's name for the initial shape.
         #[arg(long, value_name = "NAME", requires = "derive")]

@@ -435,6 +435,27 @@ fn random_sweeps_are_seeded_and_continuous_grids_refused() {
     assert!(err.contains("mgr::explore::continuous"), "{err}");
 }
 
+/// `--emit` chooses a sweep's files; an enumeration writes its own, so the two together are a
+/// usage error rather than an option silently ignored.
+#[test]
+fn derive_refuses_emit() {
+    let (code, _, err) = mgr(&[
+        "explore",
+        "examples/explore-hexagon-grammar.mgr",
+        "--out",
+        fresh("explore-derive-emit").to_str().unwrap(),
+        "--derive",
+        "--from",
+        "g",
+        "--rules",
+        "add_hexagon",
+        "--emit",
+        "thumb",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--emit"), "{err}");
+}
+
 /// The page in headless Chromium: sorting by a metric both ways, a numeric filter, the
 /// thumbnails loaded.
 #[test]
