@@ -613,7 +613,7 @@ fn restore_inner(surface: &Path, out: &Path, res: f64) -> Result<(), Diagnostic>
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "a surface".into());
-    let r = restore::restore(seen, &format!("`{name}`"), crate::memory::limit() as u64)?;
+    let r = eval::restored::restore(seen, &format!("`{name}`"), crate::memory::limit() as u64)?;
     let write = |file: &str, bytes: &[u8]| -> Result<(), Diagnostic> {
         let path = out.join(file);
         std::fs::write(&path, bytes).map_err(|e| {

@@ -52,7 +52,7 @@ fn carved(job: &Toolpath, res: f64) -> HeightMap {
 
 /// The surface the restored program carves, simulated here from its text.
 fn remade(r: &Restoration) -> Vec<f32> {
-    let job = mgr::restore::job_of(&r.program).expect("the restored program makes a job");
+    let job = mgr::eval::restored::job_of(&r.program).expect("the restored program makes a job");
     carved(&job, r.seen.res).z
 }
 
@@ -169,11 +169,24 @@ fn assert_tools(job: &Toolpath, r: &Restoration) {
 /// The whole round trip: restore the job's surface; the remade surface, tools and layout
 /// against the original's.
 fn round_trip(src: &str, res: f64, tol: f64) -> Restoration {
+    damaged_round_trip(src, res, tol, |_| {})
+}
+
+/// The round trip of a surface damaged by `damage` (noise, missing parts): the remade stone is
+/// compared with the undamaged one, missing parts included.
+fn damaged_round_trip(
+    src: &str,
+    res: f64,
+    tol: f64,
+    damage: impl Fn(&mut HeightMap),
+) -> Restoration {
     let (layout, job) = original(src);
-    let seen = carved(&job, res);
-    let r = mgr::restore::restore(seen, "a test surface", MEMORY).expect("restores");
+    let clean = carved(&job, res);
+    let mut seen = clean.clone();
+    damage(&mut seen);
+    let r = mgr::eval::restored::restore(seen, "a test surface", MEMORY).expect("restores");
     let report = mgr::restore::report::text(&r);
-    let rms = rms_against(&r.seen, &remade(&r));
+    let rms = rms_against(&clean, &remade(&r));
     assert!(
         rms <= res,
         "RMS {rms} mm above the resolution {res} mm\n{report}{}",
@@ -211,6 +224,102 @@ fn a_v_engraved_grid_comes_back_as_its_grid_and_bit() {
     assert!((r.groups[0].depth - 3.0).abs() <= 0.25);
     insta::assert_snapshot!("v_grid_report", mgr::restore::report::text(&r));
     insta::assert_snapshot!("v_grid_program", r.program);
+}
+
+const FLAT_SQUARES: &str = r#"
+let outer = polygon([point(10, 10), point(50, 10), point(50, 50), point(10, 50)])
+let inner = polygon([point(20, 20), point(40, 20), point(40, 40), point(20, 40)])
+let layout = outer + inner
+let stone = block(60mm, 60mm, 10mm, "MDF")
+let job = carve(stone, [phase(1, "engrave the squares", [engrave(layout, flat(3mm), 2mm)])])
+emit layout as "layout"
+emit job as "job"
+"#;
+
+#[test]
+fn squares_engraved_with_a_flat_mill_come_back_with_its_diameter() {
+    let r = round_trip(FLAT_SQUARES, 0.25, 0.5);
+    assert!((r.groups[0].depth - 2.0).abs() <= 0.25);
+}
+
+const BALL_LINES: &str = r#"
+let layout = segment(point(10, 15), point(50, 15)) + segment(point(10, 45), point(50, 30)) +
+    arc(point(30, 30), 12mm, 200deg, 340deg)
+let stone = block(60mm, 60mm, 10mm, "MDF")
+let job = carve(stone, [phase(1, "engrave the lines", [engrave(layout, ball(4mm), 1.5mm)])])
+emit layout as "layout"
+emit job as "job"
+"#;
+
+#[test]
+fn lines_and_an_arc_engraved_with_a_ball_come_back_with_its_radius() {
+    let r = round_trip(BALL_LINES, 0.25, 0.5);
+    assert!((r.groups[0].depth - 1.5).abs() <= 0.25);
+}
+
+/// A seeded generator (SplitMix64) of normal deviates (Box–Muller).
+struct Gauss(u64);
+
+impl Gauss {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn normal(&mut self) -> f64 {
+        let (u, v) = (self.uniform().max(1e-300), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (TAU * v).cos()
+    }
+}
+
+/// Gaussian noise of σ on every column.
+fn noise(sigma: f64) -> impl Fn(&mut HeightMap) {
+    move |hm| {
+        let mut g = Gauss(23);
+        for z in hm.z.iter_mut() {
+            *z += (sigma * g.normal()) as f32;
+        }
+    }
+}
+
+/// A round blob of the surface missing (NaN): `share` of the columns, about `at`.
+fn blob(at: DVec2, share: f64) -> impl Fn(&mut HeightMap) {
+    move |hm| {
+        let r = (share * hm.width() * hm.depth() / std::f64::consts::PI).sqrt();
+        for iy in 0..hm.ny {
+            for ix in 0..hm.nx {
+                if (hm.center(ix, iy) - at).length() < r {
+                    let i = hm.index(ix, iy);
+                    hm.z[i] = f32::NAN;
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_noisy_v_grid_comes_back() {
+    let r = damaged_round_trip(V_GRID, 0.25, 0.5, noise(0.05));
+    assert!((r.noise - 0.05).abs() < 0.02, "noise read as {}", r.noise);
+}
+
+#[test]
+fn a_v_grid_with_a_fifth_missing_is_completed_by_its_symmetry() {
+    let r = damaged_round_trip(V_GRID, 0.25, 0.5, blob(DVec2::new(70.0, 35.0), 0.2));
+    assert!((r.seen.missing_fraction() - 0.2).abs() < 0.01);
+    assert_eq!(r.symmetry.map(|s| s.n), Some(6));
+    insta::assert_snapshot!("v_grid_masked_report", mgr::restore::report::text(&r));
+}
+
+#[test]
+fn a_noisy_v_grid_with_a_fifth_missing_comes_back() {
+    damaged_round_trip(V_GRID, 0.25, 0.5, |hm| {
+        noise(0.05)(hm);
+        blob(DVec2::new(30.0, 70.0), 0.2)(hm);
+    });
 }
 
 /// A scratch folder for one test's files.
@@ -348,5 +457,58 @@ fn a_stl_that_is_not_a_flat_stone_is_a_diagnostic() {
     assert_diagnostic(
         restore_file("short-stl", "surface.stl", &pyramid[..100], None),
         "mgr::restore::input",
+    );
+}
+
+/// `restore` in the language: the V grid simulated, a corner broken off, restored; what it gives
+/// back against the program's own layout and tool.
+#[test]
+fn the_restore_builtin_gives_the_layout_the_tools_and_the_job() {
+    let src = format!(
+        "{V_GRID}
+let carved = simulate(job, resolution: 0.25mm)
+let back = restore(carved, missing: region(circle(point(80, 80), 15mm)))
+let remade = simulate(back[2], resolution: 0.25mm)
+[len(back[1]), abs(depth_at(remade, point(62, 50)) - depth_at(carved, point(62, 50)))]
+"
+    );
+    let out = common::program::ok(&src);
+    let (layout, _) = original(V_GRID);
+    let Some(Value::List(items)) = out.value else {
+        panic!("a list")
+    };
+    let nums: Vec<f64> = items
+        .iter()
+        .map(|v| match v {
+            Value::Num(n) => n.v,
+            _ => f64::NAN,
+        })
+        .collect();
+    assert_eq!(nums[0], 1.0, "one tool");
+    assert!(nums[1] <= 0.25, "the remade groove is {} mm off", nums[1]);
+    let back = common::program::ok(&format!(
+        "{V_GRID}\nrestore(simulate(job, resolution: 0.25mm))[0]"
+    ));
+    let Some(Value::Shape(s)) = back.value else {
+        panic!("a shape")
+    };
+    assert!(one_way(&layout, &s) <= 0.5 && one_way(&s, &layout) <= 0.5);
+}
+
+#[test]
+fn the_restore_builtin_reports_bad_surfaces() {
+    let bad = |src: &str, code: &str| {
+        let out = common::program::run(src);
+        assert!(
+            out.diagnostics.iter().any(|d| d.code == code),
+            "{src}: {:?}",
+            out.diagnostics
+        );
+    };
+    bad("restore(3)", "mgr::eval::type-mismatch");
+    bad("restore(\"no-such-surface.npy\")", "mgr::restore::input");
+    bad(
+        &format!("{V_GRID}\nrestore(simulate(job, resolution: 0.5mm), missing: 3)"),
+        "mgr::eval::type-mismatch",
     );
 }

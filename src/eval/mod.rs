@@ -13,6 +13,7 @@ pub mod modules;
 pub mod ops;
 pub mod params;
 pub mod replay;
+pub mod restored;
 pub mod rule_value;
 pub mod value;
 

@@ -152,8 +152,12 @@ pub fn centres(stone: &Stone, hm: &HeightMap, z: f64, widest: f64) -> Vec<Centre
             // Carved between the walls and not just beyond them: the two walls of one groove.
             let at = |f: f64, off: f64| a + d * (lo + f * (hi - lo)) + n * off;
             let e = s.signum() * hm.res;
-            let bounds =
-                |f: f64| carved(at(f, 0.5 * s)) && !carved(at(f, -e)) && !carved(at(f, s + e));
+            // Carved across the whole gap (not only at its middle, which may be another groove).
+            let bounds = |f: f64| {
+                [0.25, 0.5, 0.75].iter().all(|&k| carved(at(f, k * s)))
+                    && !carved(at(f, -e))
+                    && !carved(at(f, s + e))
+            };
             if (1..8).filter(|k| bounds(*k as f64 / 8.0)).count() >= 2 {
                 add(
                     Centre {
@@ -188,7 +192,9 @@ pub fn centres(stone: &Stone, hm: &HeightMap, z: f64, widest: f64) -> Vec<Centre
             let bounds = |f: f64| {
                 let t = lo + f * (hi - lo);
                 let u = DVec2::new(t.cos(), t.sin());
-                carved(cm + rm * u)
+                [-0.25, 0.0, 0.25]
+                    .iter()
+                    .all(|&k| carved(cm + (rm + k * dr) * u))
                     && !carved(cm + (ri - hm.res) * u)
                     && !carved(cm + (ro + hm.res) * u)
             };

@@ -32,9 +32,7 @@ pub mod tools;
 
 use glam::DVec2;
 
-use crate::diag::{Diagnostic, SourceFile};
-use crate::eval::{Loader, Value};
-use crate::making::Making;
+use crate::diag::Diagnostic;
 use crate::stone::sim::{self, SimOptions};
 use crate::stone::Stone;
 use crate::toolpath::ir::Toolpath;
@@ -104,8 +102,18 @@ fn grid_pieces(g: &grid::GridFit) -> Vec<Piece> {
     out
 }
 
-/// Restore a surface; `source` names it in the program and the report.
-pub fn restore(seen: HeightMap, source: &str, memory: u64) -> Result<Restoration, Diagnostic> {
+/// What runs a restored program and gives back the job it makes: the evaluator, which sits
+/// above this module (the layers of ARCHITECTURE.md), hands it in.
+pub type JobOf<'a> = &'a dyn Fn(&str) -> Result<Toolpath, Diagnostic>;
+
+/// Restore a surface; `source` names it in the program and the report; `job_of` runs the
+/// restored program (the simulator in the loop).
+pub fn restore(
+    seen: HeightMap,
+    source: &str,
+    memory: u64,
+    job_of: JobOf,
+) -> Result<Restoration, Diagnostic> {
     check_surface(&seen)?;
     let res = seen.res;
     let sm = levels::smoothed(&seen);
@@ -241,7 +249,7 @@ pub fn restore(seen: HeightMap, source: &str, memory: u64) -> Result<Restoration
     let mut simulations = 0;
     let mut corrections = vec![0.0; groups.len()];
     let mut program = program::write(source, stock, &groups, res);
-    let (mut job, mut remade, mut phase_of) = remake(&program, &seen, memory)?;
+    let (mut job, mut remade, mut phase_of) = remake(&program, &seen, memory, job_of)?;
     simulations += 1;
     let mut changed = false;
     for (g, corr) in groups.iter_mut().zip(corrections.iter_mut()) {
@@ -269,7 +277,7 @@ pub fn restore(seen: HeightMap, source: &str, memory: u64) -> Result<Restoration
         let rms = |r: &[f32]| report::deviations(&seen, r, &phase_of, &[]).0.rms;
         let before = rms(&remade);
         let text = program::write(source, stock, &groups, res);
-        let (j2, r2, p2) = remake(&text, &seen, memory)?;
+        let (j2, r2, p2) = remake(&text, &seen, memory, job_of)?;
         simulations += 1;
         if rms(&r2) < before {
             (program, job, remade, phase_of) = (text, j2, r2, p2);
@@ -336,6 +344,7 @@ pub fn remake(
     program: &str,
     seen: &HeightMap,
     memory: u64,
+    job_of: JobOf,
 ) -> Result<(Toolpath, Vec<f32>, Vec<u32>), Diagnostic> {
     let job = job_of(program)?;
     let mut stone = Stone::new(&job.stock, seen.res, memory)?;
@@ -363,26 +372,4 @@ pub fn remake(
         before = after;
     }
     Ok((job, before, phase_of))
-}
-
-/// The job a restored program makes (its emit `restored`).
-pub fn job_of(program: &str) -> Result<Toolpath, Diagnostic> {
-    let file = SourceFile::new("restored.mgr", program.to_string());
-    let outcome = crate::eval::run_source(&file, Loader::default());
-    if let Some(d) = outcome.diagnostics.into_iter().find(Diagnostic::is_error) {
-        return Err(d);
-    }
-    outcome
-        .emits
-        .iter()
-        .find_map(|e| match (&e.name[..], &e.value) {
-            ("restored", Value::Making(m)) => match m.as_ref() {
-                Making::Job(tp, _) => Some(tp.clone()),
-                _ => None,
-            },
-            _ => None,
-        })
-        .ok_or_else(|| {
-            Diagnostic::error("mgr::restore::program", "the restored program made no job")
-        })
 }

@@ -198,18 +198,31 @@ pub fn fit_tool(samples: &[(f64, f64)], level: f64, res: f64) -> Option<(ToolFit
         .filter(|&(r, z)| z > 0.1 * level && r > res)
         .collect();
     let v = line_fit(&fitting);
-    let ball = ball_fit(&fitting, level);
+    // The ball away from the groove's top edge, which the columns round off.
+    let lower: Vec<(f64, f64)> = fitting
+        .iter()
+        .copied()
+        .filter(|&(_, z)| z > 0.3 * level)
+        .collect();
+    let ball = ball_fit(&lower, level);
     match (v, ball) {
         (Some((d, k, ev)), Some((r, db, eb))) if eb < 0.8 * ev => {
             let _ = (d, k);
             Some((ToolFit::Ball { radius: r }, db))
         }
-        (Some((d, k, _)), _) if k > 0.0 => Some((
-            ToolFit::V {
-                angle: 2.0 * (1.0 / k).atan(),
-            },
-            d,
-        )),
+        // The V's slope and depth from the walls' distance against the height: the walls
+        // are chosen by their height, so the height is the regressor (chosen by the measured
+        // depth, a fit of depth against distance would flatten under noise).
+        (Some(_), _) if slope > 0.0 => {
+            let r0 = (sr - slope * sh) / nw;
+            let k = 1.0 / slope;
+            Some((
+                ToolFit::V {
+                    angle: 2.0 * slope.atan(),
+                },
+                level + r0 * k,
+            ))
+        }
         (_, Some((r, db, _))) => Some((ToolFit::Ball { radius: r }, db)),
         _ => None,
     }

@@ -8,6 +8,7 @@ mod job;
 pub mod making;
 mod place;
 pub mod regions;
+mod restore;
 mod rotary;
 pub mod rules;
 pub mod schemas;
@@ -150,6 +151,7 @@ fn all() -> Vec<&'static Builtin> {
     v.extend(making::BUILTINS.iter());
     v.extend(definition::BUILTINS.iter());
     v.extend(stone::BUILTINS.iter());
+    v.extend(restore::BUILTINS.iter());
     v.extend(rotary::BUILTINS.iter());
     v.extend(place::BUILTINS.iter());
     v.extend(regions::BUILTINS.iter());

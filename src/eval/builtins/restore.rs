@@ -1,0 +1,121 @@
+//! `restore(surface)` in the language: a carved surface (a height map file, or a stone a
+//! program simulated) back to its making — the layout, the tools and the job that remakes it.
+
+use std::path::Path;
+use std::rc::Rc;
+
+use super::{opt, req, Args, Builtin, Ty, RANGE, TYPE};
+use crate::diag::Diagnostic;
+use crate::eval::interp::Interp;
+use crate::eval::value::Value;
+use crate::making::{Given, Making};
+use crate::restore::input::{self, HeightMap};
+use crate::toolpath::ir::Stock;
+
+type R = Result<Value, Diagnostic>;
+
+/// The surface argument: a path (relative to the program's folder) or a carved stone.
+fn surface(it: &Interp, a: &Args, res: f64) -> Result<(HeightMap, String), Diagnostic> {
+    match a.value(0) {
+        Some(Value::Str(p)) => {
+            let file = it.file();
+            let named = Path::new(&file.name);
+            let path = match named.parent() {
+                Some(dir) if named.is_file() && Path::new(&**p).is_relative() => dir.join(&**p),
+                _ => Path::new(&**p).to_path_buf(),
+            };
+            let hm =
+                input::read(&path, res).map_err(|d| d.with_label(a.span(0), "this surface"))?;
+            Ok((hm, format!("`{p}`")))
+        }
+        Some(Value::Making(m)) => match m.as_ref() {
+            Making::Carved(stone) => {
+                let Stock::Block { material, .. } = &stone.stock;
+                Ok((
+                    HeightMap::of_stone(stone, material),
+                    "a simulated stone".into(),
+                ))
+            }
+            other => Err(a.error(
+                0,
+                TYPE,
+                format!(
+                    "`surface` must be a height map's path or a carved stone, found {}",
+                    other.type_name()
+                ),
+            )),
+        },
+        Some(v) => Err(a
+            .error(
+                0,
+                TYPE,
+                format!(
+                    "`surface` must be a height map's path or a carved stone, found {}",
+                    v.type_name()
+                ),
+            )
+            .with_help(
+                "give a `.npy` height map (with its `.json`), an `.stl`, or `simulate(job)`",
+            )),
+        None => Err(a.error(0, TYPE, "a surface is needed")),
+    }
+}
+
+/// `restore(surface, missing, resolution)`: `[layout, tools, job]` — the grooves' centre lines
+/// as one shape, the tools one per phase, and the job that remakes the stone; `missing` (a
+/// region) marks a broken part as unknown before restoring.
+fn restore(it: &mut Interp, a: &Args) -> R {
+    let res_slot = a.slot("resolution");
+    let res = if a.has(res_slot) {
+        let r = a.length(res_slot)?;
+        if !(r.is_finite() && r > 0.0) {
+            return Err(a.error(res_slot, RANGE, "`resolution` must be greater than 0"));
+        }
+        r
+    } else {
+        0.2
+    };
+    let (mut seen, source) = surface(it, a, res)?;
+    let gone = a.slot("missing");
+    match a.value(gone) {
+        None => {}
+        Some(Value::Region(r)) => {
+            for iy in 0..seen.ny {
+                for ix in 0..seen.nx {
+                    if r.contains(seen.center(ix, iy)) {
+                        let i = seen.index(ix, iy);
+                        seen.z[i] = f32::NAN;
+                    }
+                }
+            }
+        }
+        Some(v) => {
+            return Err(a
+                .error(
+                    gone,
+                    TYPE,
+                    format!("`missing` must be a region, found {}", v.type_name()),
+                )
+                .with_help("make one with `region(shape)`"))
+        }
+    }
+    let r = crate::eval::restored::restore(seen, &source, crate::memory::limit() as u64)
+        .map_err(|d| d.with_label(a.call, "restoring this surface"))?;
+    let tools: Vec<Value> = r
+        .job
+        .tools
+        .iter()
+        .map(|t| Value::Making(Rc::new(Making::Tool(t.clone(), Given::default()))))
+        .collect();
+    let machine = Box::default();
+    Ok(Value::list(vec![
+        Value::shape(r.layout()),
+        Value::list(tools),
+        Value::Making(Rc::new(Making::Job(r.job, machine))),
+    ]))
+}
+
+#[rustfmt::skip]
+pub static BUILTINS: &[Builtin] = &[
+    Builtin { name: "restore", params: &[req("surface", Ty::Any), opt("missing", Ty::Any), opt("resolution", Ty::Length)], variadic: false, ret: Ty::List, doc: "a carved surface back to its making: `[layout, tools, job]` — the grooves' centre lines, the tools one per phase, the job that remakes the stone; `surface` a height map (`.npy` with its `.json`, or an `.stl` read at `resolution`) or a carved stone, `missing` a region of it that is broken off", run: restore },
+];
