@@ -252,7 +252,7 @@ pub fn extents(
         Carrier::Circle { .. } => (0.0, TAU, true),
     };
     let dt = step / carrier.speed();
-    if !(t1 > t0) || !dt.is_finite() || dt <= 0.0 {
+    if t1.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) || !dt.is_finite() || dt <= 0.0 {
         return Vec::new();
     }
     let n = (((t1 - t0) / dt).ceil() as usize).clamp(1, 4_000_000);
