@@ -69,6 +69,7 @@ fn flat(d: f64) -> Tool {
 
 fn tool(kind: ToolKind, d: f64) -> Tool {
     Tool {
+        number: None,
         kind,
         diameter: d,
         flute_length: 10.0,

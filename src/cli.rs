@@ -265,6 +265,50 @@ pub fn builtins_listing(markdown: bool) -> String {
     out
 }
 
+/// The first error of a failed load (the rest follow from it or repeat it).
+fn first_error(mut ds: Vec<Diagnostic>) -> Diagnostic {
+    let at = ds.iter().position(Diagnostic::is_error).unwrap_or(0);
+    if ds.is_empty() {
+        return Diagnostic::error("mgr::tools::table", "the library could not be read");
+    }
+    ds.swap_remove(at)
+}
+
+/// `mgr tools FILE`: a tool library listed, or written as a LinuxCNC tool table.
+pub fn tools(
+    path: &Path,
+    linuxcnc: bool,
+    inch: bool,
+    output: Option<&Path>,
+    color: bool,
+) -> ExitCode {
+    let run = || -> Result<(), Vec<Diagnostic>> {
+        let file = load(path).map_err(|d| vec![d])?;
+        let lib = crate::host::library::load(&file, inch)?;
+        let text = if linuxcnc {
+            crate::making::library::to_table(&lib)
+        } else {
+            crate::host::library::listing(&lib)
+        };
+        match output {
+            Some(p) => std::fs::write(p, text).map_err(|e| {
+                vec![Diagnostic::error(
+                    "mgr::io::write",
+                    format!("cannot write `{}`: {e}", p.display()),
+                )]
+            }),
+            None => {
+                print!("{text}");
+                Ok(())
+            }
+        }
+    };
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(ds) => exit(report(&ds, color)),
+    }
+}
+
 /// `mgr repl`: a session on the terminal, or over a script piped to standard input.
 pub fn repl(file: Option<&Path>, out: &Path) -> ExitCode {
     crate::repl::run(file, out)
@@ -280,6 +324,8 @@ pub struct SimRequest<'a> {
     /// A LinuxCNC tool table, and whether its diameters are in inches.
     pub tool_table: Option<&'a Path>,
     pub tool_table_inch: bool,
+    /// A tool library (`mgr tools`' files).
+    pub library: Option<&'a Path>,
     pub reader: crate::toolpath::read::Reader,
     /// `corner`, `centre` or `X,Y`: where the program's zero is on the block.
     pub origin: &'a str,
@@ -372,6 +418,14 @@ fn sim_inner(req: &SimRequest) -> Result<Vec<Diagnostic>, Diagnostic> {
     use crate::stone::{export, read};
     use crate::toolpath::read::ReadBy;
     let table = req.tool_table.map(load).transpose()?;
+    let library: Vec<(u32, crate::toolpath::ir::Tool)> = match req.library {
+        Some(p) => crate::host::library::load(&load(p)?, true)
+            .map_err(first_error)?
+            .into_iter()
+            .map(|t| (t.tool.number.unwrap_or(0), t.tool))
+            .collect(),
+        None => Vec::new(),
+    };
     let file = load(req.gcode)?;
     let reads = crate::stone::Reads {
         json: req.json,
@@ -386,6 +440,7 @@ fn sim_inner(req: &SimRequest) -> Result<Vec<Diagnostic>, Diagnostic> {
         tools: req.tools,
         tool_table: table.as_ref().map(|t| (t.name.as_str(), t.text.as_str())),
         tool_table_inch: req.tool_table_inch,
+        library: &library,
         reader: req.reader,
         origin: req.origin,
         top: req.top,

@@ -144,6 +144,22 @@ enum Command {
         #[arg(long)]
         list: bool,
     },
+    /// List a tool library — a `.mgr` program's numbered `tool(…)` bindings, or a LinuxCNC
+    /// tool table — or export it as a LinuxCNC tool table.
+    Tools {
+        /// A `.mgr` library or a `.tbl` tool table.
+        file: PathBuf,
+        /// Write a LinuxCNC tool table (diameters in inches, as `rs274` reads them; the rest
+        /// of each tool in its comment's `[mgr …]` fields) instead of the listing.
+        #[arg(long)]
+        linuxcnc: bool,
+        /// A `.tbl` read gives its diameters in mm (else inches).
+        #[arg(long)]
+        mm: bool,
+        /// Write here instead of to standard output.
+        #[arg(long, short)]
+        output: Option<PathBuf>,
+    },
     /// Simulate G-code on a block and read the carved stone: removed volume, levels, islands;
     /// optionally a height map (.npy + .json), a shaded PNG and an STL mesh. Cuts beyond the
     /// block are reported (warnings, or errors with --strict).
@@ -167,6 +183,11 @@ enum Command {
         /// The tool table's diameters are in inches (else mm).
         #[arg(long)]
         tool_table_inch: bool,
+        /// A tool library (a `.mgr` of numbered `tool(…)`s, or a `.tbl` mgr wrote, diameters in
+        /// inches): the shapes of the tools the G-code's T words name. --tool wins over it, it
+        /// over --tool-table.
+        #[arg(long = "tools", value_name = "FILE")]
+        library: Option<PathBuf>,
         /// Which reader: `native` (fast; the words post-processors write), `linuxcnc`
         /// (LinuxCNC's interpreter `rs274`, Debian package linuxcnc-uspace: O-words,
         /// parameters, expressions, cutter compensation, all of it), `auto` (native, and
@@ -449,12 +470,19 @@ fn main() -> ExitCode {
                 color,
             }),
             Command::Lsp => mgr::lsp::serve(),
+            Command::Tools {
+                file,
+                linuxcnc,
+                mm,
+                output,
+            } => cli::tools(&file, linuxcnc, !mm, output.as_deref(), color),
             Command::Sim {
                 gcode,
                 stock,
                 tools,
                 tool_table,
                 tool_table_inch,
+                library,
                 reader,
                 origin,
                 top,
@@ -473,6 +501,7 @@ fn main() -> ExitCode {
                     tools: &tools,
                     tool_table: tool_table.as_deref(),
                     tool_table_inch,
+                    library: library.as_deref(),
                     reader: match reader {
                         ReaderArg::Auto => mgr::toolpath::read::Reader::Auto,
                         ReaderArg::Native => mgr::toolpath::read::Reader::Native,

@@ -11,6 +11,7 @@ use crate::render::{
     SvgOptions,
 };
 use crate::shape::Shape;
+use crate::toolpath::ir::tool_number;
 
 /// What one `emit` draws.
 pub enum Drawing {
@@ -807,12 +808,16 @@ fn rotary_listing(tp: &crate::toolpath::rotary::RotaryToolpath) -> String {
         tp.safe_z
     );
     for (i, t) in tp.tools.iter().enumerate() {
-        out.push_str(&format!("tool {}: {}\n", i + 1, t.describe()));
+        out.push_str(&format!(
+            "tool {}: {}\n",
+            tool_number(&tp.tools, i),
+            t.describe()
+        ));
     }
     for b in &tp.blocks {
         out.push_str(&format!(
             "tool {}: {} — {} moves\n",
-            b.tool + 1,
+            tool_number(&tp.tools, b.tool),
             b.rule,
             b.moves.len()
         ));
@@ -848,14 +853,18 @@ fn job_listing(tp: &crate::toolpath::ir::Toolpath) -> String {
         tp.safe_z
     );
     for (i, t) in tp.tools.iter().enumerate() {
-        out.push_str(&format!("tool {}: {}\n", i + 1, t.describe()));
+        out.push_str(&format!(
+            "tool {}: {}\n",
+            tool_number(&tp.tools, i),
+            t.describe()
+        ));
     }
     for b in &tp.blocks {
         out.push_str(&format!(
             "phase {} ({}), tool {}: {} — {} moves\n",
             b.phase,
             b.phase_name,
-            b.tool + 1,
+            tool_number(&tp.tools, b.tool),
             b.rule,
             b.moves.len()
         ));

@@ -8,6 +8,7 @@ use mgr::toolpath::time::{estimate, Machine};
 
 fn tool(feed: f64, plunge: f64) -> Tool {
     Tool {
+        number: None,
         kind: ToolKind::Flat,
         diameter: 6.0,
         flute_length: 20.0,

@@ -19,6 +19,7 @@ mod common;
 
 fn vbit() -> Tool {
     Tool {
+        number: None,
         kind: ToolKind::V {
             angle: 60f64.to_radians(),
             tip: 0.2,

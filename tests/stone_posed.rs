@@ -17,6 +17,7 @@ const QUIET: SimOptions = SimOptions { progress: None };
 
 fn tool(kind: ToolKind, d: f64) -> Tool {
     Tool {
+        number: None,
         kind,
         diameter: d,
         flute_length: 20.0,

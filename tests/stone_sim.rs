@@ -23,6 +23,7 @@ fn stock(w: f64, d: f64, t: f64) -> Stock {
 
 fn tool(kind: ToolKind, d: f64) -> Tool {
     Tool {
+        number: None,
         kind,
         diameter: d,
         flute_length: 20.0,

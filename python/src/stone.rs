@@ -201,6 +201,7 @@ pub fn sim(
         tools: &tools,
         tool_table: table.as_ref().map(|(n, t)| (n.as_str(), t.as_str())),
         tool_table_inch,
+        library: &[],
         reader,
         origin,
         top,

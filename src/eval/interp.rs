@@ -221,7 +221,7 @@ impl Interp {
         r
     }
 
-    pub(super) fn file(&self) -> Arc<SourceFile> {
+    pub fn file(&self) -> Arc<SourceFile> {
         self.files
             .last()
             .cloned()

@@ -48,6 +48,23 @@ impl Loader {
         }
     }
 
+    /// A data file (a tool table) named relative to the program that reads it.
+    pub fn read_beside(
+        &self,
+        rel: &str,
+        importer: &SourceFile,
+    ) -> Result<Arc<SourceFile>, Diagnostic> {
+        let path = self.dir_of(importer).join(rel);
+        if !path.is_file() {
+            return Err(Diagnostic::error(
+                "mgr::module::not-found",
+                format!("cannot find the file `{rel}`"),
+            )
+            .with_help("a file a program reads is named relative to the program"));
+        }
+        read(&path).map(|m| m.file)
+    }
+
     pub fn resolve(
         &self,
         target: &UseTarget,

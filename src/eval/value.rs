@@ -173,7 +173,11 @@ impl fmt::Display for Value {
             Value::Rule(r) => write!(f, "rule {} ({})", r.name, r.group.describe()),
             Value::Derivation(d) => write!(f, "derivation of {} steps", d.steps.len()),
             Value::Making(m) => match m.as_ref() {
-                crate::making::Making::Tool(t, _) => write!(f, "tool: {}", t.describe()),
+                crate::making::Making::Tool(t, ..) => match t.number {
+                    Some(n) => write!(f, "tool T{n}: {}", t.describe()),
+                    None => write!(f, "tool: {}", t.describe()),
+                },
+                crate::making::Making::Feeds(x) => write!(f, "feeds in {}", x.material),
                 crate::making::Making::Stock(s) => write!(f, "stone: {}", s.describe()),
                 crate::making::Making::Operation(o) => write!(f, "operation: {}", o.cut.rule),
                 crate::making::Making::Phase { number, name, .. }

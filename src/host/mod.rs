@@ -3,5 +3,6 @@
 //! stone rather than writing files. Each is what a command or builtin does, as values.
 
 pub mod explore;
+pub mod library;
 pub mod rule;
 pub mod sim;

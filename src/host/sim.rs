@@ -19,6 +19,8 @@ pub struct SimSpec<'a> {
     /// A LinuxCNC tool table (its name and text), and whether its diameters are in inches.
     pub tool_table: Option<(&'a str, &'a str)>,
     pub tool_table_inch: bool,
+    /// The tools of a library by number: below `tools`, above the table.
+    pub library: &'a [(u32, crate::toolpath::ir::Tool)],
     pub reader: Reader,
     /// `corner`, `centre` or `X,Y`: where the program's zero is on the block.
     pub origin: &'a str,
@@ -112,6 +114,11 @@ pub fn simulate(req: &SimSpec) -> Result<Simulated, Diagnostic> {
     }
     let mut tools =
         gread::parse_tools(req.tools).map_err(|(s, why)| spec_error("tool", &s, why))?;
+    for (n, t) in req.library {
+        if !tools.listed.iter().any(|(m, _)| m == n) {
+            tools.listed.push((*n, t.clone()));
+        }
+    }
     if let Some((name, text)) = req.tool_table {
         let table = gread::parse_tool_table(text, req.tool_table_inch)
             .map_err(|why| spec_error("tool table", name, why))?;

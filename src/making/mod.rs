@@ -6,6 +6,7 @@
 
 pub mod carve;
 pub mod diagram;
+pub mod library;
 pub mod materials;
 pub mod paths;
 pub mod planes;
@@ -27,6 +28,24 @@ pub struct Operation {
     /// What the program said of its cutting data (on the tool, then on the operation); the
     /// rest comes from the stone's material when it is carved.
     pub given: Given,
+    /// What the tool's library entry gives per material: below `given`, above the table.
+    pub feeds: Vec<MaterialFeeds>,
+}
+
+/// The cutting data a tool library gives one of its tools in one material.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MaterialFeeds {
+    /// A name from the material table (`materials::MATERIALS`).
+    pub material: &'static str,
+    pub given: Given,
+}
+
+/// The library's cutting data for `material` among `feeds`, or nothing.
+pub fn feeds_for(feeds: &[MaterialFeeds], material: &str) -> Given {
+    feeds
+        .iter()
+        .find(|f| f.material == material)
+        .map_or(Given::default(), |f| f.given)
 }
 
 /// Cutting data a program gave: every figure it leaves out comes from the material of the
@@ -42,6 +61,8 @@ pub struct Given {
     pub entry: Option<carve::Entry>,
     /// The steepest ramp of an entry, radians.
     pub ramp: Option<f64>,
+    /// A pocket's stepover, mm.
+    pub stepover: Option<f64>,
 }
 
 impl Given {
@@ -60,14 +81,17 @@ impl Given {
             stepdown: self.stepdown.or(base.stepdown),
             entry: self.entry.or(base.entry),
             ramp: self.ramp.or(base.ramp),
+            stepover: self.stepover.or(base.stepover),
         }
     }
 }
 
 #[derive(Debug, Clone)]
 pub enum Making {
-    /// A tool, with the cutting data the program gave for it.
-    Tool(Tool, Given),
+    /// A tool, with the cutting data the program gave for it and its library's per material.
+    Tool(Tool, Given, Vec<MaterialFeeds>),
+    /// A tool library's cutting data for one material (`feeds("marble", feed: 400)`).
+    Feeds(MaterialFeeds),
     Stock(Stock),
     Operation(Operation),
     Phase {
@@ -142,6 +166,7 @@ impl Making {
     pub fn type_name(&self) -> &'static str {
         match self {
             Making::Tool(..) => "a tool",
+            Making::Feeds(_) => "a material's feeds",
             Making::Stock(_) => "a stone",
             Making::Operation(_) => "a carving operation",
             Making::Phase { .. } | Making::LaterPhase { .. } => "a phase",

@@ -452,6 +452,7 @@ mod tests {
 
     fn vbit() -> Tool {
         Tool {
+            number: None,
             kind: ToolKind::V {
                 angle: 60f64.to_radians(),
                 tip: 0.2,

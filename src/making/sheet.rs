@@ -34,7 +34,7 @@ pub fn phases(tp: &Toolpath, est: &Estimate) -> Vec<PhaseTime> {
             _ => out.push(PhaseTime {
                 number: b.phase,
                 name: b.phase_name.clone(),
-                tool: b.tool + 1,
+                tool: tp.tool_number(b.tool) as usize,
                 rules: vec![b.rule.clone()],
                 moves: b.moves.len(),
                 seconds: *t,
@@ -84,7 +84,7 @@ pub fn time_listing(tp: &Toolpath, m: &Machine) -> String {
         let _ = writeln!(
             out,
             "tool {}: feed {:.0} mm/min, plunge {:.0} mm/min, {:.0} rpm",
-            i + 1,
+            tp.tool_number(i),
             t.feed,
             t.plunge,
             t.spindle
@@ -149,7 +149,7 @@ pub fn json(tp: &Toolpath, m: &Machine) -> String {
         let _ = write!(
             s,
             "    {{\"number\": {}, \"tool\": {}, \"diameter\": {}, \"flute_length\": {}, \"feed\": {}, \"plunge\": {}, \"spindle\": {}}}",
-            i + 1,
+            tp.tool_number(i),
             json_string(&t.describe()),
             num(t.diameter),
             num(t.flute_length),
@@ -247,7 +247,7 @@ pub fn html(tp: &Toolpath, m: &Machine, name: &str) -> String {
         let _ = writeln!(
             s,
             "<tr><td>T{}</td><td>{}</td><td>{:.1} mm</td><td>{:.0} mm/min</td><td>{:.0} mm/min</td><td>{:.0} rpm</td></tr>",
-            i + 1,
+            tp.tool_number(i),
             esc(&t.describe()),
             t.flute_length,
             t.feed,
@@ -308,7 +308,7 @@ pub fn lines(tp: &Toolpath, m: &Machine, name: &str) -> Vec<String> {
     for (i, t) in tp.tools.iter().enumerate() {
         out.push(format!(
             "T{}  {}, feed {:.0} mm/min, plunge {:.0} mm/min, {:.0} rpm",
-            i + 1,
+            tp.tool_number(i),
             t.describe(),
             t.feed,
             t.plunge,

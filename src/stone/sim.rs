@@ -931,6 +931,7 @@ mod tests {
 
     fn tool(kind: ToolKind, d: f64) -> Tool {
         Tool {
+            number: None,
             kind,
             diameter: d,
             flute_length: 10.0,

@@ -45,8 +45,8 @@ pub fn write(tp: &Toolpath, dev: &dyn Development, name: &str) -> String {
                     super::ir::ToolKind::Bull { corner } => corner,
                     _ => 0.0,
                 };
-                let _ = writeln!(out, "$$ tool {}: {}", b.tool + 1, t.describe());
-                let _ = writeln!(out, "LOADTL/{}", b.tool + 1);
+                let _ = writeln!(out, "$$ tool {}: {}", tp.tool_number(b.tool), t.describe());
+                let _ = writeln!(out, "LOADTL/{}", tp.tool_number(b.tool));
                 let _ = writeln!(out, "CUTTER/{:.4},{:.4}", t.diameter, corner);
                 let _ = writeln!(out, "SPINDL/RPM,{:.0},CLW", t.spindle);
             }

@@ -17,7 +17,7 @@ pub fn toolpath_to_dxf(tp: &Toolpath) -> Result<Vec<u8>, Diagnostic> {
     let mut entities = Vec::new();
     let mut at: Option<DVec3> = None;
     for block in &tp.blocks {
-        let layer = format!("T{}-PHASE-{}", block.tool + 1, block.phase);
+        let layer = format!("T{}-PHASE-{}", tp.tool_number(block.tool), block.phase);
         for m in &block.moves {
             let to = m.end();
             let Some(from) = at.replace(to) else {

@@ -127,7 +127,7 @@ fn header(out: &mut String, tp: &Toolpath, dialect: Dialect, tools: &[usize], no
             out,
             &format!(
                 "tool {}: {}, feed {:.0} mm/min, plunge {:.0} mm/min, {:.0} rpm",
-                t + 1,
+                tp.tool_number(t),
                 tool.describe(),
                 tool.feed,
                 tool.plunge,
@@ -149,7 +149,12 @@ fn header(out: &mut String, tp: &Toolpath, dialect: Dialect, tools: &[usize], no
         if last != Some(b.phase) {
             comment(
                 out,
-                &format!("phase {}: {} - tool {}", b.phase, b.phase_name, b.tool + 1),
+                &format!(
+                    "phase {}: {} - tool {}",
+                    b.phase,
+                    b.phase_name,
+                    tp.tool_number(b.tool)
+                ),
             );
             last = Some(b.phase);
         }
@@ -228,14 +233,16 @@ fn program(tp: &Toolpath, dialect: Dialect, tools: &[usize], notes: &[String]) -
     for b in tp.blocks.iter().filter(|b| tools.contains(&b.tool)) {
         if current != Some(b.tool) {
             let t = &tp.tools[b.tool];
-            if current.is_some() {
+            // The same tool at other feeds: no change, only its speed.
+            let same = current.map(|c| tp.tool_number(c)) == Some(tp.tool_number(b.tool));
+            if current.is_some() && !same {
                 w.out.push_str("M5\n");
             }
-            if table.tool_change {
-                let _ = writeln!(w.out, "T{} M6", b.tool + 1);
+            if table.tool_change && !same {
+                let _ = writeln!(w.out, "T{} M6", tp.tool_number(b.tool));
             }
-            if table.length_offset {
-                let _ = writeln!(w.out, "G43 H{}", b.tool + 1);
+            if table.length_offset && !same {
+                let _ = writeln!(w.out, "G43 H{}", tp.tool_number(b.tool));
             }
             w.out.push('S');
             push_num(&mut w.out, t.spindle);
@@ -265,11 +272,26 @@ pub fn write_with(tp: &Toolpath, dialect: Dialect, notes: &[String]) -> Vec<(Str
             used.push(b.tool);
         }
     }
-    if dialect.table().tool_change || used.len() <= 1 {
+    // One file per tool number: a library's tool at two feeds is one tool in the spindle.
+    let mut numbers: Vec<u32> = Vec::new();
+    for &t in &used {
+        if !numbers.contains(&tp.tool_number(t)) {
+            numbers.push(tp.tool_number(t));
+        }
+    }
+    if dialect.table().tool_change || numbers.len() <= 1 {
         return vec![(String::new(), program(tp, dialect, &used, notes))];
     }
-    used.iter()
-        .map(|&t| (format!("-t{}", t + 1), program(tp, dialect, &[t], notes)))
+    numbers
+        .iter()
+        .map(|&n| {
+            let of: Vec<usize> = used
+                .iter()
+                .copied()
+                .filter(|&t| tp.tool_number(t) == n)
+                .collect();
+            (format!("-t{n}"), program(tp, dialect, &of, notes))
+        })
         .collect()
 }
 
@@ -278,17 +300,18 @@ pub fn tool_table(tp: &Toolpath) -> String {
     tool_table_of(&tp.tools)
 }
 
-/// A LinuxCNC tool table of tools numbered from 1 in order.
+/// A LinuxCNC tool table of the tools, by their numbers (a library's, else from 1 in order);
+/// a number listed twice (one tool at two feeds) is written once.
 pub fn tool_table_of(tools: &[super::ir::Tool]) -> String {
     let mut out = String::new();
+    let mut seen = Vec::new();
     for (i, t) in tools.iter().enumerate() {
-        let _ = writeln!(
-            out,
-            "T{n} P{n} D{:.6} ;{}",
-            t.diameter / 25.4,
-            t.describe(),
-            n = i + 1
-        );
+        let n = super::ir::tool_number(tools, i);
+        if seen.contains(&n) {
+            continue;
+        }
+        seen.push(n);
+        let _ = writeln!(out, "T{n} P{n} D{:.6} ;{}", t.diameter / 25.4, t.describe(),);
     }
     out
 }

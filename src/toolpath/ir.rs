@@ -47,6 +47,8 @@ pub struct Tool {
     pub plunge: f64,
     /// Spindle speed in rpm.
     pub spindle: f64,
+    /// Its number in the workshop's tool library (the G-code's `T` word), when it has one.
+    pub number: Option<u32>,
 }
 
 impl Tool {
@@ -267,8 +269,21 @@ impl Toolpath {
         }
     }
 
+    /// The number tool `index` has in the G-code (`T`), the tool table and the setup sheet.
+    pub fn tool_number(&self, index: usize) -> u32 {
+        tool_number(&self.tools, index)
+    }
+
     /// Number of moves in all blocks.
     pub fn move_count(&self) -> usize {
         self.blocks.iter().map(|b| b.moves.len()).sum()
     }
+}
+
+/// The number of tool `index` of `tools`: its library number, else its place from 1.
+pub fn tool_number(tools: &[Tool], index: usize) -> u32 {
+    tools
+        .get(index)
+        .and_then(|t| t.number)
+        .unwrap_or(index as u32 + 1)
 }

@@ -7,4 +7,5 @@ pub mod gcode;
 pub mod ir;
 pub mod read;
 pub mod rotary;
+pub mod table;
 pub mod time;

@@ -379,7 +379,14 @@ fn header(out: &mut String, tp: &RotaryToolpath) {
         ),
     );
     for (i, t) in tp.tools.iter().enumerate() {
-        comment(out, &format!("tool {}: {}", i + 1, t.describe()));
+        comment(
+            out,
+            &format!(
+                "tool {}: {}",
+                super::ir::tool_number(&tp.tools, i),
+                t.describe()
+            ),
+        );
     }
     comment(
         out,
@@ -416,7 +423,7 @@ fn linuxcnc(tp: &RotaryToolpath) -> String {
             if current.is_some() {
                 out.push_str("M5\n");
             }
-            let _ = writeln!(out, "T{} M6", b.tool + 1);
+            let _ = writeln!(out, "T{} M6", super::ir::tool_number(&tp.tools, b.tool));
             out.push('S');
             push_num(&mut out, tool.spindle);
             out.push_str(" M3\n");

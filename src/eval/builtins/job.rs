@@ -191,6 +191,7 @@ pub(super) fn carve_job(i: &mut Interp, a: &Args) -> R {
         off_the_stone(surface, &job.blocks)
             .map_err(|d| d.with_label(a.span(at_phases), "these phases"))?;
     }
+    number_tools(&mut job.tools).map_err(|d| d.with_label(a.span(at_phases), "the phases"))?;
     let toolpath = Toolpath {
         stock: set.stock,
         tools: job.tools,
@@ -206,6 +207,42 @@ pub(super) fn carve_job(i: &mut Interp, a: &Args) -> R {
         }))),
         None => making(Making::Job(toolpath, Box::new(machine))),
     }
+}
+
+/// Every tool of a job numbered: a library's tools keep their numbers, the others take the
+/// lowest numbers left, in order of use. Two different tools of one number are an error (one
+/// tool at two feeds keeps its number).
+fn number_tools(tools: &mut [Tool]) -> Result<(), Diagnostic> {
+    for (i, t) in tools.iter().enumerate() {
+        let Some(n) = t.number else { continue };
+        if let Some(o) = tools[..i].iter().find(|o| {
+            o.number == Some(n)
+                && (o.kind != t.kind
+                    || o.diameter != t.diameter
+                    || o.flute_length != t.flute_length)
+        }) {
+            return Err(Diagnostic::error(
+                "mgr::tools::duplicate-number",
+                format!(
+                    "two tools of the job are numbered {n}: {} and {}",
+                    o.describe(),
+                    t.describe()
+                ),
+            )
+            .with_help("give each tool of the library its own number"));
+        }
+    }
+    let mut next = 1;
+    for i in 0..tools.len() {
+        if tools[i].number.is_some() {
+            continue;
+        }
+        while tools.iter().any(|t| t.number == Some(next)) {
+            next += 1;
+        }
+        tools[i].number = Some(next);
+    }
+    Ok(())
 }
 
 /// "feed 600 mm/min, plunge 200 mm/min, 18000 rpm".
@@ -294,7 +331,11 @@ fn phase_of(
 /// than its depth per pass, and a ramped or helical entry for a flat, ball or bull-nose tool —
 /// and a stone of no known material keeps mgr's defaults, one pass and a plunge.
 fn settle(o: &Operation, material: Option<&Material>) -> Result<(Tool, Cut), Diagnostic> {
-    let g = o.given;
+    // The library's cutting data for the material come under what the program gave.
+    let g = match material {
+        Some(m) => o.given.or(crate::making::feeds_for(&o.feeds, m.name)),
+        None => o.given,
+    };
     let cutting = material.map(|m| {
         m.cutting(
             o.tool.kind,

@@ -108,7 +108,7 @@ pub(super) fn named(a: &Args, name: &str) -> Option<usize> {
 
 /// The cutting data a call gives by name — `feed`, `plunge`, `spindle` (numbers: mm/min and
 /// rpm), `flutes`, `stepdown`, `entry` and `ramp` — for those of them its builtin has.
-fn given(a: &Args) -> Result<Given, Diagnostic> {
+pub(super) fn given(a: &Args) -> Result<Given, Diagnostic> {
     let flutes = match named(a, "flutes") {
         Some(i) => Some(a.int_in(i, 1, 16)? as u32),
         None => None,
@@ -153,17 +153,30 @@ fn given(a: &Args) -> Result<Given, Diagnostic> {
         stepdown,
         entry,
         ramp,
+        stepover: None,
     })
 }
 
 /// A tool of a kind and diameter with the parameters every tool takes, by name: `flute`
 /// (its cutting length), `flutes`, `feed`, `plunge`, `spindle`. What the call leaves out
 /// comes from the stone's material when the tool carves.
-fn tool(a: &Args, kind: ToolKind, diameter: f64) -> R {
+pub(super) fn tool(a: &Args, kind: ToolKind, diameter: f64) -> R {
+    tool_numbered(a, kind, diameter, None, Vec::new())
+}
+
+/// [`tool`], with a library's number and feeds per material.
+pub(super) fn tool_numbered(
+    a: &Args,
+    kind: ToolKind,
+    diameter: f64,
+    number: Option<u32>,
+    feeds: Vec<crate::making::MaterialFeeds>,
+) -> R {
     let flute = opt_positive(a, "flute", (diameter * 3.0).max(10.0))?;
     let g = given(a)?;
     making(Making::Tool(
         Tool {
+            number,
             kind,
             diameter,
             flute_length: flute,
@@ -172,6 +185,7 @@ fn tool(a: &Args, kind: ToolKind, diameter: f64) -> R {
             spindle: g.spindle.unwrap_or(Given::DEFAULT_SPINDLE),
         },
         g,
+        feeds,
     ))
 }
 
@@ -238,14 +252,17 @@ fn bull(_: &mut Interp, a: &Args) -> R {
 
 /// Argument `i` as a tool.
 pub(super) fn tool_arg(a: &Args, i: usize) -> Result<Tool, Diagnostic> {
-    tool_given(a, i).map(|(t, _)| t)
+    tool_given(a, i).map(|(t, ..)| t)
 }
 
+/// A tool, the cutting data its call gave, and its library's per material.
+type ToolGiven = (Tool, Given, Vec<crate::making::MaterialFeeds>);
+
 /// Argument `i` as a tool, with the cutting data its call gave.
-fn tool_given(a: &Args, i: usize) -> Result<(Tool, Given), Diagnostic> {
+fn tool_given(a: &Args, i: usize) -> Result<ToolGiven, Diagnostic> {
     match a.value(i) {
         Some(Value::Making(m)) => match m.as_ref() {
-            Making::Tool(t, g) => Ok((t.clone(), *g)),
+            Making::Tool(t, g, f) => Ok((t.clone(), *g, f.clone())),
             other => Err(a.error(i, TYPE, format!("`tool` must be a tool, found {}", other.type_name()))),
         },
         Some(v) => Err(a.error(i, TYPE, format!("`tool` must be a tool, found {}", v.type_name()))
@@ -342,7 +359,7 @@ fn warn_cut_short(i: &mut Interp, a: &Args, notes: Vec<String>) {
 /// The operation a call makes: its cut with the tool of argument `tool`, the cutting data the
 /// tool's call gave overridden by this call's.
 fn op(a: &Args, cut: Cut, tool: Tool, depth: f64) -> R {
-    let (_, on_tool) = tool_given(a, a.slot("tool"))?;
+    let (_, on_tool, feeds) = tool_given(a, a.slot("tool"))?;
     let given = given(a)?.or(on_tool);
     if let Err(t) = carve::check_moves(&cut) {
         return Err(
@@ -356,6 +373,7 @@ fn op(a: &Args, cut: Cut, tool: Tool, depth: f64) -> R {
         depth,
         at: Some(a.call),
         given,
+        feeds,
     }))
 }
 

@@ -5,6 +5,7 @@ mod constructions;
 mod core;
 mod definition;
 mod job;
+pub mod library;
 pub mod making;
 mod place;
 pub mod regions;
@@ -148,6 +149,7 @@ fn all() -> Vec<&'static Builtin> {
     v.extend(rules::BUILTINS.iter());
     v.extend(schemas::BUILTINS.iter());
     v.extend(making::BUILTINS.iter());
+    v.extend(library::BUILTINS.iter());
     v.extend(definition::BUILTINS.iter());
     v.extend(stone::BUILTINS.iter());
     v.extend(rotary::BUILTINS.iter());

@@ -120,6 +120,7 @@ pub fn parse_tool_spec(s: &str) -> Result<(u32, Tool), String> {
     Ok((
         number,
         Tool {
+            number: None,
             kind,
             diameter: d,
             flute_length: (d * 3.0).max(10.0),
@@ -183,71 +184,28 @@ pub fn parse_tools(specs: &[String]) -> Result<super::Tools, (String, String)> {
     Ok(tools)
 }
 
-/// The tools of a LinuxCNC tool table (`T1 P1 D0.125 Z0 ;comment` a line): number and
-/// diameter (`D`, in millimetres, or inches when `inch`); the kind from the comment when it
+/// The tools of a LinuxCNC tool table (`T1 P1 D0.125 Z0 ;comment` a line, read by
+/// [`crate::toolpath::table::parse`]): number and diameter (`D`, in millimetres, or inches
+/// when `inch`); the kind from mgr's `[mgr kind=…]` fields, else from the comment when it
 /// names one (`ball`, `bull`, `drill`, `v-bit` or `vbit` or `engrav…`, with an angle as `60°`
 /// or `60deg`), else a flat end mill.
 pub fn parse_tool_table(text: &str, inch: bool) -> Result<Vec<(u32, Tool)>, String> {
-    let mut out: Vec<(u32, Tool)> = Vec::new();
-    for (k, raw) in text.lines().enumerate() {
-        let (body, comment) = raw.split_once(';').unwrap_or((raw, ""));
-        if body.trim().is_empty() {
-            continue;
-        }
-        let mut number = None;
-        let mut diameter = None;
-        for w in body.split_whitespace() {
-            let (letter, value) = w.split_at(w.chars().next().map_or(0, char::len_utf8));
-            let v = value.parse::<f64>().ok();
-            match letter.to_ascii_uppercase().as_str() {
-                "T" => number = v,
-                "D" => diameter = v,
-                _ => {}
-            }
-        }
-        let line = k + 1;
-        let Some(n) = number.filter(|n| *n >= 0.0 && n.fract() == 0.0 && *n <= u32::MAX as f64)
-        else {
-            return Err(format!("line {line}: no tool number (`T1 P1 D3 ;...`)"));
-        };
-        let Some(d) = diameter.filter(|d| *d > 0.0) else {
-            return Err(format!(
-                "line {line}: tool {n} has no positive diameter `D`"
-            ));
-        };
-        let d = if inch { d * 25.4 } else { d };
-        let c = comment.to_ascii_lowercase();
-        // An angle: the number just before `°` or `deg`.
-        let angle = ["°", "deg"].iter().find_map(|unit| {
-            let before = c[..c.find(unit)?].trim_end();
-            let start = before
-                .char_indices()
-                .rev()
-                .find(|(_, ch)| !(ch.is_ascii_digit() || *ch == '.'))
-                .map_or(0, |(i, ch)| i + ch.len_utf8());
-            before[start..].parse::<f64>().ok()
-        });
-        let kind = if c.contains("ball") {
-            "ball".to_string()
-        } else if c.contains("bull") {
-            "bull".to_string()
-        } else if c.contains("drill") {
-            angle.map_or("drill".to_string(), |a| format!("drill:{d}:{a}"))
-        } else if c.contains("v-bit") || c.contains("vbit") || c.contains("engrav") {
-            angle.map_or("v".to_string(), |a| format!("v:{d}:{a}"))
-        } else {
-            "flat".to_string()
-        };
-        let spec = if kind.contains(':') {
-            format!("{n}={kind}")
-        } else {
-            format!("{n}={kind}:{d}")
-        };
-        let tool = parse_tool_spec(&spec).map_err(|w| format!("line {line}: {w}"))?;
-        if out.iter().any(|(m, _)| *m == tool.0) {
-            return Err(format!("line {line}: tool {n} is listed twice"));
-        }
-        out.push(tool);
-    }
-    Ok(out)
+    let entries = super::super::table::parse(text, inch).map_err(|d| {
+        let at = d.labels.first().map_or(0, |l| l.span.start as usize);
+        let line = text[..at.min(text.len())].matches('\n').count() + 1;
+        format!("line {line}: {}", d.message)
+    })?;
+    entries
+        .iter()
+        .map(|e| {
+            let tool = super::super::table::tool_of(e).map_err(|why| {
+                let line = text[..(e.span.start as usize).min(text.len())]
+                    .matches('\n')
+                    .count()
+                    + 1;
+                format!("line {line}: {why}")
+            })?;
+            Ok((e.number, tool))
+        })
+        .collect()
 }
