@@ -85,6 +85,39 @@ fn entities_only_r12() {
 }
 
 #[test]
+fn closed_r12_polylines_keep_their_closing_side() {
+    // Flag 70 bit 1: a rectangle of four vertices and a circle of two bulged vertices (its
+    // second half is the closing side).
+    let s = shape("r12-closed-polylines.dxf", None);
+    let e = s.elements();
+    let segments: Vec<_> = e
+        .iter()
+        .filter(|e| matches!(e.geometry, Geometry::Segment { .. }))
+        .collect();
+    assert_eq!(segments.len(), 4, "{}", s.listing());
+    let from_origin_up = segments.iter().any(|e| {
+        matches!(e.geometry, Geometry::Segment { a, b }
+            if (a == DVec2::new(0.0, 0.0) && b == DVec2::new(0.0, 30.0))
+                || (b == DVec2::new(0.0, 0.0) && a == DVec2::new(0.0, 30.0)))
+    });
+    assert!(
+        from_origin_up,
+        "the closing side (0, 30)-(0, 0): {}",
+        s.listing()
+    );
+    let circles: Vec<_> = e
+        .iter()
+        .filter_map(|e| match e.geometry {
+            Geometry::Circle { center, radius } => Some((center, radius)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(circles.len(), 1, "{}", s.listing());
+    assert!(circles[0].0.distance(DVec2::new(20.0, 15.0)) < 1e-9 && close(circles[0].1, 5.0));
+    assert!(arcs(&s).is_empty(), "{}", s.listing());
+}
+
+#[test]
 fn autocad_r12_blocks_layers_and_bulges() {
     let s = shape("autocad-r12.dxf", None);
     insta::assert_snapshot!(s.listing());

@@ -96,6 +96,12 @@ fn a_job_takes_the_librarys_numbers_and_feeds() {
     // The library's marble feed and speed win over the table's; its stepdown makes the passes.
     assert!(text.contains("S12000.0000 M3\n"), "{text}");
     assert!(text.contains(" F420.0000"), "{text}");
+    // The library's stepover for marble (1.5 mm), not the table's 30 % (1.8 mm).
+    assert!(
+        tp.blocks[0].rule.contains("stepover 1.5 mm"),
+        "{}",
+        tp.blocks[0].rule
+    );
     // Passes no deeper than the library's 0.8 mm (the table's would be 0.9 mm: three).
     let mut floors: Vec<i64> = Vec::new();
     for m in &tp.blocks[0].moves {

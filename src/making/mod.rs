@@ -10,6 +10,7 @@ pub mod library;
 pub mod materials;
 pub mod paths;
 pub mod planes;
+pub mod pocket;
 pub mod rotary;
 pub mod sheet;
 
@@ -30,6 +31,9 @@ pub struct Operation {
     pub given: Given,
     /// What the tool's library entry gives per material: below `given`, above the table.
     pub feeds: Vec<MaterialFeeds>,
+    /// A pocket whose stepover the program left out, to be planned again at the stepover of
+    /// the stone's material (or the tool's library) when it is carved.
+    pub pocket: Option<std::rc::Rc<pocket::PocketPlan>>,
 }
 
 /// The cutting data a tool library gives one of its tools in one material.

@@ -359,6 +359,23 @@ fn settle(o: &Operation, material: Option<&Material>) -> Result<(Tool, Cut), Dia
         .or(cutting.map(|c| c.spindle.round()))
         .unwrap_or(tool.spindle);
     let mut cut = o.cut.clone();
+    // A pocket that left its stepover out: the library's for the material, else the table's.
+    if let (Some(plan), Some(step)) = (&o.pocket, g.stepover.or(cutting.map(|c| c.stepover))) {
+        let step = step.min(tool.diameter);
+        let mut notes = Vec::new();
+        let (paths, _) = crate::making::pocket::plan(plan, tool.diameter / 2.0, step, &mut notes)
+            .map_err(|t| {
+            Diagnostic::error("mgr::making::too-many-moves", t.message())
+                .with_help("give the pocket a larger `stepover`")
+        })?;
+        cut.paths = paths;
+        cut.rule = format!(
+            "pocket ({}), stepover {}, depth {}",
+            plan.pattern,
+            Number::length(step),
+            Number::length(o.depth)
+        );
+    }
     if let (None, Some(c)) = (g.stepdown, cutting) {
         let target = -cut.depths.iter().fold(0.0f64, |m, z| m.min(*z));
         if target > c.depth_per_pass * (1.0 + 1e-9) {

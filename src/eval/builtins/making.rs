@@ -300,30 +300,32 @@ pub(super) fn depth_arg(a: &Args, i: usize, tool: &Tool) -> Result<f64, Diagnost
     Ok(d)
 }
 
-/// A V-bit cut deeper than its cone: below the cone the groove is as wide as the tool, with
-/// straight walls, which a V-carving rarely means.
-fn past_the_cone(a: &Args, tool: &Tool, depth: f64) -> Option<Diagnostic> {
+/// A V-bit asked to cut deeper than its cone: below the cone the groove would go on as wide
+/// as the tool with straight walls, cut by the shank's edge — an error, with the deepest the
+/// cone reaches.
+fn past_the_cone(a: &Args, tool: &Tool, depth: f64) -> Result<(), Diagnostic> {
     let ToolKind::V { angle, tip } = tool.kind else {
-        return None;
+        return Ok(());
     };
     let cone = (tool.diameter - tip).max(0.0) / 2.0 / (angle / 2.0).tan();
-    (depth > cone * (1.0 + 1e-9)).then(|| {
-        Diagnostic::warning(
-            "mgr::making::past-the-cone",
-            format!(
-                "the depth {} is past the V-bit's cone ({} deep at {} across): below it the groove is {} wide with straight walls",
-                Number::length(depth),
-                Number::length(cone),
-                Number::length(tool.diameter),
-                Number::length(tool.diameter)
-            ),
-        )
-        .with_label(a.span(a.slot("depth")), "this depth")
-        .with_help(format!(
-            "engrave at most {} deep with this V-bit, or use a wider one",
-            Number::length(cone)
-        ))
-    })
+    if depth <= cone * (1.0 + 1e-9) {
+        return Ok(());
+    }
+    Err(Diagnostic::error(
+        "mgr::making::past-the-cone",
+        format!(
+            "the depth {} is past the V-bit's cone ({} deep at {} across): below it the groove would be {} wide with straight walls",
+            Number::length(depth),
+            Number::length(cone),
+            Number::length(tool.diameter),
+            Number::length(tool.diameter)
+        ),
+    )
+    .with_label(a.span(a.slot("depth")), "this depth")
+    .with_help(format!(
+        "the largest depth this V-bit cuts is {} (its diameter / (2 tan(angle / 2))); engrave at most that deep, or use a wider V-bit",
+        Number::length(cone)
+    )))
 }
 
 fn stepdown(a: &Args) -> Result<Option<f64>, Diagnostic> {
@@ -374,6 +376,7 @@ fn op(a: &Args, cut: Cut, tool: Tool, depth: f64) -> R {
         at: Some(a.call),
         given,
         feeds,
+        pocket: None,
     }))
 }
 
@@ -439,13 +442,11 @@ fn lead_arg(a: &Args, side: Side) -> Result<Option<f64>, Diagnostic> {
 
 /// `engrave(shape, tool, depth, distance, side, stepdown)`: the tool on the lines (distance 0)
 /// or along them at a distance m, to one side, both, or inside/outside closed shapes.
-fn engrave(i: &mut Interp, a: &Args) -> R {
+fn engrave(_: &mut Interp, a: &Args) -> R {
     let s = a.shape(a.slot("shape"))?;
     let tool = tool_arg(a, a.slot("tool"))?;
     let depth = depth_arg(a, a.slot("depth"), &tool)?;
-    if let Some(w) = past_the_cone(a, &tool, depth) {
-        i.warnings.push(w);
-    }
+    past_the_cone(a, &tool, depth)?;
     let at_m = a.slot("distance");
     let m = if a.has(at_m) { a.length(at_m)? } else { 0.0 };
     if m < 0.0 {
@@ -544,44 +545,36 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
             format!("`pattern` is \"offset\", \"spiral\", \"zigzag\" or \"linear\", found \"{pattern}\""),
         ));
     }
-    let mut rings = Vec::new();
-    let mut notes = Vec::new();
-    for (k, part) in loops.iter().enumerate() {
-        let (l, r) = (&part.outer, tool.diameter / 2.0);
-        let counted = if matches!(pattern.as_str(), "offset" | "spiral") {
-            carve::check_rings(l, r, step)
-        } else {
-            carve::check_lines(l, step)
-        };
-        counted.map_err(|t| too_many(a, at_over, t, "use a larger `stepover`"))?;
+    for part in &loops {
         if !part.holes.is_empty() && pattern != "offset" {
             return Err(a.error(at_pattern, RANGE, format!("a pocket of a region with holes is cut in offset rings; the \"{pattern}\" pattern does not go round holes yet"))
                 .with_help("leave out `pattern`, or pocket the region without its holes"));
         }
-        let planned = if pattern == "offset" {
-            part.pocket_rings(r, step, &mut notes)
-        } else if pattern == "spiral" {
-            carve::pocket_spiral(l, r, step, &mut notes)
-        } else {
-            carve::pocket_lines(l, r, step, angle, &mut notes)
-        };
-        match planned {
-            Some(r) => rings.extend(r),
-            None => i.warnings.push(
-                Diagnostic::warning(
-                    "mgr::making::tool-too-wide",
-                    format!(
-                        "part {} of the pocket{} is narrower than the tool ({}): it is skipped",
-                        k + 1,
-                        where_is(l),
-                        Number::length(tool.diameter)
-                    ),
-                )
-                .with_label(a.span(a.slot("shape")), "the shape with this part")
-                .with_label(a.span(a.slot("tool")), "this tool")
-                .with_help("use a smaller tool for it"),
-            ),
-        }
+    }
+    let plan = crate::making::pocket::PocketPlan {
+        parts: loops.clone(),
+        pattern: pattern.clone(),
+        angle,
+    };
+    let mut notes = Vec::new();
+    let (rings, skipped) =
+        crate::making::pocket::plan(&plan, tool.diameter / 2.0, step, &mut notes)
+            .map_err(|t| too_many(a, at_over, t, "use a larger `stepover`"))?;
+    for k in skipped {
+        i.warnings.push(
+            Diagnostic::warning(
+                "mgr::making::tool-too-wide",
+                format!(
+                    "part {} of the pocket{} is narrower than the tool ({}): it is skipped",
+                    k + 1,
+                    where_is(&loops[k].outer),
+                    Number::length(tool.diameter)
+                ),
+            )
+            .with_label(a.span(a.slot("shape")), "the shape with this part")
+            .with_label(a.span(a.slot("tool")), "this tool")
+            .with_help("use a smaller tool for it"),
+        );
     }
     warn_cut_short(i, a, notes);
     if let Some(s) = a.value(a.slot("shape")).and_then(super::to_shape) {
@@ -603,7 +596,20 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
         surface: None,
         entry: Entry::Plunge,
     };
-    relative(a, a.slot("surface"), cut, tool, depth)
+    let made = relative(a, a.slot("surface"), cut, tool, depth)?;
+    // Without a stepover of its own or a surface to follow, the stone's material decides it.
+    let left_out = !a.has(at_over) && !a.has(at_ratio) && !a.has(a.slot("surface"));
+    match &made {
+        Value::Making(m) if left_out => match m.as_ref() {
+            Making::Operation(o) => {
+                let mut o = o.clone();
+                o.pocket = Some(Rc::new(plan));
+                making(Making::Operation(o))
+            }
+            _ => Ok(made),
+        },
+        _ => Ok(made),
+    }
 }
 
 /// " (from (x0, y0) to (x1, y1))": where a loop lies, for a warning about it.

@@ -4,6 +4,7 @@
 mod constructions;
 mod core;
 mod definition;
+mod drawing;
 mod job;
 pub mod library;
 pub mod making;
@@ -150,6 +151,7 @@ fn all() -> Vec<&'static Builtin> {
     v.extend(schemas::BUILTINS.iter());
     v.extend(making::BUILTINS.iter());
     v.extend(library::BUILTINS.iter());
+    v.extend(drawing::BUILTINS.iter());
     v.extend(definition::BUILTINS.iter());
     v.extend(stone::BUILTINS.iter());
     v.extend(rotary::BUILTINS.iter());

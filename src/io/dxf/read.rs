@@ -399,7 +399,7 @@ impl Reader<'_> {
         closed: bool,
     ) -> Result<Vec<Piece>, Diagnostic> {
         let n = vertices.len();
-        let count = if closed && n > 2 {
+        let count = if closed && n >= 2 {
             n
         } else {
             n.saturating_sub(1)
