@@ -4,7 +4,9 @@
 mod constructions;
 mod core;
 mod definition;
+mod drawing;
 mod job;
+pub mod library;
 pub mod making;
 mod place;
 pub mod regions;
@@ -153,6 +155,8 @@ fn all() -> Vec<&'static Builtin> {
     v.extend(rules::BUILTINS.iter());
     v.extend(schemas::BUILTINS.iter());
     v.extend(making::BUILTINS.iter());
+    v.extend(library::BUILTINS.iter());
+    v.extend(drawing::BUILTINS.iter());
     v.extend(definition::BUILTINS.iter());
     v.extend(stone::BUILTINS.iter());
     v.extend(restore::BUILTINS.iter());
