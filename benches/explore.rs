@@ -35,6 +35,7 @@ fn main() {
         span: mgr::diag::Span::default(),
         file: mgr::diag::SourceFile::new("bench.mgr", ""),
         parallel: false,
+        planes: None,
     };
     println!("threads: {}", rayon::current_num_threads());
     for depth in [3, 4] {

@@ -1,5 +1,5 @@
 //! Benchmarks of the plane algebra (U22): unions that fuse and touch, products and differences
-//! with arcs, and a region's loops and parts.
+//! with arcs, a region's loops and parts, and plane rules matched in fields of regions.
 //!
 //! A plain harness (no framework): each case runs a few times and prints the best and median
 //! wall time. Run with `cargo bench --bench regions`.
@@ -8,9 +8,10 @@ use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 
 use glam::DVec2;
+use mgr::rules::{find_plane_matches, Group, GroupKind};
 use mgr::shape::element::rectangle;
 use mgr::shape::region::Region;
-use mgr::shape::{Element, Shape};
+use mgr::shape::{Element, Geometry, Shape};
 
 fn time<T>(name: &str, runs: usize, mut f: impl FnMut() -> T) {
     let mut times: Vec<Duration> = Vec::with_capacity(runs);
@@ -39,6 +40,14 @@ fn star(c: DVec2) -> Region {
     Region::fill(&Shape::from_elements(
         (0..16).map(|k| Element::segment(pts[k], pts[(k + 1) % 16])),
     ))
+}
+
+/// A unit square at `lo` with a labelled point at its centre.
+fn marked_cell(lo: DVec2) -> Region {
+    let cell = Region::fill(&Shape::from_elements(rectangle(lo, lo + DVec2::ONE)));
+    let mark = Element::labelled(Geometry::Point(lo + DVec2::splat(0.5)), "o");
+    cell.with_marks(&Shape::from_elements([mark]))
+        .unwrap_or(cell)
 }
 
 fn disc(c: DVec2, r: f64) -> Region {
@@ -83,4 +92,24 @@ fn main() {
     time("loops and parts of the 16 stars' union", 5, || {
         (union.loops().len(), union.parts().len())
     });
+    let iso = Group {
+        kind: GroupKind::Isometry,
+        reflections: true,
+        scale: None,
+    };
+    let cell = marked_cell(DVec2::ZERO);
+    for n in [4, 8] {
+        let field = grid(n)
+            .into_iter()
+            .fold(Region::empty(), |a, c| a.sum(&marked_cell(c)));
+        let m = find_plane_matches(&cell, &field, &iso).map(|m| m.subshapes);
+        time(
+            &format!(
+                "a marked unit square in a field of {} ({m:?} subshapes)",
+                n * n
+            ),
+            3,
+            || find_plane_matches(&cell, &field, &iso),
+        );
+    }
 }

@@ -107,6 +107,31 @@ pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
             Drawing::Picture(region_picture(r, over.as_deref())),
             r.listing(),
         )),
+        Value::Rule(r) if r.planes.is_some() => {
+            let sides =
+                r.planes
+                    .as_deref()
+                    .cloned()
+                    .unwrap_or(crate::eval::rule_value::PlaneSides {
+                        lhs: Default::default(),
+                        rhs: Default::default(),
+                    });
+            let listing = format!(
+                "rule {} ({}, U22)\n-- lhs\n{}-- rhs\n{}",
+                r.name,
+                r.group.describe(),
+                sides.lhs.listing(),
+                sides.rhs.listing()
+            );
+            Ok((
+                Drawing::Strip(Strip::rule(
+                    region_picture(&sides.lhs, None),
+                    region_picture(&sides.rhs, None),
+                    Some(&r.name),
+                )),
+                listing,
+            ))
+        }
         Value::Rule(r) => {
             let lhs = picture_over(&r.lhs, None);
             let rhs = picture_over(&r.rhs, None);

@@ -637,6 +637,7 @@ fn corner_square_language_by_hand_by_the_oracle_and_by_the_enumeration() {
         span: mgr::diag::Span::default(),
         file: mgr::diag::SourceFile::new("test.mgr", ""),
         parallel: false,
+        planes: None,
     };
     let lang = mgr::explore::derive::enumerate(&square, &[rule], 3, 1000).expect("enumerates");
     assert_eq!(lang.counts, [1, 1, 2, 5], "the enumeration's count");

@@ -173,9 +173,10 @@ print(area(solid))
 
 #[test]
 fn a_plane_left_side_is_indeterminate_with_the_fix() {
+    // A disc has one registration point, its centre: it turns about it.
     let err = run(r#"
-let sq = region(polygon([(0, 0), (1, 0), (1, 1), (0, 1)]))
-rule slide: sq => sq
+let disc = region(circle((0, 0), 1))
+rule slide: disc => disc
 "#)
     .unwrap_err();
     assert!(err.contains("mgr::rule::indeterminate"), "{err}");
@@ -183,6 +184,48 @@ rule slide: sq => sq
         err.contains("boundary(r)") && err.contains("labelled points"),
         "{err}"
     );
+    let err = run(r#"
+let sq = region(polygon([(0, 0), (1, 0), (1, 1), (0, 1)]))
+rule bend: sq => sq with group: "affine"
+"#)
+    .unwrap_err();
+    assert!(err.contains("isometry or similarity"), "{err}");
+}
+
+/// Three unit squares, each with a labelled point at its centre.
+const CELLS: &str = r#"
+fn cell(x, y) { region(polygon([(x, y), (x + 1, y), (x + 1, y + 1), (x, y + 1)])) + label(point(x + 0.5, y + 0.5), "o") }
+let field = sum([cell(0, 0), cell(2, 0), cell(0, 2)])
+let small = region(polygon([(0.25, 0.25), (0.75, 0.25), (0.75, 0.75), (0.25, 0.75)])) + label(point(0.5, 0.5), "o")
+rule shrink: cell(0, 0) => small with group: "isometry"
+"#;
+
+#[test]
+fn a_plane_rule_applies_in_the_language() {
+    let out = run(&format!(
+        "{CELLS}
+print(len(subshapes(shrink, field)), len(matches(shrink, field)))
+print(area(apply(shrink, field)), area(apply_all(shrink, field)))
+let once = apply(shrink, field)
+print(len(subshapes(shrink, once)), len(faces(once)))
+print(area(repeat(shrink, field)))
+"
+    ))
+    .unwrap();
+    // Three squares, eight symmetries each; one shrunk leaves 3 − 1 + 1/4; all three, 3/4.
+    assert_eq!(
+        out,
+        ["3 24", "2.25 mm^2 0.75 mm^2", "2 3", "0.75 mm^2"],
+        "{out:?}"
+    );
+    // A plane rule on a U12 shape, or in a derivation, is a diagnostic that says so.
+    let err = run(&format!(
+        "{CELLS}\napply(shrink, polygon([(0, 0), (1, 0), (1, 1)]))"
+    ))
+    .unwrap_err();
+    assert!(err.contains("mgr::eval::algebra-mismatch"), "{err}");
+    let err = run(&format!("{CELLS}\nderive(boundary(field), [shrink])")).unwrap_err();
+    assert!(err.contains("plane rule"), "{err}");
 }
 
 fn bin(args: &[&str]) -> (bool, String) {

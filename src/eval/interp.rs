@@ -420,11 +420,13 @@ impl Interp {
     /// ever applied (finitely many matches; labels the grammar declares).
     fn make_rule(&mut self, r: &ast::RuleExpr, name: &str, env: &Env) -> R<Value> {
         use crate::rules::{check_determinate, GroupKind};
-        let side = |me: &mut Interp, e: &ast::Expr, which: &str| -> R<Arc<crate::shape::Shape>> {
-            let v = me.eval(e, env)?;
-            if let Value::Region(_) = v {
-                return Err(plane_side(which, e.span));
-            }
+        let (lv, rv) = (self.eval(&r.lhs, env)?, self.eval(&r.rhs, env)?);
+        if matches!(lv, Value::Region(_)) || matches!(rv, Value::Region(_)) {
+            let (group, declared, _) = self.rule_options(r, env)?;
+            let file = self.file();
+            return super::plane_rule::make(name, (&lv, &rv), r, group, &declared, file);
+        }
+        let side = |v: Value, e: &ast::Expr, which: &str| -> R<Arc<crate::shape::Shape>> {
             builtins::to_shape(&v).ok_or_else(|| {
                 err(
                     CODE_TYPE,
@@ -437,8 +439,8 @@ impl Interp {
                 )
             })
         };
-        let lhs = side(self, &r.lhs, "left")?;
-        let rhs = side(self, &r.rhs, "right")?;
+        let lhs = side(lv, &r.lhs, "left")?;
+        let rhs = side(rv, &r.rhs, "right")?;
         super::rule_value::check_sides(&lhs, &rhs, r.lhs.span, r.rhs.span)?;
         let (group, declared, scale_span) = self.rule_options(r, env)?;
         if let (GroupKind::Isometry, Some(span)) = (group.kind, scale_span) {
@@ -491,6 +493,7 @@ impl Interp {
             span: r.span,
             file: self.file(),
             parallel: false,
+            planes: None,
         })))
     }
 
@@ -1189,25 +1192,4 @@ fn bind_builtin(
         )
         .with_help(format!("the signature is `{}`", b.signature()))),
     }
-}
-
-/// A region (U22) as a side of a rule. `t(A) ≤ C` for planes is containment, so a plane left
-/// side fits inside a larger plane in infinitely many ways: indeterminate, with the fix.
-fn plane_side(which: &str, span: crate::diag::Span) -> Diagnostic {
-    let (code, message) = if which == "left" {
-        (
-            "mgr::rule::indeterminate",
-            "a region (U22) as the left side of a rule is indeterminate: a plane is part of a larger plane wherever it fits, so a small square slides and turns inside a large one in infinitely many ways".to_string(),
-        )
-    } else {
-        (
-            CODE_TYPE,
-            format!(
-                "the {which} side of a rule must be a shape (U02 or U12), found a region (U22)"
-            ),
-        )
-    };
-    Diagnostic::error(code, message)
-        .with_label(span, "a region")
-        .with_help("match the region's boundary in U12 instead (`boundary(r)`), or add labelled points (its corners, its centre) to a U12 side to fix where it goes")
 }

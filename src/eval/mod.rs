@@ -12,6 +12,7 @@ pub mod interp;
 pub mod modules;
 pub mod ops;
 pub mod params;
+mod plane_rule;
 pub mod replay;
 pub mod rule_value;
 pub mod value;

@@ -18,6 +18,16 @@ pub struct Rule {
     pub file: Arc<SourceFile>,
     /// `all(rule)`: as a step of `derive`, every distinct match at once.
     pub parallel: bool,
+    /// A rule between plane shapes (U22): its sides as regions with their marks (`lhs` and
+    /// `rhs` then hold the marks alone, what a U12 reader of the rule can show).
+    pub planes: Option<Arc<PlaneSides>>,
+}
+
+/// The sides of a plane rule.
+#[derive(Debug, Clone)]
+pub struct PlaneSides {
+    pub lhs: crate::shape::region::Region,
+    pub rhs: crate::shape::region::Region,
 }
 
 /// One step of a derivation: which rule, which match, under which transformation.
@@ -88,6 +98,7 @@ impl Step {
                     span: rule.span,
                     file: rule.file.clone(),
                     parallel: false,
+                    planes: None,
                 }),
                 index: k,
                 transform: s,

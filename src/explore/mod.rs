@@ -285,6 +285,13 @@ pub fn derive(req: &DeriveRequest) -> Result<(derive::Language, Vec<PathBuf>), V
     let mut rules = Vec::new();
     for name in req.rules {
         match env.get(name) {
+            Some(Value::Rule(r)) if r.planes.is_some() => {
+                return Err(vec![Diagnostic::error(
+                    CODE_NOT_FOUND,
+                    format!("`{name}` is a plane rule (U22): the enumeration derives U12 shapes"),
+                )
+                .with_help("name a rule between U12 shapes")])
+            }
             Some(Value::Rule(r)) => rules.push((*r).clone()),
             _ => return Err(missing(name, "rule")),
         }

@@ -72,6 +72,7 @@ pub fn make(spec: RuleSpec) -> Result<(Rule, Vec<Diagnostic>), Diagnostic> {
         span: none,
         file: SourceFile::new("<rule>", ""),
         parallel: false,
+        planes: None,
     };
     Ok((rule, warnings))
 }

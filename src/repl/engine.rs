@@ -586,6 +586,12 @@ impl Engine {
     /// The rule bound to `name`, named by its binding.
     fn rule(&mut self, name: &str, span: Span) -> R<Rc<Rule>> {
         match self.env.own(name) {
+            Some(Value::Rule(r)) if r.planes.is_some() => Err(Diagnostic::error(
+                CODE_NOT_A_RULE,
+                format!("`{name}` is a plane rule (U22): the session derives U12 shapes"),
+            )
+            .with_label(span, "a plane rule")
+            .with_help("apply it to a region in an input: `apply(RULE, REGION)`")),
             Some(Value::Rule(r)) => {
                 if r.name == name {
                     return Ok(r);

@@ -106,6 +106,11 @@ pub enum Indeterminate {
     Collinear,
     /// Affine with arcs: see [`Group::needs_lines`].
     NeedsLines,
+    /// A region (U22) with fewer than two registration points (labelled points, corners,
+    /// arc centres) to fix where it goes.
+    Plane,
+    /// A region under an affine or linear group.
+    PlaneGroup,
 }
 
 impl Indeterminate {
@@ -141,6 +146,12 @@ impl Indeterminate {
             Indeterminate::NeedsLines => {
                 "under an affine or linear group a circle's image is an ellipse, so a left side with arcs cannot be matched"
             }
+            Indeterminate::Plane => {
+                "a region (U22) as the left side of a rule is indeterminate: a plane is part of a larger plane wherever it fits, so a small disc slides and turns inside a large one in infinitely many ways, and this one has fewer than two registration points (labelled points, corners, arc centres) to fix where it goes"
+            }
+            Indeterminate::PlaneGroup => {
+                "a region (U22) is matched under isometry or similarity: an affine map bends its arcs into ellipses and its containment into infinitely many stretched fits"
+            }
         }
     }
 
@@ -159,6 +170,12 @@ impl Indeterminate {
                 "add a line that crosses the others off that line, or a labelled point"
             }
             Indeterminate::NeedsLines => NEEDS_LINES_HELP,
+            Indeterminate::Plane => {
+                "add labelled points to the region (`r + label(p, \"x\")`, two of them fix it), or match its boundary in U12 instead (`boundary(r)`)"
+            }
+            Indeterminate::PlaneGroup => {
+                "use `group: \"isometry\"` or `group: \"similarity\"`, or match the region's boundary in U12 (`boundary(r)`)"
+            }
         }
     }
 }

@@ -7,6 +7,7 @@ mod frame;
 pub mod group;
 pub mod index;
 pub mod matcher;
+pub mod planes;
 pub mod registration;
 pub mod symmetry;
 
@@ -14,6 +15,9 @@ pub use classes::Matches;
 pub use find::find_matches;
 pub use group::{Group, GroupKind, Indeterminate};
 pub use matcher::check_determinate;
+pub use planes::{
+    apply_plane_once, apply_plane_parallel, check_plane_determinate, find_plane_matches,
+};
 pub use symmetry::{results_per_subshape, symmetries_in};
 
 use crate::geom::Similarity;

@@ -14,6 +14,10 @@
 //! Labels partition regions, as in U12; weights combine as in U12 (sum the larger, product the
 //! smaller, difference keeps `a` where `b` is lighter). A [`Region`] holds one layer per
 //! (label, weight), layers of one label never overlapping.
+//!
+//! Labelled points may accompany a region, as they accompany a shape of any algebra: they are
+//! its *marks* (the registration points a plane rule is matched by) and take part in every
+//! operation as points do in U02.
 
 use std::f64::consts::TAU;
 
@@ -37,6 +41,8 @@ pub struct Layer {
 #[derive(Debug, Clone, Default)]
 pub struct Region {
     layers: Vec<Layer>,
+    /// Labelled points only (unlabelled points are U02, another algebra).
+    marks: Shape,
 }
 
 /// Ray directions for the even–odd test, at angles no drawn pattern is likely to share; one
@@ -587,17 +593,48 @@ impl Region {
                 boundary,
             }]
         };
-        Region { layers }
+        Region {
+            layers,
+            marks: Shape::empty(),
+        }
     }
 
     fn from_layers(mut layers: Vec<Layer>) -> Region {
         layers.retain(|l| !l.boundary.is_empty());
         layers.sort_by(|a, b| a.label.cmp(&b.label).then(a.weight.total_cmp(&b.weight)));
-        Region { layers }
+        Region {
+            layers,
+            marks: Shape::empty(),
+        }
+    }
+
+    /// The region with the labelled points of `s` added to its marks; `None` when `s` has
+    /// anything but labelled points (lines, arcs or plain points are another algebra).
+    pub fn with_marks(&self, s: &Shape) -> Option<Region> {
+        if s.algebra().is_some() {
+            return None;
+        }
+        Some(Region {
+            layers: self.layers.clone(),
+            marks: self.marks.sum(s),
+        })
+    }
+
+    /// The labelled points that accompany the region.
+    pub fn marks(&self) -> &Shape {
+        &self.marks
+    }
+
+    /// The region without its marks.
+    pub fn unmarked(&self) -> Region {
+        Region {
+            layers: self.layers.clone(),
+            marks: Shape::empty(),
+        }
     }
 
     pub fn is_empty(&self) -> bool {
-        self.layers.is_empty()
+        self.layers.is_empty() && self.marks.is_empty()
     }
 
     pub fn layers(&self) -> &[Layer] {
@@ -630,6 +667,7 @@ impl Region {
     fn combine(
         &self,
         other: &Region,
+        marks: Shape,
         op: impl Fn(&[(f64, &Shape)], &[(f64, &Shape)]) -> Vec<(f64, Shape)>,
     ) -> Region {
         let mut layers = Vec::new();
@@ -643,12 +681,15 @@ impl Region {
                 });
             }
         }
-        Region::from_layers(layers)
+        Region {
+            marks,
+            ..Region::from_layers(layers)
+        }
     }
 
     /// `self + other`: the union (weights: the larger).
     pub fn sum(&self, other: &Region) -> Region {
-        self.combine(other, |a, b| {
+        self.combine(other, self.marks.sum(&other.marks), |a, b| {
             let mut heavier = Shape::empty();
             let mut out = Vec::new();
             for w in weights_of(a, b).into_iter().rev() {
@@ -662,7 +703,7 @@ impl Region {
 
     /// `self · other`: the intersection (weights: the smaller).
     pub fn product(&self, other: &Region) -> Region {
-        self.combine(other, |a, b| {
+        self.combine(other, self.marks.product(&other.marks), |a, b| {
             weights_of(a, b)
                 .into_iter()
                 .map(|w| {
@@ -678,7 +719,7 @@ impl Region {
 
     /// `self − other`: what of `self` is not under an equal or heavier part of `other`.
     pub fn difference(&self, other: &Region) -> Region {
-        self.combine(other, |a, b| {
+        self.combine(other, self.marks.difference(&other.marks), |a, b| {
             a.iter()
                 .map(|&(w, s)| (w, minus2(s, &at_least(b, w))))
                 .collect()
@@ -710,37 +751,49 @@ impl Region {
 
     /// U22 → U12: the boundary, each layer's lines and arcs with its label and weight.
     pub fn boundary(&self) -> Shape {
-        Shape::from_elements(self.layers.iter().flat_map(|l| {
-            plain_edges(&l.boundary).into_iter().map(|e| Element {
-                label: l.label.clone(),
-                weight: l.weight,
-                ..e
-            })
-        }))
+        Shape::from_elements(
+            self.layers
+                .iter()
+                .flat_map(|l| {
+                    plain_edges(&l.boundary).into_iter().map(|e| Element {
+                        label: l.label.clone(),
+                        weight: l.weight,
+                        ..e
+                    })
+                })
+                .chain(self.marks.elements()),
+        )
     }
 
     pub fn bounds(&self) -> Bounds {
         self.layers
             .iter()
-            .fold(Bounds::default(), |b, l| b.union(l.boundary.bounds()))
+            .fold(self.marks.bounds(), |b, l| b.union(l.boundary.bounds()))
     }
 
     /// The image under a similarity (regions map to regions).
     pub fn transform(&self, t: &Similarity) -> Region {
-        Region::from_layers(
-            self.layers
-                .iter()
-                .map(|l| Layer {
-                    boundary: l.boundary.transform(t),
-                    ..l.clone()
-                })
-                .collect(),
-        )
+        Region {
+            marks: self.marks.transform(t),
+            ..Region::from_layers(
+                self.layers
+                    .iter()
+                    .map(|l| Layer {
+                        boundary: l.boundary.transform(t),
+                        ..l.clone()
+                    })
+                    .collect(),
+            )
+        }
     }
 
     /// Every layer given `label`; layers that now share a label fuse.
     pub fn with_label(&self, label: Option<Label>) -> Region {
-        self.layers.iter().fold(Region::empty(), |acc, l| {
+        let unlabelled = Region {
+            layers: Vec::new(),
+            marks: self.marks.clone(),
+        };
+        self.layers.iter().fold(unlabelled, |acc, l| {
             acc.sum(&Region::from_boundary(
                 l.boundary.clone(),
                 label.clone(),
@@ -761,7 +814,10 @@ impl Region {
                 }),
             }
         }
-        Region::from_layers(by_label)
+        Region {
+            marks: self.marks.clone(),
+            ..Region::from_layers(by_label)
+        }
     }
 
     /// One-line summary, e.g. `U22: 2 regions, 12 boundary elements, area 41.5 mm²`.
@@ -780,6 +836,13 @@ impl Region {
                 if labels == 1 { "" } else { "s" }
             ));
         }
+        let marks = self.marks.points().len();
+        if marks > 0 {
+            s.push_str(&format!(
+                ", {marks} labelled point{}",
+                if marks == 1 { "" } else { "s" }
+            ));
+        }
         s
     }
 
@@ -794,6 +857,14 @@ impl Region {
                 super::listing_num(fill_area(&l.boundary))
             ));
             for line in l.boundary.listing().lines() {
+                out.push_str("  ");
+                out.push_str(line);
+                out.push('\n');
+            }
+        }
+        if !self.marks.is_empty() {
+            out.push_str("marks\n");
+            for line in self.marks.listing().lines() {
                 out.push_str("  ");
                 out.push_str(line);
                 out.push('\n');

@@ -7,6 +7,7 @@ mod definition;
 mod job;
 pub mod making;
 mod place;
+mod plane_rules;
 pub mod regions;
 mod rotary;
 pub mod rules;

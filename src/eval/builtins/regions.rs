@@ -89,8 +89,16 @@ const MIX_HELP: &str = "regions (U22) and lines (U12) are different algebras: fi
 
 /// `+ - * <= >= == !=` with a region on either side.
 pub fn binop(op: BinOp, a: &Value, b: &Value, span: Span) -> R {
+    // Labelled points accompany a region as they accompany a shape of any algebra.
+    let marks = |s: &crate::shape::Shape| Region::empty().with_marks(s).map(Arc::new);
     let (x, y) = match (a, b) {
-        (Value::Region(x), Value::Region(y)) => (x, y),
+        (Value::Region(x), Value::Region(y)) => (x.clone(), y.clone()),
+        (Value::Region(x), Value::Shape(s)) if marks(s).is_some() => {
+            (x.clone(), marks(s).unwrap_or_default())
+        }
+        (Value::Shape(s), Value::Region(y)) if marks(s).is_some() => {
+            (marks(s).unwrap_or_default(), y.clone())
+        }
         (Value::Region(_), Value::Shape(_) | Value::Point(_))
         | (Value::Shape(_) | Value::Point(_), Value::Region(_)) => {
             return Err(Diagnostic::error(
@@ -116,6 +124,7 @@ pub fn binop(op: BinOp, a: &Value, b: &Value, span: Span) -> R {
             .with_label(span, "here"))
         }
     };
+    let (x, y) = (x.as_ref(), y.as_ref());
     Ok(match op {
         BinOp::Add => region_value(x.sum(y)),
         BinOp::Sub => region_value(x.difference(y)),

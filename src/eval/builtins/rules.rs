@@ -4,6 +4,7 @@
 use std::rc::Rc;
 use std::sync::Arc;
 
+use super::plane_rules;
 use super::{opt, req, Args, Builtin, Ty, RANGE, TYPE};
 use crate::diag::Diagnostic;
 use crate::eval::interp::Interp;
@@ -63,6 +64,9 @@ fn matches_of(
 /// `matches(rule, shape)`: the image of the left side under every matching transformation.
 fn matches(i: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
+    if let Some(sides) = &rule.planes {
+        return plane_rules::run(i, a, &rule, sides, plane_rules::Use::Matches);
+    }
     let design = a.shape(1)?;
     let m = matches_of(i, a, &rule, &design, 1)?;
     Ok(Value::list(
@@ -77,6 +81,9 @@ fn matches(i: &mut Interp, a: &Args) -> R {
 /// transformations giving the same part count once).
 fn subshapes(i: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
+    if let Some(sides) = &rule.planes {
+        return plane_rules::run(i, a, &rule, sides, plane_rules::Use::Subshapes);
+    }
     let design = a.shape(1)?;
     let m = matches_of(i, a, &rule, &design, 1)?;
     Ok(Value::list(
@@ -129,6 +136,9 @@ pub fn step(rule: &Rc<Rule>, design: &Arc<Shape>, k: usize) -> Result<Step, Stri
 /// (`all(rule)`) applies every distinct match at once, as it does as a step of `derive`.
 fn apply(i: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
+    if let Some(sides) = &rule.planes {
+        return plane_rules::run(i, a, &rule, sides, plane_rules::Use::Apply);
+    }
     let design = a.shape(1)?;
     if rule.parallel {
         if a.has(2) {
@@ -183,6 +193,9 @@ fn apply(i: &mut Interp, a: &Args) -> R {
 /// order; `each: "transformation"` applies under every transformation.
 fn apply_all(i: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
+    if let Some(sides) = &rule.planes {
+        return plane_rules::run(i, a, &rule, sides, plane_rules::Use::ApplyAll);
+    }
     let design = a.shape(1)?;
     let every = if a.has(2) {
         match a.string(2)?.as_ref() {
@@ -217,6 +230,9 @@ fn apply_all(i: &mut Interp, a: &Args) -> R {
 /// `repeat(rule, shape, limit)`: apply the first match until none is left.
 fn repeat(i: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
+    if let Some(sides) = &rule.planes {
+        return plane_rules::run(i, a, &rule, sides, plane_rules::Use::Repeat);
+    }
     let mut design = a.shape(1)?;
     let limit = if a.has(2) {
         a.int_in(2, 1, 1_000_000)? as usize
@@ -239,7 +255,7 @@ fn repeat(i: &mut Interp, a: &Args) -> R {
 }
 
 /// A small deterministic generator: the same seed picks the same matches.
-fn splitmix(state: &mut u64) -> u64 {
+pub(super) fn splitmix(state: &mut u64) -> u64 {
     *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
     let mut z = *state;
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
@@ -250,6 +266,9 @@ fn splitmix(state: &mut u64) -> u64 {
 /// `apply_random(rule, shape, seed)`: apply a match chosen by the seed.
 fn apply_random(i: &mut Interp, a: &Args) -> R {
     let rule = rule_arg(a, 0)?;
+    if let Some(sides) = &rule.planes {
+        return plane_rules::run(i, a, &rule, sides, plane_rules::Use::ApplyRandom);
+    }
     let design = a.shape(1)?;
     let mut seed = a.int_in(2, 0, i64::MAX)? as u64;
     let m = matches_of(i, a, &rule, &design, 1)?;
@@ -294,6 +313,20 @@ fn derive(i: &mut Interp, a: &Args) -> R {
     let mut rules = Vec::with_capacity(list.len());
     for v in list.iter() {
         match v {
+            Value::Rule(r) if r.planes.is_some() => {
+                return Err(a
+                    .error(
+                        1,
+                        TYPE,
+                        format!(
+                            "`derive` records steps of U12 rules, and `{}` is a plane rule (U22)",
+                            r.name
+                        ),
+                    )
+                    .with_help(
+                        "apply a plane rule to a region with `apply`, `apply_all` or `repeat`",
+                    ))
+            }
             Value::Rule(r) => rules.push(r.clone()),
             other => {
                 return Err(a.error(
