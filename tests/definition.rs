@@ -75,3 +75,33 @@ fn a_point_outside_every_face_is_a_diagnostic() {
     );
     assert_eq!(out.diagnostics[0].code, "mgr::eval::degenerate-geometry");
 }
+
+#[test]
+fn faces_as_regions_keep_their_holes_and_their_boundaries() {
+    // A 4 × 4 square with a 2 × 2 square inside: two faces, the ring (16 − 4) and the hole (4).
+    let src = "let outer = polygon([(0, 0), (4, 0), (4, 4), (0, 4)])\nlet inner = polygon([(1, 1), (3, 1), (3, 3), (1, 3)])\nlet s = outer + inner\n";
+    assert_eq!(number(&format!("{src}len(face_regions(s))")), 2.0);
+    assert_eq!(number(&format!("{src}area(face_regions(s)[0])")), 12.0);
+    assert_eq!(
+        number(&format!("{src}area(face_regions(s, max_area: 5)[0])")),
+        4.0
+    );
+    // The ring's boundary is both loops; the hole's is the face's closed boundary.
+    assert!(matches!(
+        value(&format!("{src}boundary(face_regions(s)[0]) == s and boundary(face_regions(s)[1]) == faces(s)[1]")),
+        Value::Bool(true)
+    ));
+    // The ring holds (0.5, 0.5); the hole (2, 2).
+    assert_eq!(
+        number(&format!(
+            "{src}area(regions_at(s, [(0.5, 0.5), (2, 2)])[0])"
+        )),
+        12.0
+    );
+    assert_eq!(
+        number(&format!(
+            "{src}area(sum(regions_at(s, [(0.5, 0.5), (2, 2)])))"
+        )),
+        16.0
+    );
+}

@@ -23,13 +23,9 @@ fn face_list(a: &Args) -> Result<Vec<Face>, Diagnostic> {
     Ok(faces(&s))
 }
 
-/// `faces(shape, sides, min_area, max_area)`: the bounded regions the shape's lines and arcs
-/// divide the plane into, as closed boundaries, largest first; optionally only those with a
-/// number of sides (corners) or an area in a range.
-fn faces_fn(_: &mut Interp, a: &Args) -> R {
-    if let Some(Value::Region(r)) = a.value(0) {
-        return region_parts(a, r);
-    }
+/// The faces of a U12 shape's arrangement, largest first, with a number of sides (corners) or
+/// an area in a range when asked.
+fn chosen_faces(a: &Args) -> Result<Vec<Face>, Diagnostic> {
     let all = face_list(a)?;
     let sides = if a.has(1) {
         Some(a.int_in(1, 1, 100_000)? as usize)
@@ -51,12 +47,84 @@ fn faces_fn(_: &mut Interp, a: &Args) -> R {
     if min > max {
         return Err(a.error(2, RANGE, "`min_area` is larger than `max_area`"));
     }
+    Ok(all
+        .into_iter()
+        .filter(|f| sides.is_none_or(|n| f.sides == n) && f.area >= min && f.area <= max)
+        .collect())
+}
+
+/// A face as a region: the fill of its loop less the faces nested inside it (the arrangement's
+/// faces are loops, so a square round a smaller one is a face of its own and the ring's hole
+/// is the smaller face).
+fn face_region(f: &Face, all: &[Face]) -> Value {
+    let fill = |g: &Face| Region::even_odd(&g.boundary, None, crate::shape::DEFAULT_WEIGHT);
+    let outer = fill(f);
+    let nested = all
+        .iter()
+        .filter(|g| {
+            let (gb, fb) = (g.boundary.bounds(), f.boundary.bounds());
+            g.area < f.area && gb.lo.cmpge(fb.lo).all() && gb.hi.cmple(fb.hi).all()
+        })
+        .map(fill)
+        .filter(|g| g.label_point().is_some_and(|p| outer.contains(p)))
+        .fold(Region::empty(), |acc, g| acc.sum(&g));
+    Value::Region(Arc::new(outer.difference(&nested)))
+}
+
+/// `faces(shape, sides, min_area, max_area)`: the bounded regions the shape's lines and arcs
+/// divide the plane into, as closed boundaries, largest first; optionally only those with a
+/// number of sides (corners) or an area in a range.
+fn faces_fn(_: &mut Interp, a: &Args) -> R {
+    if let Some(Value::Region(r)) = a.value(0) {
+        return region_parts(a, r);
+    }
     Ok(Value::list(
-        all.into_iter()
-            .filter(|f| sides.is_none_or(|n| f.sides == n) && f.area >= min && f.area <= max)
+        chosen_faces(a)?
+            .into_iter()
             .map(|f| Value::shape(f.boundary))
             .collect(),
     ))
+}
+
+/// `face_regions(shape, sides, min_area, max_area)`: the faces `faces` chooses, as regions
+/// (U22); of a region, its connected parts, as `faces` gives them.
+fn face_regions(_: &mut Interp, a: &Args) -> R {
+    if let Some(Value::Region(r)) = a.value(0) {
+        return region_parts(a, r);
+    }
+    let all = face_list(a)?;
+    Ok(Value::list(
+        chosen_faces(a)?
+            .iter()
+            .map(|f| face_region(f, &all))
+            .collect(),
+    ))
+}
+
+/// `regions_at(shape, points)`: for each point, the smallest face of the arrangement holding
+/// it, as a region.
+fn regions_at(_: &mut Interp, a: &Args) -> R {
+    let all = face_list(a)?;
+    let points: Vec<DVec2> = match a.value(1) {
+        Some(Value::List(_)) => a.points(1)?,
+        _ => a.shape(1)?.points().iter().map(|p| p.pos).collect(),
+    };
+    let mut out = Vec::with_capacity(points.len());
+    for p in points {
+        let face = all
+            .iter()
+            .filter(|f| inside(p, f))
+            .min_by(|x, y| x.area.total_cmp(&y.area))
+            .ok_or_else(|| {
+                a.error(
+                    1,
+                    DEGENERATE,
+                    format!("no face of the shape holds the point ({}, {})", p.x, p.y),
+                )
+            })?;
+        out.push(face_region(face, &all));
+    }
+    Ok(Value::list(out))
 }
 
 /// `faces(region, ...)`: a region's connected parts (each with its holes), largest first,
@@ -223,6 +291,8 @@ fn area(_: &mut Interp, a: &Args) -> R {
 
 pub static BUILTINS: &[Builtin] = &[
     Builtin { name: "faces", params: &[req("shape", Ty::Shape), opt("sides", Ty::Number), opt("min_area", Ty::Number), opt("max_area", Ty::Number)], variadic: false, ret: Ty::List, doc: "definition rule: the bounded regions of the shape's arrangement as closed boundaries, largest first; filter by sides or area (mm²); of a region (U22), its connected parts as regions", run: faces_fn },
+    Builtin { name: "face_regions", params: &[req("shape", Ty::Shape), opt("sides", Ty::Number), opt("min_area", Ty::Number), opt("max_area", Ty::Number)], variadic: false, ret: Ty::List, doc: "definition rule: the faces `faces` chooses, as regions (U22), holes kept; `boundary` gives each one's closed boundary back", run: face_regions },
+    Builtin { name: "regions_at", params: &[req("shape", Ty::Shape), req("points", Ty::Any)], variadic: false, ret: Ty::List, doc: "definition rule: for each point (a list, or a shape's points), the smallest face of the arrangement holding it, as a region (U22)", run: regions_at },
     Builtin { name: "face_at", params: &[req("shape", Ty::Shape), req("point", Ty::Point)], variadic: false, ret: Ty::Shape, doc: "definition rule: the smallest face of the arrangement holding the point; of a region, its part holding it", run: face_at },
     Builtin { name: "inset", params: &[req("shape", Ty::Shape), req("distance", Ty::Length)], variadic: false, ret: Ty::Shape, doc: "definition rule: the closed loops moved inward by a distance (negative: outward); vanished loops are dropped; a region is inset as a region, holes and all", run: inset },
     Builtin { name: "enclosing", params: &[req("parts", Ty::List), req("points", Ty::Any)], variadic: false, ret: Ty::List, doc: "definition rule: the parts (closed boundaries or regions) holding at least one of the points (a list, or a shape's points)", run: enclosing },

@@ -151,21 +151,22 @@ pub fn run(i: &mut Interp, a: &Args, rule: &Rule, sides: &PlaneSides, what: Use)
             Ok(region_value(apply_plane_once(&c, lhs, rhs, t)))
         }
         Use::ApplyAll => {
-            let every =
-                match a.has(2) {
-                    true => match a.string(2)?.as_ref() {
-                        "subshape" => false,
-                        "transformation" => true,
-                        other => return Err(a.error(
+            let every = match a.has(2) {
+                true => match a.string(2)?.as_ref() {
+                    "subshape" => false,
+                    "transformation" => true,
+                    other => {
+                        return Err(a.error(
                             2,
                             RANGE,
                             format!(
                                 "`each` is \"subshape\" or \"transformation\", found \"{other}\""
                             ),
-                        )),
-                    },
-                    false => false,
-                };
+                        ))
+                    }
+                },
+                false => false,
+            };
             let m = matches_of(i, a, rule, sides, &c)?;
             if m.transforms.is_empty() {
                 return Err(no_match(a, rule));
