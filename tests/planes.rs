@@ -99,17 +99,79 @@ print(depth_at(s, (20, 20)), depth_at(s, (30, 20)), depth_at(s, (20, 7)), depth_
     assert_eq!(depths(&out), [0.0, 1.0, 1.0, 0.0], "{out:?}");
 }
 
+/// Every straight move's nearest approach, and every arc's ends and middle, stay `clearance`
+/// from `centre`: the tool never crosses the hole.
+fn clear_of(paths: &[mgr::making::paths::Path], centre: glam::DVec2, clearance: f64) -> bool {
+    use cavalier_contours::polyline::PlineSource;
+    paths.iter().all(|p| {
+        let vs: Vec<(glam::DVec2, f64)> = (0..p.vertex_count())
+            .map(|i| p.at(i))
+            .map(|v| (glam::DVec2::new(v.x, v.y), v.bulge))
+            .collect();
+        let n = if p.is_closed() {
+            vs.len()
+        } else {
+            vs.len().saturating_sub(1)
+        };
+        (0..n).all(|i| {
+            let ((a, bulge), (b, _)) = (vs[i], vs[(i + 1) % vs.len()]);
+            let d = b - a;
+            if bulge != 0.0 {
+                // A counter-clockwise arc (positive bulge) bows to the right of a → b.
+                let mid = a.lerp(b, 0.5) + 0.5 * bulge * glam::DVec2::new(d.y, -d.x);
+                return [a, b, mid]
+                    .iter()
+                    .all(|q| (*q - centre).length() >= clearance);
+            }
+            let t = ((centre - a).dot(d) / d.length_squared().max(1e-300)).clamp(0.0, 1.0);
+            (a + t * d - centre).length() >= clearance
+        })
+    })
+}
+
 #[test]
-fn a_holed_region_refuses_the_line_patterns() {
-    let err = run(r#"
-let ring = region(circle((20, 20), 15)) - region(circle((20, 20), 5))
-let j = carve(block(40mm, 40mm, 5mm), [phase(1, "pocket", [pocket(ring, flat(2mm), 1mm, pattern: "zigzag")])])
-"#)
-    .unwrap_err();
-    assert!(
-        err.contains("mgr::eval::out-of-range") || err.contains("holes"),
-        "{err}"
-    );
+fn line_and_spiral_patterns_go_round_a_hole() {
+    use mgr::making::planes;
+    use mgr::shape::element::rectangle;
+    use mgr::shape::region::Region;
+    use mgr::shape::{Element, Shape};
+    // A 40 mm square with a round hole of radius 6 at its centre; a 4 mm tool keeps its
+    // centre 2 mm off the hole (the arcs of the offset are within 1e-6 of it).
+    let c = glam::DVec2::new(20.0, 20.0);
+    let square = Region::fill(&Shape::from_elements(rectangle(
+        glam::DVec2::ZERO,
+        glam::DVec2::splat(40.0),
+    )));
+    let hole = Region::fill(&Shape::from_elements([Element::circle(c, 6.0)]));
+    let parts = planes::parts(&square.difference(&hole));
+    assert_eq!((parts.len(), parts[0].holes.len()), (1, 1));
+    let mut notes = Vec::new();
+    let zigzag = parts[0].pocket_lines(2.0, 3.0, 0.3, &mut notes).unwrap();
+    let spiral = parts[0].pocket_spiral(2.0, 3.0, &mut notes).unwrap();
+    for (name, paths) in [("lines", &zigzag), ("spiral", &spiral)] {
+        assert!(clear_of(paths, c, 8.0 - 1e-6), "{name} crosses the hole");
+        // And it is a pocket, not nothing: it reaches near the hole and near the corners.
+        assert!(!clear_of(paths, c, 8.5), "{name} never comes near the hole");
+        assert!(paths.len() > 3, "{name}: {} paths", paths.len());
+    }
+    // The passes on either side of the hole are separate pieces: some pass is cut in two.
+    use cavalier_contours::polyline::PlineSource;
+    let open = zigzag.iter().filter(|p| !p.is_closed()).count();
+    assert!(open > 14, "{open} open passes for 12 rows");
+    // On the stone: the hole stands, the pocket round it is cut, for each pattern.
+    for pattern in ["zigzag", "linear", "spiral"] {
+        let out = run(&format!(r#"
+let part = region(polygon([(0, 0), (40, 0), (40, 40), (0, 40)])) - region(circle((20, 20), 6))
+let s = simulate(carve(block(40mm, 40mm, 5mm), [phase(1, "pocket", [pocket(part, flat(4mm, flute: 10mm), 1mm, pattern: "{pattern}", stepover: 3mm)])]), resolution: 0.5mm)
+print(depth_at(s, (20, 20)), depth_at(s, (24.5, 20)), depth_at(s, (20, 28)), depth_at(s, (5, 5)), depth_at(s, (35, 30)))
+"#))
+        .unwrap();
+        assert_eq!(
+            depths(&out),
+            [0.0, 0.0, 1.0, 1.0, 1.0],
+            "{pattern}: {out:?}"
+        );
+    }
 }
 
 #[test]

@@ -272,8 +272,19 @@ pub fn pocket_spiral(
     stepover: f64,
     notes: &mut Vec<String>,
 ) -> Option<Vec<Path>> {
-    use cavalier_contours::polyline::{PlineSource, PlineSourceMut, Polyline};
     let rings = pocket_paths(boundary, radius, stepover, notes)?;
+    Some(spiral_of(rings, stepover, &|_, _| true))
+}
+
+/// Rings (innermost first) joined into spirals as [`pocket_spiral`] joins them; a link is
+/// made only where `clear` says the tool may run straight from one point to the other (round
+/// a region's holes it may not), else the spiral is broken there.
+pub fn spiral_of(
+    rings: Vec<Path>,
+    stepover: f64,
+    clear: &dyn Fn(DVec2, DVec2) -> bool,
+) -> Vec<Path> {
+    use cavalier_contours::polyline::{PlineSource, PlineSourceMut, Polyline};
     let mut out: Vec<Path> = Vec::new();
     let mut current: Option<(Polyline<f64>, DVec2)> = None;
     for ring in rings {
@@ -290,16 +301,19 @@ pub fn pocket_spiral(
                 .fold(f64::INFINITY, f64::min)
                 <= 2.5 * stepover
         };
+        let nearest = |at: DVec2| {
+            (0..verts.len())
+                .min_by(|&i, &j| {
+                    (verts[i].0 - at)
+                        .length()
+                        .total_cmp(&(verts[j].0 - at).length())
+                        .then(i.cmp(&j))
+                })
+                .unwrap_or(0)
+        };
         match &mut current {
-            Some((path, at)) if link_ok(*at) => {
-                let k = (0..verts.len())
-                    .min_by(|&i, &j| {
-                        (verts[i].0 - *at)
-                            .length()
-                            .total_cmp(&(verts[j].0 - *at).length())
-                            .then(i.cmp(&j))
-                    })
-                    .unwrap_or(0);
+            Some((path, at)) if link_ok(*at) && clear(*at, verts[nearest(*at)].0) => {
+                let k = nearest(*at);
                 // The link from the last end is straight: its vertex has bulge 0.
                 if let Some(mut last) = path.last() {
                     last.bulge = 0.0;
@@ -326,7 +340,7 @@ pub fn pocket_spiral(
     if let Some((path, _)) = current {
         out.push(path);
     }
-    Some(out)
+    out
 }
 
 /// Rings inset from a closed boundary every `step`, with the inset of each, innermost first —
@@ -366,9 +380,20 @@ pub fn pocket_lines(
     angle: f64,
     notes: &mut Vec<String>,
 ) -> Option<Vec<Path>> {
-    use cavalier_contours::polyline::{PlineSourceMut, Polyline};
     let b = paths::counter_clockwise(boundary);
-    let rings = paths::offset(&b, radius);
+    lines_within(paths::offset(&b, radius), stepover, angle, notes)
+}
+
+/// Parallel passes clipped to the loops the tool's centre may reach (`rings`: an outer loop
+/// and the loops round holes, even–odd, so the passes stop short of every hole), then those
+/// loops once round. `None` when there are none.
+pub fn lines_within(
+    rings: Vec<Path>,
+    stepover: f64,
+    angle: f64,
+    notes: &mut Vec<String>,
+) -> Option<Vec<Path>> {
+    use cavalier_contours::polyline::{PlineSourceMut, Polyline};
     if rings.is_empty() {
         return None;
     }

@@ -147,6 +147,45 @@ impl Part {
     }
 }
 
+impl Part {
+    /// Parallel passes (zigzag or linear) at `angle`, clipped to where the tool's centre may
+    /// go — inside the outer loop and outside every hole, each offset by the radius — then
+    /// those loops once round. `None` when the tool does not fit.
+    pub fn pocket_lines(
+        &self,
+        radius: f64,
+        stepover: f64,
+        angle: f64,
+        notes: &mut Vec<String>,
+    ) -> Option<Vec<Path>> {
+        if self.holes.is_empty() {
+            return carve::pocket_lines(&self.outer, radius, stepover, angle, notes);
+        }
+        carve::lines_within(self.offset(radius), stepover, angle, notes)
+    }
+
+    /// The pocket's rings joined into spirals, a link made only where the tool's centre stays
+    /// where it may go (never across a hole). `None` when the tool does not fit.
+    pub fn pocket_spiral(
+        &self,
+        radius: f64,
+        stepover: f64,
+        notes: &mut Vec<String>,
+    ) -> Option<Vec<Path>> {
+        if self.holes.is_empty() {
+            return carve::pocket_spiral(&self.outer, radius, stepover, notes);
+        }
+        let reach = region_of(&self.offset(radius));
+        let rings = self.pocket_rings(radius, stepover, notes)?;
+        // The link's inner points inside the reach (its ends are on rings, on its boundary
+        // for the outermost): close enough together that no hole's reach fits between two.
+        let clear = |a: glam::DVec2, b: glam::DVec2| {
+            (1..16).all(|k| reach.contains(a.lerp(b, k as f64 / 16.0)))
+        };
+        Some(carve::spiral_of(rings, stepover, &clear))
+    }
+}
+
 /// The region a set of closed polylines bounds (even–odd: holes stay holes).
 pub fn region_of(loops: &[Path]) -> Region {
     let edges = loops.iter().flat_map(paths::elements);

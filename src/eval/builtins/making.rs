@@ -536,16 +536,12 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
             carve::check_lines(l, step)
         };
         counted.map_err(|t| too_many(a, at_over, t, "use a larger `stepover`"))?;
-        if !part.holes.is_empty() && pattern != "offset" {
-            return Err(a.error(at_pattern, RANGE, format!("a pocket of a region with holes is cut in offset rings; the \"{pattern}\" pattern does not go round holes yet"))
-                .with_help("leave out `pattern`, or pocket the region without its holes"));
-        }
         let planned = if pattern == "offset" {
             part.pocket_rings(r, step, &mut notes)
         } else if pattern == "spiral" {
-            carve::pocket_spiral(l, r, step, &mut notes)
+            part.pocket_spiral(r, step, &mut notes)
         } else {
-            carve::pocket_lines(l, r, step, angle, &mut notes)
+            part.pocket_lines(r, step, angle, &mut notes)
         };
         match planned {
             Some(r) => rings.extend(r),
