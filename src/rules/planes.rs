@@ -17,6 +17,7 @@ use glam::DVec2;
 
 use super::classes::Matches;
 use super::group::{Group, Indeterminate};
+use crate::geom::tol::Bounds;
 use crate::geom::{Similarity, Tol};
 use crate::shape::region::Region;
 use crate::shape::{Geometry, Label};
@@ -151,6 +152,7 @@ pub fn find_plane_matches(a: &Region, c: &Region, group: &Group) -> Result<Match
         &[false]
     };
     let fits = |i: usize, c: &Point| pa[i].kind == c.kind;
+    let local = Local::new(c, &tc);
     let mut transforms: Vec<Similarity> = Vec::new();
     for p1 in pc.iter().filter(|p| fits(f1, p)) {
         for p2 in pc.iter().filter(|p| fits(f2, p)) {
@@ -164,7 +166,7 @@ pub fn find_plane_matches(a: &Region, c: &Region, group: &Group) -> Result<Match
                 };
                 if probes.iter().all(|q| c.contains(t.apply(*q)))
                     && a.marks().transform(&t).is_part_of(c.marks())
-                    && a.transform(&t).is_part_of(c)
+                    && local.contains(&a.transform(&t))
                 {
                     transforms.push(t);
                 }
@@ -172,6 +174,62 @@ pub fn find_plane_matches(a: &Region, c: &Region, group: &Group) -> Result<Match
         }
     }
     Ok(classes(a, transforms, &tc))
+}
+
+/// Containment in the design, decided against its connected parts near the image: a
+/// connected region inside `C` lies inside one of `C`'s parts, so where one part's box holds
+/// the image's, that part alone decides; otherwise (several overlap: layers of one label at
+/// different weights) the whole design does.
+struct Local<'c> {
+    c: &'c Region,
+    parts: Vec<(Region, Bounds)>,
+    slack: f64,
+}
+
+impl<'c> Local<'c> {
+    fn new(c: &'c Region, tol: &Tol) -> Local<'c> {
+        let parts = c
+            .unmarked()
+            .parts()
+            .into_iter()
+            .map(|p| {
+                let b = p.bounds();
+                (p, b)
+            })
+            .collect();
+        Local {
+            c,
+            parts,
+            slack: 4.0 * tol.eps,
+        }
+    }
+
+    /// Whether `image` (without its marks, checked apart) is part of the design.
+    fn contains(&self, image: &Region) -> bool {
+        let image = image.unmarked();
+        let ib = image.bounds();
+        let overlaps = |b: &Bounds| {
+            ib.lo.x <= b.hi.x + self.slack
+                && ib.hi.x >= b.lo.x - self.slack
+                && ib.lo.y <= b.hi.y + self.slack
+                && ib.hi.y >= b.lo.y - self.slack
+        };
+        let near: Vec<&Region> = self
+            .parts
+            .iter()
+            .filter(|(_, b)| overlaps(b))
+            .map(|(p, _)| p)
+            .collect();
+        if image.parts().len() == 1 {
+            if near.iter().any(|p| image.is_part_of(p)) {
+                return true;
+            }
+            if near.len() <= 1 {
+                return false;
+            }
+        }
+        image.is_part_of(&self.c.unmarked())
+    }
 }
 
 /// Which transformations give one subshape: equal images of `A`'s registration points first
