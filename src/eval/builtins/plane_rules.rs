@@ -65,12 +65,12 @@ fn matches_of(
     sides: &PlaneSides,
     c: &Region,
 ) -> Result<Matches, Diagnostic> {
-    let n = c.marks().points().len()
-        + c.layers()
-            .iter()
-            .map(|l| 2 * l.boundary.element_count())
-            .sum::<usize>();
-    interp.charge(1000 + (n * n) as u64, a.call)?;
+    // Every pair of registration points may be a candidate, and each is first tested with a
+    // few points against every boundary element.
+    let edges: usize = c.layers().iter().map(|l| l.boundary.element_count()).sum();
+    let n = (c.marks().points().len() + 2 * edges) as u64;
+    let work = n.saturating_mul(n).saturating_mul(1 + edges as u64 / 64);
+    interp.charge(1000u64.saturating_add(work), a.call)?;
     if c.is_empty() {
         return Err(a.error(
             1,
