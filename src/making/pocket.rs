@@ -35,8 +35,8 @@ pub fn plan(
         }
         let planned = match p.pattern.as_str() {
             "offset" => part.pocket_rings(r, step, notes),
-            "spiral" => carve::pocket_spiral(l, r, step, notes),
-            _ => carve::pocket_lines(l, r, step, p.angle, notes),
+            "spiral" => part.pocket_spiral(r, step, notes),
+            _ => part.pocket_lines(r, step, p.angle, notes),
         };
         match planned {
             Some(rings) => paths.extend(rings),

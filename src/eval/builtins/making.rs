@@ -545,12 +545,6 @@ fn pocket(i: &mut Interp, a: &Args) -> R {
             format!("`pattern` is \"offset\", \"spiral\", \"zigzag\" or \"linear\", found \"{pattern}\""),
         ));
     }
-    for part in &loops {
-        if !part.holes.is_empty() && pattern != "offset" {
-            return Err(a.error(at_pattern, RANGE, format!("a pocket of a region with holes is cut in offset rings; the \"{pattern}\" pattern does not go round holes yet"))
-                .with_help("leave out `pattern`, or pocket the region without its holes"));
-        }
-    }
     let plan = crate::making::pocket::PocketPlan {
         parts: loops.clone(),
         pattern: pattern.clone(),

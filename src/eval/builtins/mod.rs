@@ -9,6 +9,7 @@ mod job;
 pub mod library;
 pub mod making;
 mod place;
+mod plane_rules;
 pub mod regions;
 mod restore;
 mod rotary;
