@@ -105,7 +105,13 @@ fn restore(it: &mut Interp, a: &Args) -> R {
         .job
         .tools
         .iter()
-        .map(|t| Value::Making(Rc::new(Making::Tool(t.clone(), Given::default(), Vec::new()))))
+        .map(|t| {
+            Value::Making(Rc::new(Making::Tool(
+                t.clone(),
+                Given::default(),
+                Vec::new(),
+            )))
+        })
         .collect();
     let machine = Box::default();
     Ok(Value::list(vec![

@@ -98,23 +98,12 @@ fn unsupported_code(w: &Word, why: &str) -> Problem {
 
 /// Sort a line's words, refusing what does not belong.
 pub fn sort(words: &[Word], line: &str) -> Result<Sorted, Problem> {
-    let mut s = Sorted::default();
-    // Which word set each group, to name both when two contradict.
-    let mut group_words: [Option<Word>; 12] = [None; 12];
-    let mut spindle_word: Option<Word> = None;
-    let set =
-        |group_words: &mut [Option<Word>; 12], group: usize, w: &Word| -> Result<(), Problem> {
-            if let Some(prev) = group_words[group] {
-                let prev_text = line.get(prev.start..prev.end).unwrap_or("").trim();
-                return Err(Problem::syntax(
-                    w.span(),
-                    format!("`{{word}}` and `{prev_text}` on one line contradict each other"),
-                    "second word of the same group",
-                ));
-            }
-            group_words[group] = Some(*w);
-            Ok(())
-        };
+    let mut sorter = Sorter {
+        s: Sorted::default(),
+        group_words: [None; 12],
+        spindle_word: None,
+        line,
+    };
     for w in words {
         if w.refused() {
             return Err(
@@ -122,156 +111,191 @@ pub fn sort(words: &[Word], line: &str) -> Result<Sorted, Problem> {
             );
         }
         match w.letter {
-            b'G' => {
-                let tenths = w.value * 10.0;
-                let code = tenths.round();
-                if (tenths - code).abs() > 1e-6 || !(0.0..=9999.0).contains(&code) {
-                    return Err(unsupported_code(w, ""));
-                }
-                let code = code as u16;
-                match code {
-                    0 | 10 | 20 | 30 => {
-                        set(&mut group_words, 1, w)?;
-                        let m = match code {
-                            0 => Motion::Rapid,
-                            10 => Motion::Linear,
-                            20 => Motion::Cw,
-                            _ => Motion::Ccw,
-                        };
-                        s.motion = Some((Mode::Move(m), *w));
-                    }
-                    730 | 810 | 820 | 830 | 850 | 890 => {
-                        set(&mut group_words, 1, w)?;
-                        s.motion = Some((Mode::Cycle(code), *w));
-                    }
-                    800 => {
-                        set(&mut group_words, 1, w)?;
-                        s.cancel_motion = Some(*w);
-                    }
-                    40 | 100 | 280 | 281 | 300 | 301 | 530 | 920 | 921 | 922 | 923 => {
-                        set(&mut group_words, 0, w)?;
-                        s.non_modal = Some((
-                            match code {
-                                40 => NonModal::Dwell,
-                                100 => NonModal::SetOffset,
-                                280 => NonModal::Home(0),
-                                300 => NonModal::Home(1),
-                                281 => NonModal::SetHome(0),
-                                301 => NonModal::SetHome(1),
-                                530 => NonModal::Machine,
-                                c => NonModal::Offset(c),
-                            },
-                            *w,
-                        ));
-                    }
-                    170 | 180 | 190 => {
-                        set(&mut group_words, 2, w)?;
-                        s.plane = Some(match code {
-                            170 => Plane::Xy,
-                            180 => Plane::Xz,
-                            _ => Plane::Yz,
-                        });
-                    }
-                    200 | 210 => {
-                        set(&mut group_words, 3, w)?;
-                        s.units = Some(if code == 200 { 25.4 } else { 1.0 });
-                    }
-                    900 | 910 => {
-                        set(&mut group_words, 4, w)?;
-                        s.distance = Some(code == 910);
-                    }
-                    901 | 911 => {
-                        set(&mut group_words, 5, w)?;
-                        s.arc_incremental = Some(code == 911);
-                    }
-                    540..=593 if code % 10 == 0 || code > 590 => {
-                        set(&mut group_words, 6, w)?;
-                        s.coordinate_system = Some(if code > 590 {
-                            (code - 591 + 6) as usize
-                        } else {
-                            ((code - 540) / 10) as usize
-                        });
-                    }
-                    980 | 990 => {
-                        set(&mut group_words, 7, w)?;
-                        s.retract_initial = Some(code == 980);
-                    }
-                    // Tool length offsets: the tip is where the program says (see the docs).
-                    430 | 431 | 490 => set(&mut group_words, 8, w)?,
-                    // Path control: exact stop or blending, nothing to simulate.
-                    610 | 611 | 640 => set(&mut group_words, 9, w)?,
-                    // Feed per minute; cutter compensation off.
-                    940 => set(&mut group_words, 10, w)?,
-                    400 => set(&mut group_words, 11, w)?,
-                    c => {
-                        let why = match c {
-                            410..=429 => "cutter radius compensation",
-                            380..=389 => "probing",
-                            330..=339 | 760 | 761 | 840..=849 | 860..=889 => {
-                                "a cycle the native reader lacks"
-                            }
-                            930 => "inverse time feed",
-                            950 => "feed per revolution",
-                            960 | 970 => "spindle speed mode",
-                            50..=59 | 70..=79 | 80..=89 => "a lathe or spline mode",
-                            _ => "",
-                        };
-                        return Err(unsupported_code(w, why));
-                    }
-                }
-            }
-            b'M' => {
-                if w.value.fract() != 0.0 || w.value < 0.0 {
-                    return Err(unsupported_code(w, ""));
-                }
-                match w.value as i64 {
-                    2 | 30 => s.end = true,
-                    // Pauses: a simulation does not stop.
-                    0 | 1 | 60 => {}
-                    3..=5 => {
-                        if let Some(prev) = spindle_word {
-                            let prev_text = line.get(prev.start..prev.end).unwrap_or("").trim();
-                            return Err(Problem::syntax(
-                                w.span(),
-                                format!("`{{word}}` and `{prev_text}` on one line contradict each other"),
-                                "second spindle word",
-                            ));
-                        }
-                        spindle_word = Some(*w);
-                        s.spindle_on = Some(w.value != 5.0);
-                    }
-                    6 => s.change = Some(*w),
-                    7..=9 => {}
-                    c => {
-                        let why = match c {
-                            48..=53 => "override control",
-                            61 => "set current tool",
-                            62..=68 => "digital and analog outputs",
-                            98 | 99 => "subprogram call",
-                            100..=199 => "user-defined M code",
-                            _ => "",
-                        };
-                        return Err(unsupported_code(w, why));
-                    }
-                }
-            }
+            b'G' => sorter.g_word(w)?,
+            b'M' => sorter.m_word(w)?,
             b'N' => {}
-            letter => {
-                let Some(k) = value_index(letter) else {
-                    return Err(
-                        Problem::unsupported(w.span(), refusal(letter).into()).with_help(SUPPORTED)
-                    );
-                };
-                if s.values[k].is_some() {
-                    return Err(Problem::syntax(
-                        w.span(),
-                        format!("`{}` appears twice on one line", letter as char),
-                        "second one",
-                    ));
-                }
-                s.values[k] = Some(*w);
-            }
+            letter => sorter.value_word(letter, w)?,
         }
     }
-    Ok(s)
+    Ok(sorter.s)
+}
+
+/// A line's words sorted so far.
+struct Sorter<'a> {
+    s: Sorted,
+    /// Which word set each group, to name both when two contradict.
+    group_words: [Option<Word>; 12],
+    spindle_word: Option<Word>,
+    line: &'a str,
+}
+
+impl Sorter<'_> {
+    /// Modal group `group` set by `w`: refused when another word of the line set it.
+    fn set(&mut self, group: usize, w: &Word) -> Result<(), Problem> {
+        if let Some(prev) = self.group_words[group] {
+            let prev_text = self.line.get(prev.start..prev.end).unwrap_or("").trim();
+            return Err(Problem::syntax(
+                w.span(),
+                format!("`{{word}}` and `{prev_text}` on one line contradict each other"),
+                "second word of the same group",
+            ));
+        }
+        self.group_words[group] = Some(*w);
+        Ok(())
+    }
+
+    /// A G word: its modal group and what it sets.
+    fn g_word(&mut self, w: &Word) -> Result<(), Problem> {
+        let tenths = w.value * 10.0;
+        let code = tenths.round();
+        if (tenths - code).abs() > 1e-6 || !(0.0..=9999.0).contains(&code) {
+            return Err(unsupported_code(w, ""));
+        }
+        let code = code as u16;
+        match code {
+            0 | 10 | 20 | 30 => {
+                self.set(1, w)?;
+                let m = match code {
+                    0 => Motion::Rapid,
+                    10 => Motion::Linear,
+                    20 => Motion::Cw,
+                    _ => Motion::Ccw,
+                };
+                self.s.motion = Some((Mode::Move(m), *w));
+            }
+            730 | 810 | 820 | 830 | 850 | 890 => {
+                self.set(1, w)?;
+                self.s.motion = Some((Mode::Cycle(code), *w));
+            }
+            800 => {
+                self.set(1, w)?;
+                self.s.cancel_motion = Some(*w);
+            }
+            40 | 100 | 280 | 281 | 300 | 301 | 530 | 920 | 921 | 922 | 923 => {
+                self.set(0, w)?;
+                self.s.non_modal = Some((
+                    match code {
+                        40 => NonModal::Dwell,
+                        100 => NonModal::SetOffset,
+                        280 => NonModal::Home(0),
+                        300 => NonModal::Home(1),
+                        281 => NonModal::SetHome(0),
+                        301 => NonModal::SetHome(1),
+                        530 => NonModal::Machine,
+                        c => NonModal::Offset(c),
+                    },
+                    *w,
+                ));
+            }
+            170 | 180 | 190 => {
+                self.set(2, w)?;
+                self.s.plane = Some(match code {
+                    170 => Plane::Xy,
+                    180 => Plane::Xz,
+                    _ => Plane::Yz,
+                });
+            }
+            200 | 210 => {
+                self.set(3, w)?;
+                self.s.units = Some(if code == 200 { 25.4 } else { 1.0 });
+            }
+            900 | 910 => {
+                self.set(4, w)?;
+                self.s.distance = Some(code == 910);
+            }
+            901 | 911 => {
+                self.set(5, w)?;
+                self.s.arc_incremental = Some(code == 911);
+            }
+            540..=593 if code % 10 == 0 || code > 590 => {
+                self.set(6, w)?;
+                self.s.coordinate_system = Some(if code > 590 {
+                    (code - 591 + 6) as usize
+                } else {
+                    ((code - 540) / 10) as usize
+                });
+            }
+            980 | 990 => {
+                self.set(7, w)?;
+                self.s.retract_initial = Some(code == 980);
+            }
+            // Tool length offsets: the tip is where the program says (see the docs).
+            430 | 431 | 490 => self.set(8, w)?,
+            // Path control: exact stop or blending, nothing to simulate.
+            610 | 611 | 640 => self.set(9, w)?,
+            // Feed per minute; cutter compensation off.
+            940 => self.set(10, w)?,
+            400 => self.set(11, w)?,
+            c => return Err(unsupported_code(w, g_refusal(c))),
+        }
+        Ok(())
+    }
+
+    /// An M word: program end, pauses, the spindle, the tool change, coolant.
+    fn m_word(&mut self, w: &Word) -> Result<(), Problem> {
+        if w.value.fract() != 0.0 || w.value < 0.0 {
+            return Err(unsupported_code(w, ""));
+        }
+        match w.value as i64 {
+            2 | 30 => self.s.end = true,
+            // Pauses: a simulation does not stop.
+            0 | 1 | 60 => {}
+            3..=5 => {
+                if let Some(prev) = self.spindle_word {
+                    let prev_text = self.line.get(prev.start..prev.end).unwrap_or("").trim();
+                    return Err(Problem::syntax(
+                        w.span(),
+                        format!("`{{word}}` and `{prev_text}` on one line contradict each other"),
+                        "second spindle word",
+                    ));
+                }
+                self.spindle_word = Some(*w);
+                self.s.spindle_on = Some(w.value != 5.0);
+            }
+            6 => self.s.change = Some(*w),
+            7..=9 => {}
+            c => {
+                let why = match c {
+                    48..=53 => "override control",
+                    61 => "set current tool",
+                    62..=68 => "digital and analog outputs",
+                    98 | 99 => "subprogram call",
+                    100..=199 => "user-defined M code",
+                    _ => "",
+                };
+                return Err(unsupported_code(w, why));
+            }
+        }
+        Ok(())
+    }
+
+    /// A value word (X Y Z I J K R F S T P Q L H D), once a line.
+    fn value_word(&mut self, letter: u8, w: &Word) -> Result<(), Problem> {
+        let Some(k) = value_index(letter) else {
+            return Err(Problem::unsupported(w.span(), refusal(letter).into()).with_help(SUPPORTED));
+        };
+        if self.s.values[k].is_some() {
+            return Err(Problem::syntax(
+                w.span(),
+                format!("`{}` appears twice on one line", letter as char),
+                "second one",
+            ));
+        }
+        self.s.values[k] = Some(*w);
+        Ok(())
+    }
+}
+
+/// Why a G code the native reader lacks is refused (`code` is the number times 10).
+fn g_refusal(code: u16) -> &'static str {
+    match code {
+        410..=429 => "cutter radius compensation",
+        380..=389 => "probing",
+        330..=339 | 760 | 761 | 840..=849 | 860..=889 => "a cycle the native reader lacks",
+        930 => "inverse time feed",
+        950 => "feed per revolution",
+        960 | 970 => "spindle speed mode",
+        50..=59 | 70..=79 | 80..=89 => "a lathe or spline mode",
+        _ => "",
+    }
 }
