@@ -89,38 +89,31 @@ fn tool(_: &mut Interp, a: &Args) -> R {
     let at_feeds = a.slot("feeds");
     if a.has(at_feeds) {
         for v in a.list(at_feeds)?.iter() {
-            match v {
+            let feed = match v {
                 Value::Making(m) => match m.as_ref() {
-                    Making::Feeds(f) if feeds.iter().any(|g| g.material == f.material) => {
-                        return Err(a.error(
-                            at_feeds,
-                            RANGE,
-                            format!("the feeds in {} are given twice", f.material),
-                        ));
-                    }
-                    Making::Feeds(f) => feeds.push(*f),
-                    other => {
-                        return Err(a.error(
-                            at_feeds,
-                            TYPE,
-                            format!(
-                                "`feeds` holds `feeds(\"marble\", …)` values, found {}",
-                                other.type_name()
-                            ),
-                        ))
-                    }
+                    Making::Feeds(f) => Some(*f),
+                    _ => None,
                 },
-                other => {
-                    return Err(a.error(
-                        at_feeds,
-                        TYPE,
-                        format!(
-                            "`feeds` holds `feeds(\"marble\", …)` values, found {}",
-                            other.type_name()
-                        ),
-                    ))
-                }
+                _ => None,
+            };
+            let Some(f) = feed else {
+                return Err(a.error(
+                    at_feeds,
+                    TYPE,
+                    format!(
+                        "`feeds` holds `feeds(\"marble\", …)` values, found {}",
+                        v.type_name()
+                    ),
+                ));
+            };
+            if feeds.iter().any(|g| g.material == f.material) {
+                return Err(a.error(
+                    at_feeds,
+                    RANGE,
+                    format!("the feeds in {} are given twice", f.material),
+                ));
             }
+            feeds.push(f);
         }
     }
     tool_numbered(a, kind, d, Some(number), feeds)

@@ -137,15 +137,10 @@ pub fn run(i: &mut Interp, a: &Args, rule: &Rule, sides: &PlaneSides, what: Use)
                 _ => 0,
             };
             let Some(t) = m.transforms.get(k) else {
-                return Err(a.error(
-                    2,
-                    RANGE,
-                    format!(
-                        "rule `{}` has {} matches here, numbered 0 to {}",
-                        rule.name,
-                        m.transforms.len(),
-                        m.transforms.len() - 1
-                    ),
+                return Err(super::rules::no_such_match(
+                    a,
+                    &rule.name,
+                    m.transforms.len(),
                 ));
             };
             Ok(region_value(apply_plane_once(&c, lhs, rhs, t)))

@@ -99,6 +99,18 @@ pub fn first_of_each(m: &Matches) -> Vec<crate::geom::Similarity> {
     m.first_of_each()
 }
 
+/// The match number (argument 2) asked for is past the `count` matches there are (at least one).
+pub(super) fn no_such_match(a: &Args, rule: &str, count: usize) -> Diagnostic {
+    a.error(
+        2,
+        RANGE,
+        format!(
+            "rule `{rule}` has {count} matches here, numbered 0 to {}",
+            count - 1
+        ),
+    )
+}
+
 fn no_match(a: &Args, rule: &Rule) -> Diagnostic {
     a.error(
         1,
@@ -174,16 +186,7 @@ fn apply(i: &mut Interp, a: &Args) -> R {
         return Err(no_match(a, &rule));
     }
     let Some(t) = m.transforms.get(k) else {
-        return Err(a.error(
-            2,
-            RANGE,
-            format!(
-                "rule `{}` has {} matches here, numbered 0 to {}",
-                rule.name,
-                m.transforms.len(),
-                m.transforms.len() - 1
-            ),
-        ));
+        return Err(no_such_match(a, &rule.name, m.transforms.len()));
     };
     Ok(Value::shape(apply_once(&design, &rule.lhs, &rule.rhs, t)))
 }
