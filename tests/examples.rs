@@ -71,6 +71,8 @@ fn every_example_runs_cleanly_and_its_outputs_are_current() {
             }
         }
     }
+    // The fresh copies are only for the comparison: they run to hundreds of megabytes.
+    let _ = std::fs::remove_dir_all(&fresh);
     assert!(
         stale.is_empty(),
         "examples/out is out of date: {stale:?}\nregenerate with: for f in examples/*.mgr; do cargo run --release -- run \"$f\" --out examples/out; done"

@@ -304,6 +304,49 @@ fn blob(at: DVec2, share: f64) -> impl Fn(&mut HeightMap) {
 fn a_noisy_v_grid_comes_back() {
     let r = damaged_round_trip(V_GRID, 0.25, 0.5, noise(0.05));
     assert!((r.noise - 0.05).abs() < 0.02, "noise read as {}", r.noise);
+    let g = r.groups[0]
+        .grid
+        .expect("the noisy grid snapped to a circular grid");
+    assert_eq!(g.n, 6);
+    assert!((g.radius - 20.0).abs() <= 0.25, "radius {}", g.radius);
+}
+
+/// Carving rule 9 (§4.3, §5.1): a triangle and a line across it engraved at m = 2.5 mm on both
+/// sides with a 2 mm flat end mill; the inner passes meet short of the corners, the outer ones
+/// turn round them.
+const AT_DISTANCE: &str = r#"
+let triangle = polygon([point(12, 12), point(58, 12), point(35, 52)])
+let layout = triangle + segment(point(6, 30), point(64, 30))
+let stone = block(70mm, 64mm, 10mm, "MDF")
+let job = carve(stone, [phase(1, "engrave at m", [engrave(layout, flat(2mm), 1mm, distance: 2.5mm)])])
+emit layout as "layout"
+emit job as "job"
+"#;
+
+/// The passes are read back as the drawing's lines and their distance, not as four lines more.
+fn assert_lines_at_distance(r: &Restoration) {
+    let g = &r.groups[0];
+    assert!((g.distance - 2.5).abs() <= 0.1, "m read as {}", g.distance);
+    assert_eq!(
+        g.paired.len(),
+        4,
+        "the triangle's sides and the line: {:?}",
+        g.paired
+    );
+    assert!(g.pieces.is_empty(), "no pass left over: {:?}", g.pieces);
+}
+
+#[test]
+fn passes_at_a_distance_come_back_as_their_lines() {
+    let r = round_trip(AT_DISTANCE, 0.25, 0.5);
+    assert_lines_at_distance(&r);
+    insta::assert_snapshot!("at_distance_program", r.program);
+}
+
+#[test]
+fn noisy_passes_at_a_distance_come_back_as_their_lines() {
+    let r = damaged_round_trip(AT_DISTANCE, 0.25, 0.5, noise(0.05));
+    assert_lines_at_distance(&r);
 }
 
 #[test]

@@ -209,7 +209,31 @@ pub fn centres(stone: &Stone, hm: &HeightMap, z: f64, widest: f64) -> Vec<Centre
             }
         }
     }
-    acc.into_iter().map(|(c, _)| c).collect()
+    acc.into_iter()
+        .map(|(c, _)| super::refine::refit(hm, c, z))
+        .collect()
+}
+
+/// The carrier's parameters on the map: a line clipped to it, a circle whole.
+pub fn clipped(hm: &HeightMap, carrier: &Carrier) -> Option<(f64, f64)> {
+    match *carrier {
+        Carrier::Line { p, d } => {
+            let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+            for (pc, dc, max) in [(p.x, d.x, hm.width()), (p.y, d.y, hm.depth())] {
+                if dc.abs() < 1e-12 {
+                    if pc < 0.0 || pc > max {
+                        return None;
+                    }
+                    continue;
+                }
+                let (a, b) = ((0.0 - pc) / dc, (max - pc) / dc);
+                lo = lo.max(a.min(b));
+                hi = hi.min(a.max(b));
+            }
+            Some((lo, hi))
+        }
+        Carrier::Circle { .. } => Some((0.0, TAU)),
+    }
 }
 
 /// Where the surface along a carrier is at a level, as parameter runs `(lo, hi)`; a circle
@@ -232,25 +256,10 @@ pub fn extents(
         Off,
     }
     let step = 0.5 * hm.res;
-    let (t0, t1, closed) = match *carrier {
-        Carrier::Line { p, d } => {
-            // The line clipped to the map.
-            let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-            for (pc, dc, max) in [(p.x, d.x, hm.width()), (p.y, d.y, hm.depth())] {
-                if dc.abs() < 1e-12 {
-                    if pc < 0.0 || pc > max {
-                        return Vec::new();
-                    }
-                    continue;
-                }
-                let (a, b) = ((0.0 - pc) / dc, (max - pc) / dc);
-                lo = lo.max(a.min(b));
-                hi = hi.min(a.max(b));
-            }
-            (lo, hi, false)
-        }
-        Carrier::Circle { .. } => (0.0, TAU, true),
+    let Some((t0, t1)) = clipped(hm, carrier) else {
+        return Vec::new();
     };
+    let closed = matches!(carrier, Carrier::Circle { .. });
     let dt = step / carrier.speed();
     if t1.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) || !dt.is_finite() || dt <= 0.0 {
         return Vec::new();

@@ -123,8 +123,20 @@ impl HeightMap {
 
     /// A voxel stone with this surface, missing columns left uncut, for the stone reader.
     pub fn to_stone(&self, limit: u64) -> Result<Stone, Diagnostic> {
+        self.stone_with(limit, f32::NAN)
+    }
+
+    /// The stone as it was found: its surface, and its missing columns cut through (the broken
+    /// parts gone), to be drawn.
+    pub fn as_found(&self, limit: u64) -> Result<Stone, Diagnostic> {
+        self.stone_with(limit, -self.thickness as f32)
+    }
+
+    /// A voxel stone with this surface and `missing` for the missing columns' z (NaN: uncut).
+    fn stone_with(&self, limit: u64, missing: f32) -> Result<Stone, Diagnostic> {
         let mut stone = Stone::new(&self.stock(), self.res, limit)?;
         for (i, &z) in self.z.iter().enumerate() {
+            let z = if z.is_nan() { missing } else { z };
             if z < 0.0 {
                 stone.cut_from_above(i, z);
             }

@@ -5,13 +5,13 @@
 //!    missing parts are NaN.
 //! 2. `levels`: the noise, and the depths of the groove bottoms (the lowest points, clustered).
 //! 3. `grooves`: per level, a section just above its bottom; the grooves' walls in it paired
-//!    into centre carriers, and each carrier's extent where the surface along it is at the level.
+//!    into centre carriers (`refine`: each line refitted to the groove's middles along it), and each carrier's extent where the surface along it is at the level.
 //! 4. `tools`: per level, cross-sections across the centres fitted by a flat end mill, a V-bit or
 //!    a ball, which gives the depth too; extents read again knowing the tool's round end.
 //! 5. `symmetry`: where parts are missing, the layout's rotation read from the rest and the
 //!    layout completed by it.
-//! 6. `layout`: passes at a distance m on both sides of a line paired into the line; `grid`:
-//!    circles snapped to an n-fold circular grid.
+//! 6. `passes`: passes at a distance m on both sides of a line read as the line; `layout`:
+//!    pieces merged on their carriers and fused; `grid`: circles snapped to an n-fold grid.
 //! 7. `order`: the phases, deepest and widest first.
 //! 8. `program`: the `.mgr` program; it is run and simulated (the simulator in the loop), each
 //!    phase's depth corrected by what its bottom misses, and run again.
@@ -25,7 +25,9 @@ pub mod input;
 pub mod layout;
 pub mod levels;
 pub mod order;
+pub mod passes;
 pub mod program;
+pub mod refine;
 pub mod report;
 pub mod symmetry;
 pub mod tools;
@@ -216,18 +218,20 @@ pub fn restore(
         .flat_map(|g| g.pieces.iter().copied())
         .collect();
     let symmetry = symmetry::find(&seen, &all, &centres, tol);
-    if let (Some(sy), true) = (symmetry, seen.missing_fraction() > 0.0) {
-        for g in &mut groups {
-            g.pieces = symmetry::complete(&g.pieces, &sy, tol);
-        }
-    }
     for g in &mut groups {
+        // Passes at m on both sides of a line read as the line, from what the stone shows;
+        // then both completed by the symmetry, so the lines are read where the surface is.
         let w = g.tool.width(g.depth);
-        let (paired, m, single) = layout::pairs_at_distance(&seen, &g.pieces, 0.45 * w, 1.5 * w);
-        if !paired.is_empty() && paired.len() * 2 >= single.len() {
-            g.paired = paired;
-            g.distance = m;
-            g.pieces = single;
+        let found = passes::lines_between(&seen, &g.pieces, (0.45 * w, 1.5 * w), 0.5 * w, tol);
+        if !found.lines.is_empty() && found.lines.len() * 2 >= found.rest.len() {
+            g.paired = found.lines;
+            g.distance = found.m;
+            g.pieces = found.rest;
+        }
+        if let (Some(sy), true) = (symmetry, seen.missing_fraction() > 0.0) {
+            g.pieces = symmetry::complete(&g.pieces, &sy, tol);
+            g.paired = symmetry::complete(&g.paired, &sy, tol);
+            passes::snap_corners(&mut g.paired, g.distance, tol);
         }
         let (gr, rest) = grid::snap(&g.pieces, tol);
         g.grid = gr;

@@ -82,7 +82,7 @@ fn layout_text(grid: Option<&GridFit>, pieces: &[Piece]) -> Option<String> {
 pub fn write(source: &str, stock: (f64, f64, f64, &str), groups: &[Group], res: f64) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "// Restored by `mgr restore` from {source}.");
-    s.push_str("// Each phase is one level of the stone and one tool; the layout is the grooves' centre lines.\n\n");
+    s.push_str("// Each phase is one level of the stone and one tool; its layout is the grooves' centre lines,\n// and the lines between two passes at a distance m (carving rule 9).\n\n");
     let _ = writeln!(
         s,
         "let stone = block({}mm, {}mm, {}mm, \"{}\")",

@@ -7,7 +7,7 @@ use std::rc::Rc;
 use super::{opt, req, Args, Builtin, Ty, RANGE, TYPE};
 use crate::diag::Diagnostic;
 use crate::eval::interp::Interp;
-use crate::eval::value::Value;
+use crate::eval::value::{Number, Value};
 use crate::making::{Given, Making};
 use crate::restore::input::{self, HeightMap};
 use crate::toolpath::ir::Stock;
@@ -61,8 +61,10 @@ fn surface(it: &Interp, a: &Args, res: f64) -> Result<(HeightMap, String), Diagn
     }
 }
 
-/// `restore(surface, missing, resolution)`: `[layout, tools, job]` — the grooves' centre lines
-/// as one shape, the tools one per phase, and the job that remakes the stone; `missing` (a
+/// `restore(surface, missing, resolution)`: `[layout, tools, job, depths, distances, deviation,
+/// found]` — the layout as one shape, the tools and the depths and distances m one per phase,
+/// the job that remakes the stone, the remade stone's `[RMS, max]` deviation from the surface,
+/// and the stone as it was found (its missing parts cut away, to be drawn); `missing` (a
 /// region) marks a broken part as unknown before restoring.
 fn restore(it: &mut Interp, a: &Args) -> R {
     let res_slot = a.slot("resolution");
@@ -99,7 +101,11 @@ fn restore(it: &mut Interp, a: &Args) -> R {
                 .with_help("make one with `region(shape)`"))
         }
     }
-    let r = crate::eval::restored::restore(seen, &source, crate::memory::limit() as u64)
+    let memory = crate::memory::limit() as u64;
+    let found = seen
+        .as_found(memory)
+        .map_err(|d| d.with_label(a.call, "restoring this surface"))?;
+    let r = crate::eval::restored::restore(seen, &source, memory)
         .map_err(|d| d.with_label(a.call, "restoring this surface"))?;
     let tools: Vec<Value> = r
         .job
@@ -113,15 +119,23 @@ fn restore(it: &mut Interp, a: &Args) -> R {
             )))
         })
         .collect();
+    let length = |v: f64| Value::Num(Number::length(v));
+    let depths = r.groups.iter().map(|g| length(g.depth)).collect();
+    let distances = r.groups.iter().map(|g| length(g.distance)).collect();
+    let deviation = vec![length(r.deviation.rms), length(r.deviation.max)];
     let machine = Box::default();
     Ok(Value::list(vec![
         Value::shape(r.layout()),
         Value::list(tools),
         Value::Making(Rc::new(Making::Job(r.job, machine))),
+        Value::list(depths),
+        Value::list(distances),
+        Value::list(deviation),
+        Value::Making(Rc::new(Making::Carved(found))),
     ]))
 }
 
 #[rustfmt::skip]
 pub static BUILTINS: &[Builtin] = &[
-    Builtin { name: "restore", params: &[req("surface", Ty::Any), opt("missing", Ty::Any), opt("resolution", Ty::Length)], variadic: false, ret: Ty::List, doc: "a carved surface back to its making: `[layout, tools, job]` — the grooves' centre lines, the tools one per phase, the job that remakes the stone; `surface` a height map (`.npy` with its `.json`, or an `.stl` read at `resolution`) or a carved stone, `missing` a region of it that is broken off", run: restore },
+    Builtin { name: "restore", params: &[req("surface", Ty::Any), opt("missing", Ty::Any), opt("resolution", Ty::Length)], variadic: false, ret: Ty::List, doc: "a carved surface back to its making: `[layout, tools, job, depths, distances, deviation, found]` — the layout (lines engraved on and at a distance), the tools, depths and distances m one per phase, the job that remakes the stone, the remade stone's `[RMS, max]` deviation from the surface, and the stone as found (missing parts cut away); `surface` a height map (`.npy` with its `.json`, or an `.stl` read at `resolution`) or a carved stone, `missing` a region of it that is broken off", run: restore },
 ];
