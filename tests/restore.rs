@@ -322,6 +322,155 @@ fn a_noisy_v_grid_with_a_fifth_missing_comes_back() {
     });
 }
 
+/// The two-tool making of the first workshop (thesis §5.2), small: a wide flat mill engraves a
+/// frame of lines whose crossings leave an island, then a thin one cuts across the island's
+/// top, each line ending inside the frame's grooves.
+const TWO_TOOLS: &str = r#"
+let frame = segment(point(10, 5), point(10, 55)) + segment(point(40, 5), point(40, 55)) +
+    segment(point(5, 10), point(45, 10)) + segment(point(5, 50), point(45, 50))
+let across = segment(point(8, 30), point(42, 30)) + segment(point(25, 8), point(25, 52))
+let stone = block(50mm, 60mm, 10mm, "MDF")
+let job = carve(stone, [
+    phase(1, "engrave the frame", [engrave(frame, flat(6mm), 4mm)]),
+    phase(2, "cut across the island", [engrave(across, flat(2mm), 2mm)]),
+])
+emit frame + across as "layout"
+emit job as "job"
+"#;
+
+/// The restored stone at 0.5 mm: RMS within the resolution, both tools, and every restored
+/// line on the original layout (the thin lines' ends inside the frame's grooves are not on the
+/// surface, so the other way does not hold).
+#[test]
+fn a_thin_tool_across_a_wide_ones_islands_comes_back() {
+    let res = 0.5;
+    let (layout, job) = original(TWO_TOOLS);
+    let seen = carved(&job, res);
+    let r = mgr::eval::restored::restore(seen.clone(), "a test surface", MEMORY).expect("restores");
+    let report = mgr::restore::report::text(&r);
+    let rms = rms_against(&seen, &remade(&r));
+    assert!(rms <= res, "RMS {rms} mm\n{report}{}", r.program);
+    assert_tools(&job, &r);
+    let from = one_way(&r.layout(), &layout);
+    assert!(
+        from <= 0.5,
+        "a restored line is {from} mm from the original layout\n{report}"
+    );
+    let depths: Vec<f64> = r.groups.iter().map(|g| g.depth).collect();
+    assert!(
+        (depths[0] - 4.0).abs() <= 0.25 && (depths[1] - 2.0).abs() <= 0.25,
+        "{depths:?}"
+    );
+}
+
+/// Three phases: the two-tool making and, apart, a ring engraved with a third tool that meets
+/// neither.
+const THREE_PHASES: &str = r#"
+let frame = segment(point(10, 5), point(10, 55)) + segment(point(40, 5), point(40, 55)) +
+    segment(point(5, 10), point(45, 10)) + segment(point(5, 50), point(45, 50))
+let across = segment(point(8, 30), point(42, 30)) + segment(point(25, 8), point(25, 52))
+let ring = circle(point(70, 30), 12mm)
+let stone = block(90mm, 60mm, 10mm, "MDF")
+let job = carve(stone, [
+    phase(1, "engrave the frame", [engrave(frame, flat(6mm), 4mm)]),
+    phase(2, "cut across the island", [engrave(across, flat(2mm), 2mm)]),
+    phase(3, "engrave the ring", [engrave(ring, flat(4mm), 1mm)]),
+])
+emit frame as "phase-1"
+emit across as "phase-2"
+emit ring as "phase-3"
+emit job as "job"
+"#;
+
+/// The report's section on the cut order.
+fn order_section(report: &str) -> String {
+    report
+        .lines()
+        .skip_while(|l| !l.starts_with("cut order:"))
+        .take_while(|l| !l.starts_with("refinement:"))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
+/// The order read from crossings against the program's own: an edge from each earlier phase to
+/// each later one whose layout meets it, none between phases that never meet.
+#[test]
+fn the_cut_order_is_read_from_crossings_and_the_rest_is_free() {
+    let res = 0.5;
+    let out = common::program::ok(THREE_PHASES);
+    let shape = |name: &str| {
+        out.emits
+            .iter()
+            .find_map(|e| match (&e.value, e.name == name) {
+                (Value::Shape(s), true) => Some(Shape::clone(s)),
+                _ => None,
+            })
+            .expect("the phase's layout")
+    };
+    let phases = [shape("phase-1"), shape("phase-2"), shape("phase-3")];
+    let job = out
+        .emits
+        .iter()
+        .find_map(|e| match &e.value {
+            Value::Making(m) => match m.as_ref() {
+                Making::Job(tp, _) => Some(tp.clone()),
+                _ => None,
+            },
+            _ => None,
+        })
+        .expect("the job");
+    // The oracle: the program's phases, in its order; two meet where a point of one's centre
+    // lines lies on the other's.
+    let meets = |a: &Shape, b: &Shape| samples(a, 0.25).iter().any(|&p| distance(b, p) < 0.2);
+    let mut expected = Vec::new();
+    for p in 0..3 {
+        for q in p + 1..3 {
+            if meets(&phases[p], &phases[q]) {
+                expected.push((p as u32 + 1, q as u32 + 1));
+            }
+        }
+    }
+    assert_eq!(expected, vec![(1, 2)], "the oracle itself");
+    let r = mgr::eval::restored::restore(carved(&job, res), "a test surface", MEMORY)
+        .expect("restores");
+    let report = mgr::restore::report::text(&r);
+    // Each restored group is the program's phase of its depth.
+    let depth_of = [4.0, 2.0, 1.0];
+    let phase_of = |i: usize| {
+        let d = r.groups[i].depth;
+        (0..3)
+            .min_by(|&a, &b| (depth_of[a] - d).abs().total_cmp(&(depth_of[b] - d).abs()))
+            .map_or(0, |k| k as u32 + 1)
+    };
+    assert_eq!(r.groups.len(), 3, "{report}");
+    let mut found: Vec<(u32, u32)> = r
+        .order
+        .edges()
+        .into_iter()
+        .map(|(a, b)| (phase_of(a), phase_of(b)))
+        .collect();
+    found.sort();
+    assert_eq!(found, expected, "{report}");
+    // The order kept: every edge from an earlier phase to a later one.
+    for (a, b) in r.order.edges() {
+        assert!(r.groups[a].number < r.groups[b].number, "{report}");
+    }
+    let free = r
+        .order
+        .pairs
+        .iter()
+        .filter(|(_, _, k)| *k == mgr::restore::order::Reading::Free)
+        .count();
+    assert_eq!(free, 2, "{report}");
+    assert!(
+        r.program.contains("// order read from crossings"),
+        "{}",
+        r.program
+    );
+    assert!(r.program.contains("// order free"), "{}", r.program);
+    insta::assert_snapshot!("three_phases_order", order_section(&report));
+}
+
 /// A scratch folder for one test's files.
 fn scratch(name: &str) -> std::path::PathBuf {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("restore-{name}"));

@@ -12,7 +12,9 @@
 //!    layout completed by it.
 //! 6. `layout`: passes at a distance m on both sides of a line paired into the line; `grid`:
 //!    circles snapped to an n-fold circular grid.
-//! 7. `order`: the phases, deepest and widest first.
+//! 7. `order`: the phases, from which groups' grooves cross which and whose floor runs through
+//!    (the surface cannot tell more: removal commutes); the rest free, by fewest tool changes
+//!    and deepest and widest first.
 //! 8. `program`: the `.mgr` program; it is run and simulated (the simulator in the loop), each
 //!    phase's depth corrected by what its bottom misses, and run again.
 //! 9. `report`: RMS and maximum deviation, per phase, and the residual picture.
@@ -52,6 +54,8 @@ pub struct Group {
     pub paired: Vec<Piece>,
     pub distance: f64,
     pub grid: Option<grid::GridFit>,
+    /// What its place in the cut order rests on (the program's phase comment).
+    pub note: String,
 }
 
 /// What restoration found and how well it remakes the stone.
@@ -70,6 +74,8 @@ pub struct Restoration {
     pub per_phase: Vec<(u32, Deviation)>,
     pub simulations: usize,
     pub corrections: Vec<f64>,
+    /// The cut order's evidence, by index into `groups`.
+    pub order: order::Evidence,
 }
 
 impl Restoration {
@@ -87,7 +93,7 @@ impl Restoration {
     }
 }
 
-fn grid_pieces(g: &grid::GridFit) -> Vec<Piece> {
+pub(crate) fn grid_pieces(g: &grid::GridFit) -> Vec<Piece> {
     let tau = std::f64::consts::TAU;
     let circle = |c: DVec2| Piece {
         carrier: grooves::Carrier::Circle { c, r: g.radius },
@@ -163,7 +169,7 @@ pub fn restore(
         if rough[k].is_empty() {
             continue;
         }
-        let half = cs.iter().fold(0.0f64, |m, c| m.max(c.half));
+        let half = tools::half_width(cs, &rough[k], tol);
         let others: Vec<Piece> = rough
             .iter()
             .enumerate()
@@ -193,6 +199,7 @@ pub fn restore(
             paired: Vec::new(),
             distance: 0.0,
             grid: None,
+            note: String::new(),
         });
     }
     if groups.is_empty() {
@@ -233,11 +240,19 @@ pub fn restore(
         g.grid = gr;
         g.pieces = rest;
     }
-    let keys: Vec<(f64, ToolFit)> = groups.iter().map(|g| (g.depth, g.tool)).collect();
-    let order = order::order(&keys);
+    let evidence = order::evidence(&seen, &groups, noise);
+    let order = order::order(&groups, &evidence, res);
     let mut groups: Vec<Group> = order.iter().map(|&i| groups[i].clone()).collect();
+    let mut place = vec![0; order.len()];
+    for (k, &i) in order.iter().enumerate() {
+        place[i] = k;
+    }
+    let evidence = evidence.renumbered(&place);
     for (i, g) in groups.iter_mut().enumerate() {
         g.number = i as u32 + 1;
+    }
+    for i in 0..groups.len() {
+        groups[i].note = order::phase_note(&groups, &evidence, i);
     }
     let stock = (
         seen.width(),
@@ -258,6 +273,8 @@ pub fn restore(
             if z.is_finite()
                 && phase_of[i] == g.number
                 && ((-remade[i] as f64) - g.depth).abs() < 0.05
+                // Where the seen floor is near it too: not where a width error cuts the top.
+                && ((z - remade[i]) as f64).abs() < (0.25f64).max(5.0 * noise)
             {
                 s += (-z as f64) - (-remade[i] as f64);
                 n += 1;
@@ -303,6 +320,7 @@ pub fn restore(
         per_phase,
         simulations,
         corrections,
+        order: evidence,
     })
 }
 

@@ -112,6 +112,7 @@ pub fn write(source: &str, stock: (f64, f64, f64, &str), groups: &[Group], res: 
             layouts.push(format!("lines_{k}"));
         }
         if !ops.is_empty() {
+            phases.push(format!("    // {}", g.note));
             phases.push(format!(
                 "    phase({k}, \"engrave {} deep with the {}\", [{}]),",
                 format_args!("{} mm", num(g.depth)),

@@ -179,7 +179,7 @@ pub fn text(r: &super::Restoration) -> String {
         }
         None => s.push_str("symmetry: none found\n"),
     }
-    s.push_str("cut order: deepest and widest first; a shallower groove crossing a deeper one's walls after it\n");
+    s.push_str(&super::order::report(&r.groups, &r.order, hm.res));
     let _ = writeln!(
         s,
         "refinement: {} simulation(s), depths corrected by {}",

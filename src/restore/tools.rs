@@ -5,7 +5,7 @@
 
 use glam::DVec2;
 
-use super::grooves::Carrier;
+use super::grooves::{Carrier, Centre};
 use super::input::HeightMap;
 use super::levels::median;
 
@@ -62,6 +62,31 @@ pub struct Piece {
     pub carrier: Carrier,
     pub lo: f64,
     pub hi: f64,
+}
+
+/// The half width of a level's grooves: the half of the centres that carry its pieces, the
+/// median over their length. Not the widest centre in the level's section: a section above a
+/// level also cuts the walls of the deeper, wider grooves, whose halves would keep the samples
+/// of a narrow groove's short pieces all off as if near a crossing.
+pub fn half_width(cs: &[Centre], pieces: &[Piece], tol: f64) -> f64 {
+    let mut carried: Vec<(f64, f64)> = pieces
+        .iter()
+        .filter_map(|p| {
+            cs.iter()
+                .find(|c| c.carrier.same(&p.carrier, tol))
+                .map(|c| (c.half, (p.hi - p.lo) * p.carrier.speed()))
+        })
+        .collect();
+    carried.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let total: f64 = carried.iter().map(|c| c.1).sum();
+    let mut run = 0.0;
+    for &(half, len) in &carried {
+        run += len;
+        if run >= 0.5 * total {
+            return half;
+        }
+    }
+    cs.iter().fold(0.0f64, |m, c| m.max(c.half))
 }
 
 /// Cross-section samples (distance from the centre, depth) of the pieces of one level, every
@@ -173,7 +198,7 @@ pub fn fit_tool(samples: &[(f64, f64)], level: f64, res: f64) -> Option<(ToolFit
         if mid.is_empty() {
             mid = walls.iter().map(|s| s.0).collect();
         }
-        let half = median(&mut mid);
+        let half = trimmed_mean(&mut mid);
         let mut floor: Vec<f64> = samples
             .iter()
             .filter(|s| s.0 < half - res)
@@ -226,6 +251,21 @@ pub fn fit_tool(samples: &[(f64, f64)], level: f64, res: f64) -> Option<(ToolFit
         (_, Some((r, db, _))) => Some((ToolFit::Ball { radius: r }, db)),
         _ => None,
     }
+}
+
+/// The mean of the middle 80 % of some values (0 for none). A flat groove's walls: where the
+/// columns cross mid-height moves by up to half a column with the groove's place on the grid,
+/// evenly on a slanted groove, fixed on one along the grid; the median picks a grid-aligned
+/// groove's rounded value when those are many, the mean of the middle keeps the slanted ones'
+/// evenness and drops the ends (crossings, rounded corners).
+fn trimmed_mean(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    let cut = v.len() / 10;
+    let mid = &v[cut..v.len() - cut];
+    mid.iter().sum::<f64>() / mid.len() as f64
 }
 
 /// Least squares z = d − k·ρ: `(d, k, rms)`.
