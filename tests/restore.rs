@@ -257,6 +257,32 @@ fn lines_and_an_arc_engraved_with_a_ball_come_back_with_its_radius() {
     assert!((r.groups[0].depth - 1.5).abs() <= 0.25);
 }
 
+const FLAT_HEXAGON: &str = r#"
+let layout = polygon([
+    point(50, 30), point(40, 47.3205), point(20, 47.3205),
+    point(10, 30), point(20, 12.6795), point(40, 12.6795),
+])
+let stone = block(60mm, 60mm, 10mm, "MDF")
+let job = carve(stone, [phase(1, "engrave the hexagon", [engrave(layout, flat(6mm), 2mm)])])
+emit layout as "layout"
+emit job as "job"
+"#;
+
+/// At a hexagon's corner the floor of one side runs on inside the next for 3/sin 60° mm, not
+/// the 3 mm a line's end is pulled back by: the sides' ends are put on the corners (read
+/// without, they stand 0.4 mm off the hexagon).
+#[test]
+fn a_flat_hexagon_comes_back_with_its_corners() {
+    let (layout, _) = original(FLAT_HEXAGON);
+    let r = round_trip(FLAT_HEXAGON, 0.25, 0.5);
+    let from = one_way(&r.layout(), &layout);
+    assert!(
+        from <= 0.2,
+        "a restored side's end is {from} mm off the hexagon\n{}",
+        r.program
+    );
+}
+
 /// A seeded generator (SplitMix64) of normal deviates (Box–Muller).
 struct Gauss(u64);
 
@@ -322,17 +348,19 @@ fn a_noisy_v_grid_with_a_fifth_missing_comes_back() {
     });
 }
 
-/// The two-tool making of the first workshop (thesis §5.2), small: a wide flat mill engraves a
-/// frame of lines whose crossings leave an island, then a thin one cuts across the island's
-/// top, each line ending inside the frame's grooves.
+/// The two-tool making of the first workshop (thesis §5.2; its tools and depths), small: a
+/// 10 mm flat mill engraves a frame of lines whose crossings leave an island, then a 2 mm one
+/// cuts across the island's top, each line ending inside the frame's grooves. The island's
+/// lines are short beside the wide grooves: read with the wide grooves' half width, their
+/// profiles were all kept off as if near a crossing and the 2 mm phase was lost.
 const TWO_TOOLS: &str = r#"
-let frame = segment(point(10, 5), point(10, 55)) + segment(point(40, 5), point(40, 55)) +
-    segment(point(5, 10), point(45, 10)) + segment(point(5, 50), point(45, 50))
-let across = segment(point(8, 30), point(42, 30)) + segment(point(25, 8), point(25, 52))
-let stone = block(50mm, 60mm, 10mm, "MDF")
+let frame = segment(point(20, 15), point(20, 65)) + segment(point(50, 15), point(50, 65)) +
+    segment(point(15, 20), point(55, 20)) + segment(point(15, 60), point(55, 60))
+let across = segment(point(18, 40), point(52, 40)) + segment(point(35, 18), point(35, 62))
+let stone = block(70mm, 80mm, 10mm, "MDF")
 let job = carve(stone, [
-    phase(1, "engrave the frame", [engrave(frame, flat(6mm), 4mm)]),
-    phase(2, "cut across the island", [engrave(across, flat(2mm), 2mm)]),
+    phase(1, "engrave the frame", [engrave(frame, flat(10mm), 6mm)]),
+    phase(2, "cut across the island", [engrave(across, flat(2mm), 3mm)]),
 ])
 emit frame + across as "layout"
 emit job as "job"
@@ -358,7 +386,7 @@ fn a_thin_tool_across_a_wide_ones_islands_comes_back() {
     );
     let depths: Vec<f64> = r.groups.iter().map(|g| g.depth).collect();
     assert!(
-        (depths[0] - 4.0).abs() <= 0.25 && (depths[1] - 2.0).abs() <= 0.25,
+        (depths[0] - 6.0).abs() <= 0.25 && (depths[1] - 3.0).abs() <= 0.25,
         "{depths:?}"
     );
 }

@@ -62,6 +62,32 @@ impl Carrier {
         }
     }
 
+    /// The unit tangent at a point on the carrier.
+    pub fn tangent(&self, x: DVec2) -> DVec2 {
+        match *self {
+            Carrier::Line { d, .. } => d,
+            Carrier::Circle { c, .. } => (x - c).normalize_or_zero().perp(),
+        }
+    }
+
+    /// The points where two carriers cross (none for parallel lines).
+    pub fn crossings(&self, o: &Carrier) -> Vec<DVec2> {
+        use crate::geom::intersect;
+        let tol = crate::geom::tol::Tol { eps: 1e-9 };
+        match (*self, *o) {
+            (Carrier::Line { p, d }, Carrier::Line { p: q, d: e }) => {
+                intersect::line_line(p, d, q, e, &tol).into_iter().collect()
+            }
+            (Carrier::Line { p, d }, Carrier::Circle { c, r })
+            | (Carrier::Circle { c, r }, Carrier::Line { p, d }) => {
+                intersect::line_circle(p, d, c, r, &tol)
+            }
+            (Carrier::Circle { c, r }, Carrier::Circle { c: k, r: s }) => {
+                intersect::circle_circle(c, r, k, s, &tol)
+            }
+        }
+    }
+
     /// Length per unit of parameter.
     pub fn speed(&self) -> f64 {
         match *self {

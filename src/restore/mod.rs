@@ -7,7 +7,8 @@
 //! 3. `grooves`: per level, a section just above its bottom; the grooves' walls in it paired
 //!    into centre carriers, and each carrier's extent where the surface along it is at the level.
 //! 4. `tools`: per level, cross-sections across the centres fitted by a flat end mill, a V-bit or
-//!    a ball, which gives the depth too; extents read again knowing the tool's round end.
+//!    a ball, which gives the depth too; extents read again knowing the tool's round end, and
+//!    (`ends`) line ends that overrun a corner put on it.
 //! 5. `symmetry`: where parts are missing, the layout's rotation read from the rest and the
 //!    layout completed by it.
 //! 6. `layout`: passes at a distance m on both sides of a line paired into the line; `grid`:
@@ -21,6 +22,7 @@
 //!
 //! Tolerances are in columns of the map: what the surface can tell.
 
+pub mod ends;
 pub mod grid;
 pub mod grooves;
 pub mod input;
@@ -190,7 +192,8 @@ pub fn restore(
         if depth < 0.05 || (depth - d).abs() > *tol_d {
             continue;
         }
-        let pieces = first_pieces(depth, cs, *tol_d, tool.overrun(*tol_d));
+        let mut pieces = first_pieces(depth, cs, *tol_d, tool.read_overrun(*tol_d, res));
+        ends::snap_corners(&mut pieces, tool.overrun(*tol_d), res.max(0.25));
         groups.push(Group {
             number: 0,
             depth,

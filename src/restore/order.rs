@@ -27,8 +27,6 @@ use super::grooves::Carrier;
 use super::input::HeightMap;
 use super::tools::{Piece, ToolFit};
 use super::Group;
-use crate::geom::intersect;
-use crate::geom::tol::Tol;
 
 /// How one pair of groups is ordered, and on what evidence.
 #[derive(Debug, Clone, PartialEq)]
@@ -102,7 +100,7 @@ impl Evidence {
                 (a.min(b), a.max(b), r)
             })
             .collect();
-        pairs.sort_by(|x, y| (x.0, x.1).cmp(&(y.0, y.1)));
+        pairs.sort_by_key(|x| (x.0, x.1));
         Evidence { pairs }
     }
 }
@@ -273,53 +271,19 @@ fn meet(
     (pa, half_b, margin_a): (&Piece, f64, f64),
     (pb, half_a, margin_b): (&Piece, f64, f64),
 ) -> Vec<DVec2> {
-    let tol = Tol { eps: 1e-9 };
-    let points = match (pa.carrier, pb.carrier) {
-        (Carrier::Line { p, d }, Carrier::Line { p: q, d: e }) => {
-            intersect::line_line(p, d, q, e, &tol).into_iter().collect()
-        }
-        (Carrier::Line { p, d }, Carrier::Circle { c, r })
-        | (Carrier::Circle { c, r }, Carrier::Line { p, d }) => {
-            intersect::line_circle(p, d, c, r, &tol)
-        }
-        (Carrier::Circle { c, r }, Carrier::Circle { c: k, r: s }) => {
-            intersect::circle_circle(c, r, k, s, &tol)
-        }
-    };
-    points
+    pa.carrier
+        .crossings(&pb.carrier)
         .into_iter()
         .filter(|&x| {
-            let sine = tangent(&pa.carrier, x)
-                .perp_dot(tangent(&pb.carrier, x))
+            let sine = pa
+                .carrier
+                .tangent(x)
+                .perp_dot(pb.carrier.tangent(x))
                 .abs()
                 .max(0.3);
-            on_range(pa, x, half_b / sine + margin_a) && on_range(pb, x, half_a / sine + margin_b)
+            pa.holds(x, half_b / sine + margin_a) && pb.holds(x, half_a / sine + margin_b)
         })
         .collect()
-}
-
-/// The unit tangent of a carrier at a point on it.
-fn tangent(c: &Carrier, x: DVec2) -> DVec2 {
-    match *c {
-        Carrier::Line { d, .. } => d,
-        Carrier::Circle { c, .. } => (x - c).normalize_or_zero().perp(),
-    }
-}
-
-/// Whether `x` (on the piece's carrier) lies in its range stretched by `slack` mm.
-fn on_range(pc: &Piece, x: DVec2, slack: f64) -> bool {
-    let t = pc.carrier.param(x);
-    let s = slack / pc.carrier.speed();
-    match pc.carrier {
-        Carrier::Line { .. } => t >= pc.lo - s && t <= pc.hi + s,
-        Carrier::Circle { .. } => {
-            let tau = std::f64::consts::TAU;
-            pc.hi - pc.lo >= tau - 1e-9
-                || [t, t + tau, t - tau]
-                    .iter()
-                    .any(|&u| u >= pc.lo - s && u <= pc.hi + s)
-        }
-    }
 }
 
 /// Whether the floor of `cut` runs through the crossing at `x` along its piece: the depth along
@@ -366,7 +330,7 @@ fn inside(hm: &HeightMap, inner: &Cut, outer: &Cut) -> bool {
             if outer
                 .grooves
                 .iter()
-                .any(|o| o.carrier.distance(q) <= outer.half && on_range(o, q, 0.0))
+                .any(|o| o.carrier.distance(q) <= outer.half && o.holds(q, 0.0))
             {
                 within += 1;
             }

@@ -47,6 +47,16 @@ impl ToolFit {
         }
     }
 
+    /// The overrun an extent read on a map of `res` columns is pulled back by: a flat end's
+    /// floor is read a column short of its edge (the last column's mean with its neighbours
+    /// along the carrier leaves the level a column in), so a column less than its radius.
+    pub fn read_overrun(&self, tol: f64, res: f64) -> f64 {
+        match *self {
+            ToolFit::Flat { diameter } => (0.5 * diameter - res).max(0.0),
+            _ => self.overrun(tol),
+        }
+    }
+
     pub fn describe(&self) -> String {
         match *self {
             ToolFit::Flat { diameter } => format!("flat end mill {diameter:.2} mm"),
@@ -62,6 +72,25 @@ pub struct Piece {
     pub carrier: Carrier,
     pub lo: f64,
     pub hi: f64,
+}
+
+impl Piece {
+    /// Whether the point of the carrier nearest `q` lies in the range stretched by `slack` mm
+    /// at its ends (a full circle holds every point).
+    pub fn holds(&self, q: DVec2, slack: f64) -> bool {
+        let t = self.carrier.param(q);
+        let s = slack / self.carrier.speed();
+        match self.carrier {
+            Carrier::Line { .. } => t >= self.lo - s && t <= self.hi + s,
+            Carrier::Circle { .. } => {
+                let tau = std::f64::consts::TAU;
+                self.hi - self.lo >= tau - 1e-9
+                    || [t, t + tau, t - tau]
+                        .iter()
+                        .any(|&u| u >= self.lo - s && u <= self.hi + s)
+            }
+        }
+    }
 }
 
 /// The half width of a level's grooves: the half of the centres that carry its pieces, the
@@ -145,21 +174,7 @@ pub fn profile_samples(
 }
 
 fn within(pc: &Piece, q: DVec2, d: f64) -> bool {
-    if pc.carrier.distance(q) > d {
-        return false;
-    }
-    let t = pc.carrier.param(q);
-    let (lo, hi) = (pc.lo, pc.hi);
-    let slack = d / pc.carrier.speed();
-    match pc.carrier {
-        Carrier::Line { .. } => t >= lo - slack && t <= hi + slack,
-        Carrier::Circle { .. } => {
-            let tau = std::f64::consts::TAU;
-            [t, t + tau, t - tau]
-                .iter()
-                .any(|&u| u >= lo - slack && u <= hi + slack)
-        }
-    }
+    pc.carrier.distance(q) <= d && pc.holds(q, d)
 }
 
 /// The tool and the depth that best explain the samples; `None` when there are too few.
