@@ -5,20 +5,25 @@
 //!    missing parts are NaN.
 //! 2. `levels`: the noise, and the depths of the groove bottoms (the lowest points, clustered).
 //! 3. `grooves`: per level, a section just above its bottom; the grooves' walls in it paired
-//!    into centre carriers (`refine`: each line refitted to the groove's middles along it), and each carrier's extent where the surface along it is at the level.
+//!    into centre carriers (`refine`: each line refitted to the groove's middles along it), and
+//!    each carrier's extent where the surface along it is at the level.
 //! 4. `tools`: per level, cross-sections across the centres fitted by a flat end mill, a V-bit or
-//!    a ball, which gives the depth too; extents read again knowing the tool's round end.
+//!    a ball, which gives the depth too; extents read again knowing the tool's round end, and
+//!    (`ends`) line ends that overrun a corner put on it.
 //! 5. `symmetry`: where parts are missing, the layout's rotation read from the rest and the
 //!    layout completed by it.
 //! 6. `passes`: passes at a distance m on both sides of a line read as the line; `layout`:
 //!    pieces merged on their carriers and fused; `grid`: circles snapped to an n-fold grid.
-//! 7. `order`: the phases, deepest and widest first.
+//! 7. `order`: the phases, from which groups' grooves cross which and whose floor runs through
+//!    (the surface cannot tell more: removal commutes); the rest free, by fewest tool changes
+//!    and deepest and widest first.
 //! 8. `program`: the `.mgr` program; it is run and simulated (the simulator in the loop), each
 //!    phase's depth corrected by what its bottom misses, and run again.
 //! 9. `report`: RMS and maximum deviation, per phase, and the residual picture.
 //!
 //! Tolerances are in columns of the map: what the surface can tell.
 
+pub mod ends;
 pub mod grid;
 pub mod grooves;
 pub mod input;
@@ -54,6 +59,8 @@ pub struct Group {
     pub paired: Vec<Piece>,
     pub distance: f64,
     pub grid: Option<grid::GridFit>,
+    /// What its place in the cut order rests on (the program's phase comment).
+    pub note: String,
 }
 
 /// What restoration found and how well it remakes the stone.
@@ -72,6 +79,8 @@ pub struct Restoration {
     pub per_phase: Vec<(u32, Deviation)>,
     pub simulations: usize,
     pub corrections: Vec<f64>,
+    /// The cut order's evidence, by index into `groups`.
+    pub order: order::Evidence,
 }
 
 impl Restoration {
@@ -89,7 +98,7 @@ impl Restoration {
     }
 }
 
-fn grid_pieces(g: &grid::GridFit) -> Vec<Piece> {
+pub(crate) fn grid_pieces(g: &grid::GridFit) -> Vec<Piece> {
     let tau = std::f64::consts::TAU;
     let circle = |c: DVec2| Piece {
         carrier: grooves::Carrier::Circle { c, r: g.radius },
@@ -165,7 +174,7 @@ pub fn restore(
         if rough[k].is_empty() {
             continue;
         }
-        let half = cs.iter().fold(0.0f64, |m, c| m.max(c.half));
+        let half = tools::half_width(cs, &rough[k], tol);
         let others: Vec<Piece> = rough
             .iter()
             .enumerate()
@@ -186,7 +195,8 @@ pub fn restore(
         if depth < 0.05 || (depth - d).abs() > *tol_d {
             continue;
         }
-        let pieces = first_pieces(depth, cs, *tol_d, tool.overrun(*tol_d));
+        let mut pieces = first_pieces(depth, cs, *tol_d, tool.read_overrun(*tol_d, res));
+        ends::snap_corners(&mut pieces, tool.overrun(*tol_d), res.max(0.25));
         groups.push(Group {
             number: 0,
             depth,
@@ -195,6 +205,7 @@ pub fn restore(
             paired: Vec::new(),
             distance: 0.0,
             grid: None,
+            note: String::new(),
         });
     }
     if groups.is_empty() {
@@ -237,11 +248,19 @@ pub fn restore(
         g.grid = gr;
         g.pieces = rest;
     }
-    let keys: Vec<(f64, ToolFit)> = groups.iter().map(|g| (g.depth, g.tool)).collect();
-    let order = order::order(&keys);
+    let evidence = order::evidence(&seen, &groups, noise);
+    let order = order::order(&groups, &evidence, res);
     let mut groups: Vec<Group> = order.iter().map(|&i| groups[i].clone()).collect();
+    let mut place = vec![0; order.len()];
+    for (k, &i) in order.iter().enumerate() {
+        place[i] = k;
+    }
+    let evidence = evidence.renumbered(&place);
     for (i, g) in groups.iter_mut().enumerate() {
         g.number = i as u32 + 1;
+    }
+    for i in 0..groups.len() {
+        groups[i].note = order::phase_note(&groups, &evidence, i);
     }
     let stock = (
         seen.width(),
@@ -262,6 +281,8 @@ pub fn restore(
             if z.is_finite()
                 && phase_of[i] == g.number
                 && ((-remade[i] as f64) - g.depth).abs() < 0.05
+                // Where the seen floor is near it too: not where a width error cuts the top.
+                && ((z - remade[i]) as f64).abs() < (0.25f64).max(5.0 * noise)
             {
                 s += (-z as f64) - (-remade[i] as f64);
                 n += 1;
@@ -307,6 +328,7 @@ pub fn restore(
         per_phase,
         simulations,
         corrections,
+        order: evidence,
     })
 }
 

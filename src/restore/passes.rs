@@ -101,12 +101,13 @@ pub fn lines_between(
     if lines.is_empty() {
         return none();
     }
+    // Corners first: a turn is told by its centre on a line's end.
+    snap_corners(&mut lines, m, tol);
     let rest: Vec<Piece> = (0..pieces.len())
         .filter(|&p| owner[p].is_none())
         .map(|p| pieces[p])
         .filter(|pc| !is_turn(pc, &lines, m, tol) && !on_passes(pc, &lines, m, half, tol))
         .collect();
-    snap_corners(&mut lines, m, tol);
     Passes { lines, m, rest }
 }
 
