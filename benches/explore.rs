@@ -190,7 +190,7 @@ fn main() {
         for _ in 0..runs {
             let start = Instant::now();
             let lang = mgr::explore::derive::enumerate(
-                &square,
+                &mgr::eval::design::Design::Lines(std::sync::Arc::new(square.clone())),
                 std::slice::from_ref(&rule),
                 depth,
                 100_000,

@@ -102,6 +102,32 @@ pub fn steps_strip(shapes: &[Arc<Shape>], separators: Vec<String>) -> Strip {
     Strip::new(panels, separators)
 }
 
+/// Panels of a derivation of lines ([`steps_strip`]) or of regions: each region filled, with
+/// the boundary a step erased dashed beneath it.
+pub fn designs_strip(designs: &[eval::design::Design], separators: Vec<String>) -> Strip {
+    use eval::design::Design;
+    let lines: Option<Vec<Arc<Shape>>> = designs.iter().map(|d| d.lines().cloned()).collect();
+    if let Some(shapes) = lines {
+        return steps_strip(&shapes, separators);
+    }
+    let mut panels = Vec::with_capacity(designs.len());
+    for (k, d) in designs.iter().enumerate() {
+        let mut p = Picture::new();
+        if let Some(prev) = k.checked_sub(1).map(|j| designs[j].outline()) {
+            let erased = prev.difference(&d.outline());
+            if !erased.is_empty() {
+                p.push(Style::Erased, erased.elements());
+            }
+        }
+        match d {
+            Design::Plane(r) => p.push_region(Style::New, r),
+            Design::Lines(s) => p.push(Style::New, s.elements()),
+        }
+        panels.push(p);
+    }
+    Strip::new(panels, separators)
+}
+
 /// The drawing and listing of one emitted value.
 pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
     let over = e.over.as_ref().and_then(shape_of);
@@ -217,7 +243,7 @@ pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
             .in_file(&e.file)),
         },
         Value::Derivation(d) => {
-            let shapes = d.shapes();
+            let designs = d.shapes();
             let seps: Vec<String> = d
                 .steps
                 .iter()
@@ -233,36 +259,39 @@ pub fn drawing_of(e: &Emit) -> Result<(Drawing, String), Diagnostic> {
                     s.after.listing()
                 ));
             }
-            Ok((Drawing::Strip(steps_strip(&shapes, seps)), listing))
+            Ok((Drawing::Strip(designs_strip(&designs, seps)), listing))
         }
-        Value::List(items) if items.iter().any(|v| matches!(v, Value::Region(_))) => {
+        Value::List(items)
+            if items.iter().any(|v| matches!(v, Value::Region(_)))
+                && !items.iter().any(|v| matches!(v, Value::Rule(_))) =>
+        {
             Ok(regions_of_list(items))
         }
         Value::List(items) => {
-            // A rule between two shapes names the arrow between them: `[s0, cross, s1]`.
-            let mut shapes: Vec<Arc<Shape>> = Vec::new();
+            // A rule between two designs names the arrow between them: `[s0, cross, s1]`.
+            let mut designs: Vec<eval::design::Design> = Vec::new();
             let mut seps = Vec::new();
             let mut named: Option<String> = None;
             for item in items.iter() {
                 if let Value::Rule(r) = item {
                     named = Some(r.name.clone());
-                } else if let Some(s) = shape_of(item) {
-                    if !shapes.is_empty() {
+                } else if let Some(s) = eval::design::Design::of_value(item) {
+                    if !designs.is_empty() {
                         seps.push(named.take().map_or("⇒".to_string(), |n| format!("⇒ {n}")));
                     }
                     named = None;
-                    shapes.push(s);
+                    designs.push(s);
                 }
             }
             let mut listing = String::new();
-            for (k, s) in shapes.iter().enumerate() {
+            for (k, s) in designs.iter().enumerate() {
                 let by = match k.checked_sub(1).and_then(|i| seps[i].strip_prefix("⇒ ")) {
                     Some(rule) => format!(", rule {rule}"),
                     None => String::new(),
                 };
                 listing.push_str(&format!("-- step {k}{by}\n{}", s.listing()));
             }
-            Ok((Drawing::Strip(steps_strip(&shapes, seps)), listing))
+            Ok((Drawing::Strip(designs_strip(&designs, seps)), listing))
         }
         v => {
             let s = shape_of(v).ok_or_else(|| {

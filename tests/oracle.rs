@@ -639,7 +639,13 @@ fn corner_square_language_by_hand_by_the_oracle_and_by_the_enumeration() {
         parallel: false,
         planes: None,
     };
-    let lang = mgr::explore::derive::enumerate(&square, &[rule], 3, 1000).expect("enumerates");
+    let lang = mgr::explore::derive::enumerate(
+        &mgr::eval::design::Design::Lines(std::sync::Arc::new(square.clone())),
+        &[rule],
+        3,
+        1000,
+    )
+    .expect("enumerates");
     assert_eq!(lang.counts, [1, 1, 2, 5], "the enumeration's count");
 
     // Keys against pairwise matching: every design of the two lists, and an image of each
@@ -648,7 +654,7 @@ fn corner_square_language_by_hand_by_the_oracle_and_by_the_enumeration() {
         .then(&Similarity::scale(1.7, DVec2::ZERO))
         .then(&Similarity::reflect(v(1.0, 1.0), v(0.3, 1.0)));
     let mut shapes: Vec<Shape> = levels.iter().flatten().cloned().collect();
-    shapes.extend(lang.designs.iter().map(|d| (*d.shape).clone()));
+    shapes.extend(lang.designs.iter().map(|d| d.shape.outline()));
     shapes.extend(levels.iter().flatten().map(|s| s.transform(&t)));
     let key = |s: &Shape| mgr::explore::canon::key(s, &group).expect("a key");
     for (i, a) in shapes.iter().enumerate() {

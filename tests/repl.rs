@@ -137,7 +137,7 @@ fn run_binary(dir: &Path, args: &[&str], stdin: &str) -> (i32, String, String) {
     )
 }
 
-const SCRIPTS: &[&str] = &["emergent-squares", "errors", "multiline"];
+const SCRIPTS: &[&str] = &["emergent-squares", "errors", "multiline", "plane-field"];
 
 #[test]
 fn engine_transcripts() {
@@ -212,7 +212,7 @@ fn saved_derivation_replays_to_the_same_shape() {
         panic!("steps are shapes");
     };
     assert!(
-        replayed.same_as(&last),
+        replayed.same_as(&last.outline()),
         "the replay ends where the session did"
     );
 
@@ -262,7 +262,42 @@ fn single_steps_replay_too() {
     let Some(Value::Shape(replayed)) = shapes.last() else {
         panic!("steps are shapes");
     };
-    assert!(replayed.same_as(&engine.current().unwrap()));
+    assert!(replayed.same_as(&engine.current().unwrap().outline()));
+}
+
+#[test]
+fn a_plane_session_replays_to_the_same_region() {
+    let dir = scratch("replay-planes");
+    let mut engine = engine_in(&dir);
+    transcript(&mut engine, &script("plane-field"));
+    assert_eq!(
+        engine.history(),
+        vec![("mark".to_string(), Some(0)), ("mark".to_string(), None),]
+    );
+    let Some(mgr::eval::design::Design::Plane(last)) = engine.current() else {
+        panic!("the session ends on a region");
+    };
+    let path = dir.join("planes.mgr");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let out = run_source(
+        &SourceFile::new(path.display().to_string(), text),
+        Loader::default(),
+    );
+    let rendered: String = out.diagnostics.iter().map(|d| d.render_plain()).collect();
+    assert!(!out.has_errors(), "{rendered}");
+    let Some(Value::List(steps)) = out.emits.last().map(|e| e.value.clone()) else {
+        panic!("the saved program emits its steps");
+    };
+    let Some(Value::Region(replayed)) = steps.last() else {
+        panic!("steps are regions");
+    };
+    assert!(
+        replayed.same_as(&last),
+        "the replay ends where the session did"
+    );
+    for name in ["matches-mark.png", "step-1.png"] {
+        assert!(dir.join(name).is_file(), "{name} was written");
+    }
 }
 
 #[test]

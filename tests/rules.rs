@@ -96,7 +96,11 @@ d"
     };
     assert_eq!(d.steps[0].index, 0);
     assert_ne!(d.steps[1].index, 0, "match 0 changes nothing at step 2");
-    assert_eq!(d.last().element_count(), 6, "four sides and two diagonals");
+    assert_eq!(
+        d.last().outline().element_count(),
+        6,
+        "four sides and two diagonals"
+    );
     for s in &d.steps {
         assert!(!s.after.same_as(&s.before));
     }
@@ -112,7 +116,7 @@ d"
         let Some(Value::Derivation(d)) = out.value else {
             panic!("a derivation");
         };
-        assert_eq!(d.last().element_count(), 6, "seed {seed}");
+        assert_eq!(d.last().outline().element_count(), 6, "seed {seed}");
     }
 }
 
@@ -139,7 +143,7 @@ apply_all(inset, two)"
     let Some(Value::Shape(sequential)) = both.value else {
         panic!("a shape");
     };
-    assert!(d.last().same_as(&sequential));
+    assert!(d.last().outline().same_as(&sequential));
     // `apply` takes the parallel form the same way, never as the plain rule.
     let applied = ok(&format!(
         "{SQUARES}

@@ -105,11 +105,9 @@ pub fn field(v: &Value, name: &Ident, target: Span) -> Result<Value, Diagnostic>
             }
         }
         Value::Derivation(d) => match n {
-            "shape" => Ok(Value::Shape(d.last())),
-            "initial" => Ok(Value::Shape(d.initial.clone())),
-            "shapes" => Ok(Value::list(
-                d.shapes().into_iter().map(Value::Shape).collect(),
-            )),
+            "shape" => Ok(d.last().value()),
+            "initial" => Ok(d.initial.value()),
+            "shapes" => Ok(Value::list(d.shapes().iter().map(|s| s.value()).collect())),
             "steps" => Ok(Value::Num(Number::scalar(d.steps.len() as f64))),
             _ => Err(unknown(v, name, "`shape`, `initial`, `shapes` and `steps`")),
         },

@@ -7,6 +7,7 @@
 mod bind;
 pub mod builtins;
 pub mod check;
+pub mod design;
 mod fields;
 pub mod interp;
 pub mod modules;

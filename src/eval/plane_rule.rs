@@ -38,7 +38,7 @@ fn side(v: &Value, span: Span, which: &str) -> R<Region> {
 }
 
 /// The labels a plane shape uses: its layers' and its marks'.
-fn labels_of(r: &Region) -> Vec<Label> {
+pub(super) fn labels_of(r: &Region) -> Vec<Label> {
     let mut v: Vec<Label> = r
         .layers()
         .iter()

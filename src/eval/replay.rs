@@ -7,8 +7,10 @@
 
 use std::fmt::Write;
 
+use super::design::Design;
 use super::rule_value::{Derivation, Rule};
 use crate::geom::Similarity;
+use crate::shape::region::Region;
 use crate::shape::{Element, Geometry, Shape};
 use crate::stone::export::json_string;
 
@@ -51,6 +53,37 @@ fn element_literal(e: &Element) -> String {
     }
 }
 
+/// A region as an expression that evaluates to the same maximal form: each layer the fill
+/// of its boundary, with its label, and its labelled points added.
+fn region_literal(r: &Region) -> String {
+    let mut parts: Vec<String> = r
+        .layers()
+        .iter()
+        .map(|l| {
+            let label = l
+                .label
+                .as_ref()
+                .map_or(String::new(), |l| format!(", {l:?}"));
+            format!("region({}{label})", shape_literal(&l.boundary))
+        })
+        .collect();
+    if parts.is_empty() {
+        parts.push("region(empty)".into());
+    }
+    if !r.marks().is_empty() {
+        parts.push(shape_literal(r.marks()));
+    }
+    parts.join(" + ")
+}
+
+/// A design as an expression: a shape, or a region.
+fn design_literal(d: &Design) -> String {
+    match d {
+        Design::Lines(s) => shape_literal(s),
+        Design::Plane(r) => region_literal(r),
+    }
+}
+
 /// A shape as an expression that evaluates to the same maximal form.
 fn shape_literal(s: &Shape) -> String {
     let items: Vec<String> = s.elements().iter().map(element_literal).collect();
@@ -84,16 +117,32 @@ fn rule_literal(r: &Rule) -> String {
     if let Some((lo, hi)) = r.group.scale {
         let _ = write!(opts, ", scale: {}..{}", n(lo), n(hi));
     }
-    let labels = super::rule_value::labels_of(&r.rhs);
+    let (lhs, rhs, labels) = match &r.planes {
+        Some(p) => (
+            region_literal(&p.lhs),
+            region_literal(&p.rhs),
+            super::plane_rule::labels_of(&p.rhs),
+        ),
+        None => (
+            shape_literal(&r.lhs),
+            shape_literal(&r.rhs),
+            super::rule_value::labels_of(&r.rhs),
+        ),
+    };
     if !labels.is_empty() {
         let l: Vec<String> = labels.iter().map(|l| format!("{l:?}")).collect();
         let _ = write!(opts, ", labels: [{}]", l.join(", "));
     }
-    format!(
-        "{} => {} with {opts}",
-        shape_literal(&r.lhs),
-        shape_literal(&r.rhs)
-    )
+    format!("{lhs} => {rhs} with {opts}")
+}
+
+/// What tells the rules of a derivation apart: a plane rule by its sides, which its parallel
+/// form (`all(rule)`) shares, so both are one rule of the program; a line rule by itself.
+fn identity(r: &std::rc::Rc<Rule>) -> *const () {
+    match &r.planes {
+        Some(p) => std::sync::Arc::as_ptr(p).cast(),
+        None => std::rc::Rc::as_ptr(r).cast(),
+    }
 }
 
 /// The derivation as a program that replays it and checks each step's result.
@@ -107,10 +156,10 @@ pub fn to_program(d: &Derivation, name: &str) -> String {
         out,
         "// Each step applies match k of a rule; matching is deterministic.\n"
     );
-    let _ = writeln!(out, "let s0 = {}\n", shape_literal(&d.initial));
-    let mut names: Vec<(String, *const Rule)> = Vec::new();
+    let _ = writeln!(out, "let s0 = {}\n", design_literal(&d.initial));
+    let mut names: Vec<(String, *const ())> = Vec::new();
     for (k, s) in d.steps.iter().enumerate() {
-        let ptr = std::rc::Rc::as_ptr(&s.rule);
+        let ptr = identity(&s.rule);
         if !names.iter().any(|(_, p)| *p == ptr) {
             let mut id = ident(&s.rule.name, k);
             while names.iter().any(|(n, _)| *n == id) {
@@ -121,25 +170,31 @@ pub fn to_program(d: &Derivation, name: &str) -> String {
         }
     }
     for (k, s) in d.steps.iter().enumerate() {
-        let ptr = std::rc::Rc::as_ptr(&s.rule);
+        let ptr = identity(&s.rule);
         let id = &names
             .iter()
             .find(|(_, p)| *p == ptr)
             .map(|(n, _)| n.clone())
             .unwrap_or_default();
-        let _ = writeln!(out, "let s{} = apply({id}, s{k}, {})", k + 1, s.index);
+        // A plane rule's parallel step is replayed as its parallel form; a line rule's was
+        // recorded as a rule of its own (`Step::parallel`).
+        if s.rule.parallel {
+            let _ = writeln!(out, "let s{} = apply(all({id}), s{k})", k + 1);
+        } else {
+            let _ = writeln!(out, "let s{} = apply({id}, s{k}, {})", k + 1, s.index);
+        }
         let _ = writeln!(
             out,
             "assert(s{} == {}, \"step {} replays\")",
             k + 1,
-            shape_literal(&s.after).replace('\n', "\n    "),
+            design_literal(&s.after).replace('\n', "\n    "),
             k + 1
         );
     }
     // The strip names each step's rule on its arrow: `[s0, rule, s1, ...]`.
     let mut strip = vec!["s0".to_string()];
     for (k, s) in d.steps.iter().enumerate() {
-        let ptr = std::rc::Rc::as_ptr(&s.rule);
+        let ptr = identity(&s.rule);
         if let Some((id, _)) = names.iter().find(|(_, p)| *p == ptr) {
             strip.push(id.clone());
         }
@@ -216,16 +271,49 @@ fn json_elements(s: &Shape) -> String {
     format!("[{}]", items.join(", "))
 }
 
+/// A design as JSON: a shape's elements, or a region's layers (label, weight and boundary
+/// elements) and labelled points.
+fn json_design(d: &Design) -> String {
+    match d {
+        Design::Lines(s) => json_elements(s),
+        Design::Plane(r) => json_region(r),
+    }
+}
+
+fn json_region(r: &Region) -> String {
+    let layers: Vec<String> = r
+        .layers()
+        .iter()
+        .map(|l| {
+            let label = l.label.as_ref().map_or("null".into(), |l| json_string(l));
+            format!(
+                "{{\"label\": {label}, \"weight\": {}, \"boundary\": {}}}",
+                json_num(l.weight),
+                json_elements(&l.boundary)
+            )
+        })
+        .collect();
+    format!(
+        "{{\"regions\": [{}], \"marks\": {}}}",
+        layers.join(", "),
+        json_elements(r.marks())
+    )
+}
+
 /// The derivation as a JSON record: the initial shape, and per step the rule, the match index,
 /// the transformation (a 2×3 matrix, rows `[a, b, tx]`, `[c, d, ty]`) and the shape after it.
 pub fn to_json(d: &Derivation) -> String {
     let mut out = String::from("{\n");
-    let _ = writeln!(out, "  \"initial\": {},", json_elements(&d.initial));
+    let _ = writeln!(out, "  \"initial\": {},", json_design(&d.initial));
     out.push_str("  \"steps\": [");
     for (k, s) in d.steps.iter().enumerate() {
         if k > 0 {
             out.push(',');
         }
+        let (lhs, rhs) = match &s.rule.planes {
+            Some(p) => (json_region(&p.lhs), json_region(&p.rhs)),
+            None => (json_elements(&s.rule.lhs), json_elements(&s.rule.rhs)),
+        };
         let _ = write!(
             out,
             "\n    {{\"rule\": {}, \"group\": {}, \"match\": {}, \"transformation\": {}, \"lhs\": {}, \"rhs\": {}, \"after\": {}}}",
@@ -233,9 +321,9 @@ pub fn to_json(d: &Derivation) -> String {
             json_string(&s.rule.group.describe()),
             s.index,
             json_matrix(&s.transform),
-            json_elements(&s.rule.lhs),
-            json_elements(&s.rule.rhs),
-            json_elements(&s.after)
+            lhs,
+            rhs,
+            json_design(&s.after)
         );
     }
     out.push_str("\n  ]\n}\n");

@@ -2,6 +2,7 @@
 
 use std::sync::Arc;
 
+use super::design::Design;
 use crate::diag::{Diagnostic, SourceFile, Span};
 use crate::geom::Similarity;
 use crate::rules::{check_determinate, find_matches, Group, GroupKind};
@@ -37,8 +38,8 @@ pub struct Step {
     /// Index of the match among the rule's matches on `before`, in canonical order.
     pub index: usize,
     pub transform: Similarity,
-    pub before: Arc<Shape>,
-    pub after: Arc<Shape>,
+    pub before: Design,
+    pub after: Design,
 }
 
 impl Step {
@@ -102,10 +103,26 @@ impl Step {
                 }),
                 index: k,
                 transform: s,
-                before,
-                after,
+                before: Design::Lines(before),
+                after: Design::Lines(after),
             }),
             _ => Err("its parallel form does not match where it was applied".into()),
+        }
+    }
+
+    /// A step that applied a plane rule at every distinct match at once, recorded as the
+    /// rule's parallel form (`all(rule)`), which a replay applies again: the plane matcher
+    /// finds the same matches on the same region, so the same ones are applied.
+    pub fn plane_parallel(rule: &Rule, before: Design, after: Design) -> Step {
+        Step {
+            rule: std::rc::Rc::new(Rule {
+                parallel: true,
+                ..rule.clone()
+            }),
+            index: 0,
+            transform: Similarity::IDENTITY,
+            before,
+            after,
         }
     }
 }
@@ -113,18 +130,18 @@ impl Step {
 /// A derivation: an initial shape and the steps taken from it.
 #[derive(Debug, Clone)]
 pub struct Derivation {
-    pub initial: Arc<Shape>,
+    pub initial: Design,
     pub steps: Vec<Step>,
 }
 
 impl Derivation {
-    pub fn last(&self) -> Arc<Shape> {
+    pub fn last(&self) -> Design {
         self.steps
             .last()
             .map_or_else(|| self.initial.clone(), |s| s.after.clone())
     }
 
-    pub fn shapes(&self) -> Vec<Arc<Shape>> {
+    pub fn shapes(&self) -> Vec<Design> {
         let mut v = vec![self.initial.clone()];
         v.extend(self.steps.iter().map(|s| s.after.clone()));
         v

@@ -9,9 +9,14 @@
 //! sorted. The key is the least of those texts. The centroid, the distances and the farthest
 //! points are the same for every image of the shape, so congruent shapes share the frames,
 //! and a frame's text is the shape itself, so different shapes never share a text.
+//!
+//! A plane design (U22) is keyed by its boundary with its labels and weights, and its labelled
+//! points: each layer of a region in maximal form is the even–odd fill of its boundary, so the
+//! boundary says which region it is, and its image under a transformation is the image's.
 
 use glam::DVec2;
 
+use crate::eval::design::Design;
 use crate::geom::Similarity;
 use crate::rules::{Group, GroupKind};
 use crate::shape::{transform_element, Element, Geometry, Shape};
@@ -137,4 +142,12 @@ pub fn key(shape: &Shape, group: &Group) -> Option<String> {
         }
     }
     best
+}
+
+/// The canonical key of a design, lines or regions, under `group`.
+pub fn design_key(d: &Design, group: &Group) -> Option<String> {
+    match d {
+        Design::Lines(s) => key(s, group),
+        Design::Plane(r) => key(&r.boundary(), group).map(|k| format!("U22 {k}")),
+    }
 }

@@ -6,12 +6,11 @@
 //! keeps every application that changed a design, to a new design or one met before.
 
 use std::collections::HashMap;
-use std::sync::Arc;
 
 use super::canon;
 use crate::diag::Diagnostic;
+use crate::eval::design::{self, Design as Made};
 use crate::eval::rule_value::Rule;
-use crate::shape::Shape;
 
 pub const CODE_GROUP: &str = "mgr::explore::derive-group";
 pub const CODE_TOO_LARGE: &str = "mgr::rule::too-large";
@@ -20,7 +19,8 @@ pub const CODE_TOO_LARGE: &str = "mgr::rule::too-large";
 pub struct Design {
     pub id: usize,
     pub depth: usize,
-    pub shape: Arc<Shape>,
+    /// Lines (U12) or regions (U22), as the rules derive.
+    pub shape: Made,
     pub key: String,
 }
 
@@ -57,9 +57,10 @@ fn common_group(rules: &[Rule]) -> crate::rules::Group {
     g
 }
 
-/// Enumerate to `depth` applications, stopping at `max` designs.
+/// Enumerate to `depth` applications, stopping at `max` designs. The rules and the initial
+/// design are of one algebra: lines, or regions under plane rules.
 pub fn enumerate(
-    initial: &Shape,
+    initial: &Made,
     rules: &[Rule],
     depth: usize,
     max: usize,
@@ -70,9 +71,21 @@ pub fn enumerate(
             "no rule to derive with",
         ));
     }
+    if let Some(r) = rules
+        .iter()
+        .find(|r| initial.for_rule(r).is_err() || r.planes.is_some() != rules[0].planes.is_some())
+    {
+        return Err(
+            Diagnostic::error(design::CODE_MIXED, design::mixed(r, initial))
+                .with_help(design::MIXED_HELP),
+        );
+    }
+    let initial = initial
+        .for_rule(&rules[0])
+        .unwrap_or_else(|_| initial.clone());
     let group = common_group(rules);
-    let key_of = |s: &Shape| {
-        canon::key(s, &group).ok_or_else(|| {
+    let key_of = |s: &Made| {
+        canon::design_key(s, &group).ok_or_else(|| {
             Diagnostic::error(
                 CODE_GROUP,
                 format!("designs cannot be told apart under {}", group.describe()),
@@ -82,12 +95,12 @@ pub fn enumerate(
     };
     let mut lang = Language::default();
     let mut index: HashMap<String, usize> = HashMap::new();
-    let first = key_of(initial)?;
+    let first = key_of(&initial)?;
     index.insert(first.clone(), 0);
     lang.designs.push(Design {
         id: 0,
         depth: 0,
-        shape: Arc::new(initial.clone()),
+        shape: initial.clone(),
         key: first,
     });
     lang.counts.push(1);
@@ -97,14 +110,15 @@ pub fn enumerate(
         for &parent in &frontier {
             let shape = lang.designs[parent].shape.clone();
             for rule in rules {
-                crate::rules::budget::check(&rule.lhs, &shape)
-                    .map_err(|why| Diagnostic::error(CODE_TOO_LARGE, why))?;
-                let m =
-                    crate::rules::find_matches(&rule.lhs, &shape, &rule.group).map_err(|w| {
-                        Diagnostic::error("mgr::rule::indeterminate", w.message().to_string())
-                    })?;
+                if let Made::Lines(lines) = &shape {
+                    crate::rules::budget::check(&rule.lhs, lines)
+                        .map_err(|why| Diagnostic::error(CODE_TOO_LARGE, why))?;
+                }
+                let m = design::rule_matches(rule, &shape)
+                    .map_err(|w| Diagnostic::error("mgr::rule::indeterminate", w))?;
                 for (i, t) in m.transforms.iter().enumerate() {
-                    let child = crate::rules::apply_once(&shape, &rule.lhs, &rule.rhs, t);
+                    let child = design::apply_at(rule, &shape, t)
+                        .map_err(|w| Diagnostic::error(design::CODE_MIXED, w))?;
                     if child.same_as(&shape) {
                         continue;
                     }
@@ -121,7 +135,7 @@ pub fn enumerate(
                             lang.designs.push(Design {
                                 id,
                                 depth: d,
-                                shape: Arc::new(child),
+                                shape: child,
                                 key,
                             });
                             next.push(id);
@@ -157,7 +171,7 @@ pub fn graph_json(lang: &Language, picture: &dyn Fn(&Design) -> String) -> Strin
                 "    {{\"id\": {}, \"depth\": {}, \"elements\": {}, \"picture\": {}}}",
                 d.id,
                 d.depth,
-                d.shape.elements().len(),
+                d.shape.outline().element_count(),
                 json_string(&picture(d))
             )
         })

@@ -283,18 +283,11 @@ pub fn derive(req: &DeriveRequest) -> Result<(derive::Language, Vec<PathBuf>), V
     };
     let initial = env
         .get(req.from)
-        .and_then(|v| eval::builtins::to_shape(&v))
+        .and_then(|v| eval::design::Design::of_value(&v))
         .ok_or_else(|| missing(req.from, "shape"))?;
     let mut rules = Vec::new();
     for name in req.rules {
         match env.get(name) {
-            Some(Value::Rule(r)) if r.planes.is_some() => {
-                return Err(vec![Diagnostic::error(
-                    CODE_NOT_FOUND,
-                    format!("`{name}` is a plane rule (U22): the enumeration derives U12 shapes"),
-                )
-                .with_help("name a rule between U12 shapes")])
-            }
             Some(Value::Rule(r)) => rules.push((*r).clone()),
             _ => return Err(missing(name, "rule")),
         }
@@ -308,7 +301,7 @@ pub fn derive(req: &DeriveRequest) -> Result<(derive::Language, Vec<PathBuf>), V
         .iter()
         .map(|d| Emit {
             name: name_of(d),
-            value: Value::Shape(d.shape.clone()),
+            value: d.shape.value(),
             over: None,
             span: crate::diag::Span::default(),
             file: file.clone(),

@@ -23,12 +23,12 @@ use std::rc::Rc;
 use std::sync::Arc;
 
 use crate::diag::{Diagnostic, SourceFile, Span};
-use crate::eval::builtins::rules::{first_of_each, rule_matches, EMPTY_DESIGN};
+use crate::eval::builtins::rules::{first_of_each, EMPTY_DESIGN};
+use crate::eval::design::{self, rule_matches, Design};
 use crate::eval::rule_value::{Derivation, Rule, Step};
 use crate::eval::{self, check, replay, Env, Interp, Loader, Value};
 use crate::geom::Similarity;
 use crate::render::{picture_to_png, picture_to_svg, Picture, PngOptions, Style, SvgOptions};
-use crate::rules::{apply_once, apply_parallel};
 use crate::shape::{listing_num, Shape};
 use crate::syntax::{self, ast, errors, lexer};
 
@@ -168,8 +168,8 @@ struct Taken {
     choice: Choice,
     /// The transformations applied: one, or one per distinct subshape.
     transforms: Vec<Similarity>,
-    before: Arc<Shape>,
-    after: Arc<Shape>,
+    before: Design,
+    after: Design,
 }
 
 impl Taken {
@@ -187,7 +187,7 @@ impl Taken {
 
 /// The shape a derivation starts from and where it came from.
 struct Start {
-    shape: Arc<Shape>,
+    shape: Design,
     origin: String,
 }
 
@@ -245,8 +245,8 @@ pub struct Engine {
     steps: Vec<Taken>,
     /// How many of `steps` are in effect; the rest were undone and can be redone.
     applied: usize,
-    /// The shape last bound to [`CURRENT`] by the engine (so a user's own `current` is kept).
-    bound: Option<Arc<Shape>>,
+    /// The design last bound to [`CURRENT`] by the engine (so a user's own `current` is kept).
+    bound: Option<Design>,
     /// Rules made by `let NAME = rule ...` are named `rule`; steps call them by their binding,
     /// one shared copy per binding so that a saved derivation defines each rule once.
     renamed: Vec<(String, Rc<Rule>, Rc<Rule>)>,
@@ -284,8 +284,8 @@ impl Engine {
             .collect()
     }
 
-    /// The current shape: the shape at the derivation's cursor.
-    pub fn current(&self) -> Option<Arc<Shape>> {
+    /// The current design: the shape (or region) at the derivation's cursor.
+    pub fn current(&self) -> Option<Design> {
         if self.applied > 0 {
             return Some(self.steps[self.applied - 1].after.clone());
         }
@@ -334,7 +334,7 @@ impl Engine {
         let found = emits
             .iter()
             .rev()
-            .find_map(|e| shape_of_emit(&e.value).map(|s| (s, e.name.clone())));
+            .find_map(|e| design_of_emit(&e.value).map(|s| (s, e.name.clone())));
         match found {
             Some((shape, name)) => {
                 out.line(format!(
@@ -484,11 +484,12 @@ impl Engine {
         let Some(cur) = self.current() else { return };
         let ours = match (self.env.own(CURRENT), &self.bound) {
             (None, _) => true,
-            (Some(Value::Shape(s)), Some(b)) => Arc::ptr_eq(&s, b),
+            (Some(Value::Shape(s)), Some(Design::Lines(b))) => Arc::ptr_eq(&s, b),
+            (Some(Value::Region(r)), Some(Design::Plane(b))) => Arc::ptr_eq(&r, b),
             _ => false,
         };
         if ours {
-            self.env.set(CURRENT, Value::Shape(cur.clone()));
+            self.env.set(CURRENT, cur.value());
             self.bound = Some(cur);
         }
     }
@@ -572,11 +573,13 @@ impl Engine {
         let mut s = String::new();
         for name in names {
             if let Some(Value::Rule(r)) = self.env.own(&name) {
+                let (lhs, rhs) = match &r.planes {
+                    Some(p) => (p.lhs.summary(), p.rhs.summary()),
+                    None => (r.lhs.summary(), r.rhs.summary()),
+                };
                 s.push_str(&format!(
-                    "{name} ({})\n  lhs: {}\n  rhs: {}\n",
+                    "{name} ({})\n  lhs: {lhs}\n  rhs: {rhs}\n",
                     r.group.describe(),
-                    r.lhs.summary(),
-                    r.rhs.summary()
                 ));
             }
         }
@@ -586,12 +589,6 @@ impl Engine {
     /// The rule bound to `name`, named by its binding.
     fn rule(&mut self, name: &str, span: Span) -> R<Rc<Rule>> {
         match self.env.own(name) {
-            Some(Value::Rule(r)) if r.planes.is_some() => Err(Diagnostic::error(
-                CODE_NOT_A_RULE,
-                format!("`{name}` is a plane rule (U22): the session derives U12 shapes"),
-            )
-            .with_label(span, "a plane rule")
-            .with_help("apply it to a region in an input: `apply(RULE, REGION)`")),
             Some(Value::Rule(r)) => {
                 if r.name == name {
                     return Ok(r);
@@ -640,8 +637,17 @@ impl Engine {
         }
     }
 
-    fn need_current(&self) -> R<Arc<Shape>> {
+    fn need_current(&self) -> R<Design> {
         self.current().ok_or_else(no_current)
+    }
+
+    /// The current design as `rule` steps it; a rule of the other algebra is refused.
+    fn current_for(&self, rule: &Rule, span: Span) -> R<Design> {
+        self.need_current()?.for_rule(rule).map_err(|why| {
+            Diagnostic::error(design::CODE_MIXED, why)
+                .with_label(span, "a rule of the other algebra")
+                .with_help(design::MIXED_HELP)
+        })
     }
 
     fn cmd_current(&mut self, expr: &str, n: usize, out: &mut Out) -> R<String> {
@@ -659,13 +665,13 @@ impl Engine {
         let Some((v, file)) = self.eval_text(expr, n, out) else {
             return Ok(String::new());
         };
-        let Some(shape) = shape_of_value(&v) else {
+        let Some(shape) = design_of_value(&v) else {
             return Err(Diagnostic::error(
                 CODE_NOT_A_SHAPE,
                 format!("the current shape must be a shape, found {}", v.type_name()),
             )
             .with_label(Span::new(0, expr.len()), "not a shape")
-            .with_help("give a shape, a point, or a derivation (its last shape counts)")
+            .with_help("give a shape, a point, a region, or a derivation (its last shape counts)")
             .in_file(&file));
         };
         let mut s = String::new();
@@ -689,7 +695,7 @@ impl Engine {
 
     fn cmd_list(&mut self, expr: &str, n: usize, out: &mut Out) -> R<String> {
         let v = if expr.is_empty() {
-            Value::Shape(self.need_current()?)
+            self.need_current()?.value()
         } else {
             match self.eval_text(expr, n, out) {
                 Some((v, _)) => v,
@@ -711,11 +717,21 @@ impl Engine {
         let mut picture = Picture::new();
         let what = if self.applied > 0 {
             let t = &self.steps[self.applied - 1];
-            picture.push(Style::Reference, cur.product(&t.before).elements());
-            picture.push(Style::New, cur.difference(&t.before).elements());
+            match (&cur, &t.before) {
+                (Design::Lines(cur), Design::Lines(before)) => {
+                    picture.push(Style::Reference, cur.product(before).elements());
+                    picture.push(Style::New, cur.difference(before).elements());
+                }
+                (now, before) => {
+                    // A region is drawn filled; what the step erased of its boundary, dashed.
+                    let erased = before.outline().difference(&now.outline());
+                    picture.push(Style::Erased, erased.elements());
+                    push_design(&mut picture, now);
+                }
+            }
             format!("step {} ({})", self.applied, t.describe())
         } else {
-            picture.push(Style::New, cur.elements());
+            push_design(&mut picture, &cur);
             "the start".into()
         };
         let paths = self.write_picture(&stem, &picture)?;

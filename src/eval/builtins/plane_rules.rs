@@ -58,7 +58,7 @@ fn design(a: &Args, i: usize) -> Result<Region, Diagnostic> {
 
 /// The matches, their work charged first: every pair of the design's registration points may
 /// be a candidate.
-fn matches_of(
+pub(super) fn matches_of(
     interp: &mut Interp,
     a: &Args,
     rule: &Rule,

@@ -7,6 +7,7 @@ use std::sync::Arc;
 use super::plane_rules;
 use super::{opt, req, Args, Builtin, Ty, RANGE, TYPE};
 use crate::diag::Diagnostic;
+use crate::eval::design::{self, Design};
 use crate::eval::interp::Interp;
 use crate::eval::rule_value::{Derivation, Rule, Step};
 use crate::eval::value::Value;
@@ -122,26 +123,6 @@ fn no_match(a: &Args, rule: &Rule) -> Diagnostic {
         ),
     )
     .with_help("look at the shape with `print`, or try a larger group (`similarity`, reflections)")
-}
-
-/// One step: apply match `k` of `rule` to `design`.
-pub fn step(rule: &Rc<Rule>, design: &Arc<Shape>, k: usize) -> Result<Step, String> {
-    let m = rule_matches(rule, design)?;
-    let Some(t) = m.transforms.get(k) else {
-        return Err(format!(
-            "rule `{}` has {} match{} here, so there is no match {k}",
-            rule.name,
-            m.transforms.len(),
-            if m.transforms.len() == 1 { "" } else { "es" }
-        ));
-    };
-    Ok(Step {
-        rule: rule.clone(),
-        index: k,
-        transform: *t,
-        before: design.clone(),
-        after: Arc::new(apply_once(design, &rule.lhs, &rule.rhs, t)),
-    })
 }
 
 /// `apply(rule, shape, k)`: apply the k-th match (default the first). A parallel rule
@@ -294,7 +275,10 @@ fn apply_random(i: &mut Interp, a: &Args) -> R {
 /// nothing stops the derivation (`mgr::rule::no-change`). An item `all(rule)` is a parallel
 /// step: every distinct match at once.
 fn derive(i: &mut Interp, a: &Args) -> R {
-    let initial = a.shape(0)?;
+    let initial = match a.value(0).and_then(Design::of_value) {
+        Some(d) => d,
+        None => Design::Lines(a.shape(0)?),
+    };
     let list = a.list(1)?;
     let mode = if a.has(2) {
         a.string(2)?.to_string()
@@ -316,20 +300,6 @@ fn derive(i: &mut Interp, a: &Args) -> R {
     let mut rules = Vec::with_capacity(list.len());
     for v in list.iter() {
         match v {
-            Value::Rule(r) if r.planes.is_some() => {
-                return Err(a
-                    .error(
-                        1,
-                        TYPE,
-                        format!(
-                            "`derive` records steps of U12 rules, and `{}` is a plane rule (U22)",
-                            r.name
-                        ),
-                    )
-                    .with_help(
-                        "apply a plane rule to a region with `apply`, `apply_all` or `repeat`",
-                    ))
-            }
             Value::Rule(r) => rules.push(r.clone()),
             other => {
                 return Err(a.error(
@@ -343,14 +313,30 @@ fn derive(i: &mut Interp, a: &Args) -> R {
             }
         }
     }
+    // A derivation keeps to one algebra: the initial design's, or (labelled points alone) the
+    // first rule's.
+    let initial = match rules.first() {
+        Some(r) if initial.lines().is_some_and(|s| s.algebra().is_none()) => {
+            initial.for_rule(r).unwrap_or(initial)
+        }
+        _ => initial,
+    };
+    if let Some(r) = rules
+        .iter()
+        .find(|r| r.planes.is_some() != initial.plane().is_some())
+    {
+        return Err(a
+            .error(1, design::CODE_MIXED, design::mixed(r, &initial))
+            .with_help(design::MIXED_HELP));
+    }
     let mut d = Derivation {
-        initial: initial.clone(),
+        initial,
         steps: Vec::new(),
     };
     for rule in &rules {
         let current = d.last();
         let n = d.steps.len() + 1;
-        let m = matches_of(i, a, rule, &current, 0)?;
+        let m = design_matches(i, a, rule, &current)?;
         if m.transforms.is_empty() {
             return Err(a.error(
                 1,
@@ -379,14 +365,22 @@ fn derive(i: &mut Interp, a: &Args) -> R {
             )
             .with_help("a step must change the shape: the rule's right side may already be there, or contain its left side unchanged")
         };
+        let applied = |ts: &[crate::geom::Similarity]| {
+            design::apply_all_at(rule, &current, ts).map_err(|m| a.error(1, design::CODE_MIXED, m))
+        };
         let s = if rule.parallel {
             let ts = first_of_each(&m);
-            let after = Arc::new(apply_parallel(&current, &rule.lhs, &rule.rhs, &ts));
+            let after = applied(&ts)?;
             if after.same_as(&current) {
                 return Err(unchanged());
             }
-            Step::parallel(rule, &ts, current.clone(), after)
-                .map_err(|why| a.error(1, NO_MATCH, format!("step {n}: {why}")))?
+            match (&current, &after) {
+                (Design::Lines(before), Design::Lines(lines)) => {
+                    Step::parallel(rule, &ts, before.clone(), lines.clone())
+                        .map_err(|why| a.error(1, NO_MATCH, format!("step {n}: {why}")))?
+                }
+                _ => Step::plane_parallel(rule, current.clone(), after),
+            }
         } else {
             let count = m.transforms.len();
             let start = if mode == "random" {
@@ -394,11 +388,16 @@ fn derive(i: &mut Interp, a: &Args) -> R {
             } else {
                 0
             };
-            let changing = (0..count).map(|i| (start + i) % count).find_map(|k| {
-                let t = &m.transforms[k];
-                let after = apply_once(&current, &rule.lhs, &rule.rhs, t);
-                (!after.same_as(&current)).then_some((k, *t, after))
-            });
+            let mut changing = None;
+            for k in (0..count).map(|i| (start + i) % count) {
+                let t = m.transforms[k];
+                let after = design::apply_at(rule, &current, &t)
+                    .map_err(|m| a.error(1, design::CODE_MIXED, m))?;
+                if !after.same_as(&current) {
+                    changing = Some((k, t, after));
+                    break;
+                }
+            }
             let Some((k, transform, after)) = changing else {
                 return Err(unchanged());
             };
@@ -407,12 +406,30 @@ fn derive(i: &mut Interp, a: &Args) -> R {
                 index: k,
                 transform,
                 before: current.clone(),
-                after: Arc::new(after),
+                after,
             }
         };
         d.steps.push(s);
     }
     Ok(Value::Derivation(Rc::new(d)))
+}
+
+/// The matches of a step of `derive`, their work charged as the rule builtins charge it.
+fn design_matches(
+    interp: &mut Interp,
+    a: &Args,
+    rule: &Rule,
+    current: &Design,
+) -> Result<Matches, Diagnostic> {
+    match current {
+        Design::Lines(s) => matches_of(interp, a, rule, s, 0),
+        Design::Plane(r) => match &rule.planes {
+            Some(sides) => plane_rules::matches_of(interp, a, rule, sides, r),
+            None => Err(a
+                .error(1, design::CODE_MIXED, design::mixed(rule, current))
+                .with_help(design::MIXED_HELP)),
+        },
+    }
 }
 
 /// `all(rule)`: the rule as a parallel step (every distinct match at once), in `derive` and

@@ -5,7 +5,7 @@ use super::*;
 impl Engine {
     pub(super) fn cmd_matches(&mut self, name: &str, span: Span) -> R<String> {
         let rule = self.rule(name, span)?;
-        let cur = self.need_current()?;
+        let cur = self.current_for(&rule, span)?;
         let m = rule_matches(&rule, &cur).map_err(|msg| {
             Diagnostic::error(EMPTY_DESIGN, msg).with_label(span, "nothing to match")
         })?;
@@ -60,7 +60,7 @@ impl Engine {
         let mut parts: Vec<(usize, Shape)> = firsts
             .iter()
             .enumerate()
-            .map(|(j, t)| (j, rule.lhs.transform(t)))
+            .map(|(j, t)| (j, lhs_outline(&rule, t)))
             .collect();
         let size = |s: &Shape| {
             let b = s.bounds();
@@ -68,7 +68,7 @@ impl Engine {
         };
         parts.sort_by(|a, b| size(&b.1).total_cmp(&size(&a.1)).then(a.0.cmp(&b.0)));
         let mut picture = Picture::new().with_title(format!("matches of {name}"));
-        picture.push(Style::Reference, cur.elements());
+        picture.push(Style::Reference, cur.outline().elements());
         // Each part drawn narrower than the one before, so an edge that two subshapes share
         // shows both colours (the later one inside the earlier) instead of the last alone.
         let n = parts.len();
@@ -108,7 +108,7 @@ impl Engine {
                 ))
             })?,
         };
-        let cur = self.need_current()?;
+        let cur = self.current_for(&rule, span)?;
         let m = rule_matches(&rule, &cur).map_err(|msg| {
             Diagnostic::error(EMPTY_DESIGN, msg).with_label(span, "nothing to match")
         })?;
@@ -125,7 +125,7 @@ impl Engine {
         }
         let (choice, transforms, after) = if all {
             let ts = first_of_each(&m);
-            let after = apply_parallel(&cur, &rule.lhs, &rule.rhs, &ts);
+            let after = design::apply_all_at(&rule, &cur, &ts);
             (Choice::All(ts.len()), ts, after)
         } else {
             let Some(t) = m.transforms.get(k) else {
@@ -142,12 +142,14 @@ impl Engine {
                 .with_label(wspan, "no such match")
                 .with_help(format!("`:matches {name}` lists them")));
             };
-            let after = apply_once(&cur, &rule.lhs, &rule.rhs, t);
+            let after = design::apply_at(&rule, &cur, t);
             (Choice::One(k), vec![*t], after)
         };
-        let after = Arc::new(after);
-        let added = after.difference(&cur).element_count();
-        let removed = cur.difference(&after).element_count();
+        let after = after.map_err(|why| {
+            Diagnostic::error(design::CODE_MIXED, why).with_label(span, "this rule")
+        })?;
+        let added = after.elements_not_in(&cur);
+        let removed = cur.elements_not_in(&after);
         let taken = Taken {
             rule,
             choice,
@@ -244,5 +246,14 @@ impl Engine {
             ));
         }
         s
+    }
+}
+
+/// The lines a picture draws of the left side of `rule` under `t` (a plane rule's region by
+/// its boundary).
+fn lhs_outline(rule: &Rule, t: &Similarity) -> Shape {
+    match &rule.planes {
+        Some(p) => p.lhs.transform(t).boundary(),
+        None => rule.lhs.transform(t),
     }
 }

@@ -115,7 +115,14 @@ pub(super) fn replay_step(t: &Taken) -> R<Step> {
             after: t.after.clone(),
         });
     }
-    Step::parallel(&t.rule, &t.transforms, t.before.clone(), t.after.clone()).map_err(|why| {
+    let (Design::Lines(before), Design::Lines(after)) = (&t.before, &t.after) else {
+        return Ok(Step::plane_parallel(
+            &t.rule,
+            t.before.clone(),
+            t.after.clone(),
+        ));
+    };
+    Step::parallel(&t.rule, &t.transforms, before.clone(), after.clone()).map_err(|why| {
         Diagnostic::error(
             CODE_SAVE,
             format!(

@@ -77,17 +77,25 @@ pub(super) fn describe_transform(t: &Similarity) -> String {
 
 /// The shape an emitted value draws last: a shape or a point, the last of a list of shapes,
 /// the last shape of a derivation. Rules draw no shape.
-pub(super) fn shape_of_emit(v: &Value) -> Option<Arc<Shape>> {
+pub(super) fn design_of_emit(v: &Value) -> Option<Design> {
     match v {
-        Value::List(items) => items.iter().rev().find_map(eval::builtins::to_shape),
-        other => shape_of_value(other),
+        Value::List(items) => items.iter().rev().find_map(Design::of_value),
+        other => design_of_value(other),
     }
 }
 
-pub(super) fn shape_of_value(v: &Value) -> Option<Arc<Shape>> {
+pub(super) fn design_of_value(v: &Value) -> Option<Design> {
     match v {
         Value::Derivation(d) => Some(d.last()),
-        other => eval::builtins::to_shape(other),
+        other => Design::of_value(other),
+    }
+}
+
+/// A design in a picture: lines as they are, a region filled.
+pub(super) fn push_design(p: &mut Picture, d: &Design) {
+    match d {
+        Design::Lines(s) => p.push(Style::New, s.elements()),
+        Design::Plane(r) => p.push_region(Style::New, r),
     }
 }
 
@@ -95,6 +103,17 @@ pub(super) fn listing_of(v: &Value) -> String {
     match v {
         Value::Shape(_) | Value::Point(_) => {
             eval::builtins::to_shape(v).map_or_else(String::new, |s| s.listing())
+        }
+        Value::Region(r) => r.listing(),
+        Value::Rule(r) if r.planes.is_some() => {
+            let p = r.planes.as_deref();
+            format!(
+                "rule {} ({}, U22)\n-- lhs\n{}-- rhs\n{}",
+                r.name,
+                r.group.describe(),
+                p.map_or_else(String::new, |p| p.lhs.listing()),
+                p.map_or_else(String::new, |p| p.rhs.listing())
+            )
         }
         Value::Rule(r) => format!(
             "rule {} ({})\n-- lhs\n{}-- rhs\n{}",
