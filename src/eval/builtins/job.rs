@@ -95,6 +95,8 @@ fn phase_ops(
 /// stone the later phases read, simulated up to `simulated` blocks.
 struct JobSoFar {
     tools: Vec<Tool>,
+    /// The call of the first operation that used each tool, for diagnostics about the tools.
+    first_use: Vec<Option<crate::diag::Span>>,
     blocks: Vec<Block>,
     at: DVec2,
     stone: Option<crate::stone::Stone>,
@@ -132,6 +134,7 @@ pub(super) fn carve_job(i: &mut Interp, a: &Args) -> R {
     let items = a.list(at_phases)?;
     let mut job = JobSoFar {
         tools: Vec::new(),
+        first_use: Vec::new(),
         blocks: Vec::new(),
         at: DVec2::ZERO,
         stone: None,
@@ -170,6 +173,7 @@ pub(super) fn carve_job(i: &mut Interp, a: &Args) -> R {
             Some(i) => i,
             None => {
                 job.tools.push(tool.clone());
+                job.first_use.push(ops.first().and_then(|o| o.at));
                 job.tools.len() - 1
             }
         };
@@ -191,7 +195,7 @@ pub(super) fn carve_job(i: &mut Interp, a: &Args) -> R {
         off_the_stone(surface, &job.blocks)
             .map_err(|d| d.with_label(a.span(at_phases), "these phases"))?;
     }
-    number_tools(&mut job.tools).map_err(|d| d.with_label(a.span(at_phases), "the phases"))?;
+    number_tools(&mut job.tools, &job.first_use, a.span(at_phases))?;
     let toolpath = Toolpath {
         stock: set.stock,
         tools: job.tools,
@@ -211,11 +215,17 @@ pub(super) fn carve_job(i: &mut Interp, a: &Args) -> R {
 
 /// Every tool of a job numbered: a library's tools keep their numbers, the others take the
 /// lowest numbers left, in order of use. Two different tools of one number are an error (one
-/// tool at two feeds keeps its number).
-fn number_tools(tools: &mut [Tool]) -> Result<(), Diagnostic> {
+/// tool at two feeds keeps its number), labelled at the first operation of each of the two
+/// (`first_use`, parallel to `tools`), or at `phases` where an operation has no call.
+fn number_tools(
+    tools: &mut [Tool],
+    first_use: &[Option<crate::diag::Span>],
+    phases: crate::diag::Span,
+) -> Result<(), Diagnostic> {
+    let at = |i: usize| first_use.get(i).copied().flatten().unwrap_or(phases);
     for (i, t) in tools.iter().enumerate() {
         let Some(n) = t.number else { continue };
-        if let Some(o) = tools[..i].iter().find(|o| {
+        if let Some((oi, o)) = tools[..i].iter().enumerate().find(|(_, o)| {
             o.number == Some(n)
                 && (o.kind != t.kind
                     || o.diameter != t.diameter
@@ -229,6 +239,8 @@ fn number_tools(tools: &mut [Tool]) -> Result<(), Diagnostic> {
                     t.describe()
                 ),
             )
+            .with_label(at(oi), "first used here")
+            .with_label(at(i), "and here, with a different tool")
             .with_help("give each tool of the library its own number"));
         }
     }
