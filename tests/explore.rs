@@ -554,3 +554,42 @@ fn exploration_examples_and_their_contact_sheets_are_current() {
     let dot = std::fs::read_to_string(language.join("language.dot")).unwrap();
     assert!(dot.starts_with("digraph language {"));
 }
+
+/// `--sheet` naming no emit is refused once, before any run, with the emits listed; an emit
+/// named only when the program runs (`output-1`) is found by running the first point.
+#[test]
+fn a_sheet_that_is_no_emit_is_refused_before_the_sweep() {
+    let dir = fresh("explore-sheet-no-such-emit");
+    let d = dir.to_str().unwrap();
+    let (code, out, err) = mgr(&[
+        "explore", POLYGON, "--out", d, "--emit", "thumb", "--sheet", "polygn",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(out.is_empty(), "{out}");
+    assert_eq!(err.matches("mgr::run::no-such-emit").count(), 1, "{err}");
+    insta::assert_snapshot!("sheet-no-such-emit", err);
+    assert!(!dir.join("runs").exists());
+    assert!(!dir.join("explore.sqlite").exists());
+    let unnamed = fresh("explore-sheet-unnamed-program");
+    std::fs::create_dir_all(&unnamed).unwrap();
+    let program = unnamed.join("unnamed.mgr");
+    std::fs::write(
+        &program,
+        "param n = 3 in 3..=4 step 1\nemit inscribed(circle((0, 0), 10mm), n)\n",
+    )
+    .unwrap();
+    let p = program.to_str().unwrap();
+    let out_dir = unnamed.join("sweep");
+    let o = out_dir.to_str().unwrap();
+    let (code, _, err) = mgr(&[
+        "explore", p, "--out", o, "--emit", "thumb", "--sheet", "tile",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("its emits are output-1"), "{err}");
+    assert!(!out_dir.join("runs").exists());
+    let (code, _, err) = mgr(&[
+        "explore", p, "--out", o, "--emit", "thumb", "--sheet", "output-1",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("(2 ok, 0 failed)"), "{err}");
+}

@@ -16,6 +16,7 @@ pub mod plan;
 pub mod pool;
 pub mod record;
 pub mod sheet;
+pub mod sheet_emit;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -152,6 +153,9 @@ pub fn sweep(
     let (program, _) = crate::syntax::parse(&file);
     let params = eval::params::declared(&program, &file).map_err(|d| vec![d])?;
     let points = plan::plan(&params, &req.mode).map_err(|d| vec![d.in_file(&file)])?;
+    if let (Some(sheet), Some(first)) = (req.sheet, points.first()) {
+        sheet_emit::check(&file, &program, sheet, &first.sets).map_err(|d| vec![d])?;
+    }
     let mut conn = db::open(req.out).map_err(|d| vec![d])?;
     if !req.resume {
         db::clear_runs(&conn).map_err(|d| vec![d])?;

@@ -24,6 +24,15 @@ pub enum Select {
     Nothing,
 }
 
+/// `mgr::run::no-such-emit`: `message`, the help listing the program's emits `listed`.
+pub fn no_such_emit(message: String, listed: &[&str]) -> Diagnostic {
+    Diagnostic::error(CODE_NO_SUCH_EMIT, message).with_help(if listed.is_empty() {
+        "add an `emit` to the program".to_string()
+    } else {
+        format!("its emits are {}", listed.join(", "))
+    })
+}
+
 /// The PNG `mgr run` writes for an emit, made alone.
 pub fn png(e: &Emit) -> Result<Vec<u8>, Diagnostic> {
     if let Value::Making(m) = &e.value {
@@ -49,13 +58,7 @@ pub fn write(emits: &[Emit], name: Option<&str>, dir: &Path) -> Result<PathBuf, 
             Some(n) => format!("the program emits nothing named `{n}`"),
             None => "the program emits nothing to picture".to_string(),
         };
-        return Err(Diagnostic::error(CODE_NO_SUCH_EMIT, message).with_help(
-            if listed.is_empty() {
-                "add an `emit` to the program".to_string()
-            } else {
-                format!("its emits are {}", listed.join(", "))
-            },
-        ));
+        return Err(no_such_emit(message, &listed));
     };
     let path = dir.join(format!("{}.png", e.name));
     super::write(&path, &png(e)?)?;
