@@ -101,6 +101,7 @@ fn engraving(strokes: &[Vec<(f64, f64)>], depth: f64, tool: Tool) -> Toolpath {
             material: "bench".into(),
         },
         tools: vec![tool],
+        sheets: Vec::new(),
         safe_z: safe,
         blocks: vec![Block {
             phase: 1,

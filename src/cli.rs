@@ -326,6 +326,8 @@ pub struct SimRequest<'a> {
     pub tool_table_inch: bool,
     /// A tool library (`mgr tools`' files).
     pub library: Option<&'a Path>,
+    /// The unit of a library that is a `.tbl` not written by mgr (`--tools-units`).
+    pub library_units: Option<crate::toolpath::table_units::TableUnit>,
     pub reader: crate::toolpath::read::Reader,
     /// `corner`, `centre` or `X,Y`: where the program's zero is on the block.
     pub origin: &'a str,
@@ -418,12 +420,17 @@ fn sim_inner(req: &SimRequest) -> Result<Vec<Diagnostic>, Diagnostic> {
     use crate::stone::{export, read};
     use crate::toolpath::read::ReadBy;
     let table = req.tool_table.map(load).transpose()?;
+    let mut table_notes = Vec::new();
     let library: Vec<(u32, crate::toolpath::ir::Tool)> = match req.library {
-        Some(p) => crate::host::library::load(&load(p)?, true)
-            .map_err(first_error)?
-            .into_iter()
-            .map(|t| (t.tool.number.unwrap_or(0), t.tool))
-            .collect(),
+        Some(p) => {
+            let file = load(p)?;
+            let inch = library_unit(&file, req.library_units, &mut table_notes)?;
+            crate::host::library::load(&file, inch)
+                .map_err(first_error)?
+                .into_iter()
+                .map(|t| (t.tool.number.unwrap_or(0), t.tool))
+                .collect()
+        }
         None => Vec::new(),
     };
     let file = load(req.gcode)?;
@@ -536,7 +543,27 @@ fn sim_inner(req: &SimRequest) -> Result<Vec<Diagnostic>, Diagnostic> {
             out.line(&format!("  z = {:.3} mm: {:.1} mm^2", l.z, l.area));
         }
     }
-    Ok(done.warnings)
+    table_notes.extend(done.warnings);
+    Ok(table_notes)
+}
+
+/// Whether a library file's diameters are inches: a `.tbl`'s unit as it says or `given` says
+/// (`table_units`), its implausible diameters warned about in `notes`; a `.mgr`'s are
+/// lengths with their units, and this is not asked.
+fn library_unit(
+    file: &std::sync::Arc<crate::diag::SourceFile>,
+    given: Option<crate::toolpath::table_units::TableUnit>,
+    notes: &mut Vec<Diagnostic>,
+) -> Result<bool, Diagnostic> {
+    use crate::toolpath::table_units::{implausible, unit_of, TableUnit};
+    if !file.name.to_ascii_lowercase().ends_with(".tbl") {
+        return Ok(true);
+    }
+    const FLAG: &str = "--tools-units";
+    let (unit, note) = unit_of(&file.text, given, FLAG).map_err(|d| d.in_file(file))?;
+    let found = note.into_iter().chain(implausible(&file.text, unit, FLAG));
+    notes.extend(found.map(|d| d.in_file(file)));
+    Ok(unit == TableUnit::Inch)
 }
 
 /// `mgr fmt`: format files in place, or with `check` only name those that would change (exit

@@ -197,11 +197,15 @@ enum Command {
         /// The tool table's diameters are in inches (else mm).
         #[arg(long)]
         tool_table_inch: bool,
-        /// A tool library (a `.mgr` of numbered `tool(…)`s, or a `.tbl` mgr wrote, diameters in
-        /// inches): the shapes of the tools the G-code's T words name. --tool wins over it, it
-        /// over --tool-table.
+        /// A tool library (a `.mgr` of numbered `tool(…)`s, or a `.tbl`: one mgr wrote, or
+        /// another with --tools-units): the shapes of the tools the G-code's T words name.
+        /// --tool wins over it, it over --tool-table.
         #[arg(long = "tools", value_name = "FILE")]
         library: Option<PathBuf>,
+        /// The unit of a `.tbl` given to --tools, which LinuxCNC tables do not say (they are in
+        /// the machine's units). Tables mgr wrote say it themselves; any other needs it.
+        #[arg(long, value_enum, value_name = "UNIT")]
+        tools_units: Option<UnitsArg>,
         /// Which reader: `native` (fast; the words post-processors write), `linuxcnc`
         /// (LinuxCNC's interpreter `rs274`, Debian package linuxcnc-uspace: O-words,
         /// parameters, expressions, cutter compensation, all of it), `auto` (native, and
@@ -302,6 +306,12 @@ enum EmitArg {
 enum ExportArg {
     Csv,
     Json,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum UnitsArg {
+    Mm,
+    Inch,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -541,6 +551,7 @@ fn main() -> ExitCode {
                 tool_table,
                 tool_table_inch,
                 library,
+                tools_units,
                 reader,
                 origin,
                 top,
@@ -560,6 +571,10 @@ fn main() -> ExitCode {
                     tool_table: tool_table.as_deref(),
                     tool_table_inch,
                     library: library.as_deref(),
+                    library_units: tools_units.map(|u| match u {
+                        UnitsArg::Mm => mgr::toolpath::table_units::TableUnit::Mm,
+                        UnitsArg::Inch => mgr::toolpath::table_units::TableUnit::Inch,
+                    }),
                     reader: match reader {
                         ReaderArg::Auto => mgr::toolpath::read::Reader::Auto,
                         ReaderArg::Native => mgr::toolpath::read::Reader::Native,

@@ -27,6 +27,7 @@ fn job(tools: Vec<Tool>, blocks: Vec<(usize, Vec<Move>)>) -> Toolpath {
             material: "marble".into(),
         },
         tools,
+        sheets: Vec::new(),
         safe_z: 0.0,
         blocks: blocks
             .into_iter()

@@ -48,3 +48,52 @@ fn a_setup_sheet_shows_stock_tools_phases_times_and_the_toolpath() {
         "no errors on the page: {seen}"
     );
 }
+
+/// A job with the workshop's library tools: the sheet's tool table gives each tool's flutes
+/// and flute length and where its feeds came from (the library's marble feeds, the marble
+/// table), in the page and in its picture.
+#[test]
+fn a_setup_sheet_shows_the_library_tools_flutes_and_where_their_feeds_came_from() {
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("setup-sheet-library");
+    let _ = std::fs::remove_dir_all(&out);
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_mgr"))
+        .args(["run", "tests/data/workshop-job.mgr", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let sheet = out.join("workshop-job.setup.html");
+    let html = std::fs::read_to_string(&sheet).unwrap();
+    // T1: the library's 2 flutes, 20 mm flutes and marble feeds; T3 (no flutes given): its
+    // marble feed from the library, plunge and speed from the table; T2 from outside it.
+    let rows = [
+        "<tr><td>T1</td><td>flat end mill 6.000 mm</td><td>2</td><td>20.0 mm</td><td>420 mm/min</td><td>120 mm/min</td><td>12000 rpm</td><td>the library&apos;s marble feeds</td></tr>",
+        "<td>T3</td><td>V-bit 6.000 mm, 60° with tip 0.000 mm</td><td>—</td><td>12.0 mm</td><td>300 mm/min</td>",
+        "<td>feed: the library&apos;s marble feeds; plunge, spindle: mgr&apos;s marble table</td>",
+        "<tr><td>T2</td><td>flat end mill 2.000 mm</td><td>3</td>",
+        "<td>mgr&apos;s marble table</td></tr>",
+    ];
+    for row in rows {
+        assert!(html.contains(row), "{row}\n{html}");
+    }
+    if !browser::available() {
+        return;
+    }
+    let seen = browser::describe(&format!("file://{}", sheet.display()), None);
+    for want in [
+        "flutes\\tflute length\\tfeed\\tplunge\\tspindle\\tcutting data from",
+        "T1\\tflat end mill 6.000 mm\\t2\\t20.0 mm\\t420 mm/min\\t120 mm/min\\t12000 rpm\\tthe library's marble feeds",
+        "feed: the library's marble feeds; plunge, spindle: mgr's marble table",
+        "T2\\tflat end mill 2.000 mm\\t3\\t",
+    ] {
+        assert!(seen.contains(want), "the sheet shows {want}: {seen}");
+    }
+    assert!(
+        seen.contains("\"errors\":[]"),
+        "no errors on the page: {seen}"
+    );
+}

@@ -51,6 +51,7 @@ fn job(stock: Stock, tools: Vec<Tool>, blocks: Vec<Vec<Move>>) -> Toolpath {
     Toolpath {
         stock,
         tools,
+        sheets: Vec::new(),
         safe_z: SAFE,
         blocks: blocks
             .into_iter()

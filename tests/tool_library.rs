@@ -241,3 +241,125 @@ fn mgr_tools_exports_and_mgr_sim_takes_the_tools_shapes_from_a_library() {
     assert_eq!(from_tbl, by_hand);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn mgr_sim_asks_the_unit_of_a_table_mgr_did_not_write() {
+    let dir = std::env::temp_dir().join(format!("mgr-tool-units-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ngc = dir.join("slot.ngc");
+    std::fs::write(
+        &ngc,
+        "G21 G90\nT3 M6\nS10000 M3\nG0 Z5\nG0 X5 Y10\nG1 Z-1 F100\nG1 X45 F300\nG0 Z5\nM2\n",
+    )
+    .unwrap();
+    let mill = "tests/data/linuxcnc-mill_mm.tbl";
+    let sim = |extra: &[&str]| {
+        let mut args = vec![
+            "sim",
+            ngc.to_str().unwrap(),
+            "--stock",
+            "50x20x10",
+            "--resolution",
+            "0.5",
+            "--json",
+            "--tools",
+            mill,
+        ];
+        args.extend(extra);
+        mgr(&args)
+    };
+    // LinuxCNC's metric sample table says nothing of its unit: refused, the flag named.
+    let (code, _, err) = sim(&[]);
+    assert_eq!(code, 1, "{err}");
+    insta::assert_snapshot!("table-without-its-unit", err);
+    // In mm, tool 3 is the 6 mm end mill: the same stone as the tool given by hand.
+    let (code, in_mm, err) = sim(&["--tools-units", "mm"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.is_empty(), "{err}");
+    let (_, by_hand, _) = mgr(&[
+        "sim",
+        ngc.to_str().unwrap(),
+        "--stock",
+        "50x20x10",
+        "--resolution",
+        "0.5",
+        "--json",
+        "--tool",
+        "3=flat:6",
+    ]);
+    assert_eq!(in_mm, by_hand);
+    // Read in inches, its tools are 50.8 to 635 mm across: the large ones are warned about.
+    let (code, in_inch, err) = sim(&["--tools-units", "inch"]);
+    assert_eq!(code, 0, "{err}");
+    assert_ne!(in_inch, by_hand);
+    let text = std::fs::read_to_string(mill).unwrap();
+    let too_large = from_table(&text, false)
+        .unwrap()
+        .iter()
+        .filter(|t| t.tool.diameter * 25.4 > 100.0)
+        .count();
+    assert!(too_large > 0);
+    assert_eq!(
+        err.matches("mgr::tools::implausible-diameter").count(),
+        too_large,
+        "{err}"
+    );
+    assert_eq!(
+        err.matches("larger than a stone router's").count(),
+        too_large
+    );
+    let code = "mgr::tools::implausible-diameter";
+    let second = err[code.len()..]
+        .find(code)
+        .map_or(err.len(), |k| k + code.len());
+    let first = &err[..second];
+    insta::assert_snapshot!("table-read-in-the-wrong-unit", first);
+    // A table mgr wrote says its unit: no flag needed, and `mm` is overruled with a warning.
+    let (_, table, _) = mgr(&["tools", "tests/data/workshop.mgr", "--linuxcnc"]);
+    let tbl = dir.join("workshop.tbl");
+    std::fs::write(&tbl, &table).unwrap();
+    let own = |extra: &[&str]| {
+        let mut args = vec![
+            "sim",
+            ngc.to_str().unwrap(),
+            "--stock",
+            "50x20x10",
+            "--resolution",
+            "0.5",
+            "--json",
+            "--tools",
+            tbl.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        mgr(&args)
+    };
+    let (code, plain, err) = own(&[]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.is_empty(), "{err}");
+    let (code, overruled, err) = own(&["--tools-units", "mm"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(overruled, plain);
+    assert!(err.contains("mgr::tools::table-units"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_jobs_tool_table_reads_back_as_its_tools() {
+    let tp = job();
+    let table = gcode::tool_table(&tp);
+    assert!(
+        mgr::toolpath::table_units::written_by_mgr(&table),
+        "{table}"
+    );
+    let back = from_table(&table, true).unwrap();
+    let shapes: Vec<(Option<u32>, ToolKind, f64)> = back
+        .iter()
+        .map(|t| (t.tool.number, t.tool.kind, t.tool.diameter))
+        .collect();
+    let job_shapes: Vec<(Option<u32>, ToolKind, f64)> = tp
+        .tools
+        .iter()
+        .map(|t| (t.number, t.kind, t.diameter))
+        .collect();
+    assert_eq!(shapes, job_shapes);
+}

@@ -5,7 +5,7 @@
 
 use super::{materials, Given, MaterialFeeds};
 use crate::diag::Diagnostic;
-use crate::toolpath::ir::{Tool, ToolKind};
+use crate::toolpath::ir::Tool;
 use crate::toolpath::table::{self, Entry};
 
 /// A tool of a library: the tool (its `number` set), the cutting data given on it, and its
@@ -17,15 +17,7 @@ pub struct LibraryTool {
     pub feeds: Vec<MaterialFeeds>,
 }
 
-/// A number as the table writes it: the shortest text that reads back as the same number.
-fn num(x: f64) -> String {
-    format!("{x}")
-}
-
-/// An angle in degrees, rid of the last bit of the radians' rounding.
-fn degrees(radians: f64) -> String {
-    num((radians.to_degrees() * 1e9).round() / 1e9)
-}
+use table::{degrees, num};
 
 /// The `key=value` fields of one cutting data, each key after `prefix`.
 fn given_fields(prefix: &str, g: &Given, out: &mut Vec<(String, String)>) {
@@ -50,17 +42,7 @@ pub fn to_table(tools: &[LibraryTool]) -> String {
     let mut out = String::new();
     for t in sorted {
         let tool = &t.tool;
-        let mut f = vec![("diameter".to_string(), num(tool.diameter))];
-        let (kind, extra): (&str, Vec<(&str, String)>) = match tool.kind {
-            ToolKind::Flat => ("flat", vec![]),
-            ToolKind::Ball => ("ball", vec![]),
-            ToolKind::V { angle, tip } => ("v", vec![("angle", degrees(angle)), ("tip", num(tip))]),
-            ToolKind::Bull { corner } => ("bull", vec![("corner", num(corner))]),
-            ToolKind::Drill { point } => ("drill", vec![("point", degrees(point))]),
-        };
-        f.push(("kind".into(), kind.into()));
-        f.extend(extra.into_iter().map(|(k, v)| (k.to_string(), v)));
-        f.push(("flute".into(), num(tool.flute_length)));
+        let mut f = table::shape_fields(tool);
         if let Some(n) = t.given.flutes {
             f.push(("flutes".into(), n.to_string()));
         }
@@ -69,9 +51,13 @@ pub fn to_table(tools: &[LibraryTool]) -> String {
             given_fields(&format!("{}.", m.material), &m.given, &mut f);
         }
         let n = tool.number.unwrap_or(0);
-        // Plain ASCII in the comment, as G-code comments have it.
-        let comment = tool.describe().replace('°', "deg");
-        out.push_str(&table::line(n, tool.diameter, true, &comment, &f));
+        out.push_str(&table::line(
+            n,
+            tool.diameter,
+            true,
+            &table::comment_of(tool),
+            &f,
+        ));
     }
     out
 }

@@ -196,8 +196,18 @@ fn deepest(tp: &Toolpath, phase: u32) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Tool `i`'s flutes, when the program or its library gave them, and where its cutting data
+/// came from.
+fn sheet_of(tp: &Toolpath, i: usize) -> (Option<u32>, String) {
+    match tp.sheet(i) {
+        Some(t) => (t.flutes, t.cutting_data.clone()),
+        None => (None, "the G-code".to_string()),
+    }
+}
+
 /// The setup sheet: what a workshop prints for the operator — the stock and where its zero is,
-/// the machine and the time, the tools by number with their feeds, the phases in cut order
+/// the machine and the time, the tools by number with their flutes and feeds and where the
+/// feeds came from, the phases in cut order
 /// with tool, depth, rules and time, and the toolpath picture (`NAME.svg`, written beside it).
 pub fn html(tp: &Toolpath, m: &Machine, name: &str) -> String {
     let est = estimate(tp, m);
@@ -242,17 +252,20 @@ pub fn html(tp: &Toolpath, m: &Machine, name: &str) -> String {
         duration(est.rapid),
         duration(est.changes)
     );
-    s.push_str("</table>\n</section>\n<section id=\"tools\">\n<h2>Tools</h2>\n<table>\n<tr><th>T</th><th>tool</th><th>flute length</th><th>feed</th><th>plunge</th><th>spindle</th></tr>\n");
+    s.push_str("</table>\n</section>\n<section id=\"tools\">\n<h2>Tools</h2>\n<table>\n<tr><th>T</th><th>tool</th><th>flutes</th><th>flute length</th><th>feed</th><th>plunge</th><th>spindle</th><th>cutting data from</th></tr>\n");
     for (i, t) in tp.tools.iter().enumerate() {
+        let (flutes, from) = sheet_of(tp, i);
+        let flutes = flutes.map_or("—".to_string(), |n| n.to_string());
         let _ = writeln!(
             s,
-            "<tr><td>T{}</td><td>{}</td><td>{:.1} mm</td><td>{:.0} mm/min</td><td>{:.0} mm/min</td><td>{:.0} rpm</td></tr>",
+            "<tr><td>T{}</td><td>{}</td><td>{flutes}</td><td>{:.1} mm</td><td>{:.0} mm/min</td><td>{:.0} mm/min</td><td>{:.0} rpm</td><td>{}</td></tr>",
             tp.tool_number(i),
             esc(&t.describe()),
             t.flute_length,
             t.feed,
             t.plunge,
-            t.spindle
+            t.spindle,
+            esc(&from)
         );
     }
     s.push_str("</table>\n</section>\n<section id=\"phases\">\n<h2>Phases in cut order</h2>\n<table>\n<tr><th>phase</th><th>name</th><th>tool</th><th>deepest</th><th>what it cuts</th><th>moves</th><th>time</th></tr>\n");
@@ -306,13 +319,17 @@ pub fn lines(tp: &Toolpath, m: &Machine, name: &str) -> Vec<String> {
         "Tools".to_string(),
     ];
     for (i, t) in tp.tools.iter().enumerate() {
+        let (flutes, from) = sheet_of(tp, i);
+        let flutes = flutes.map_or("flutes not given".to_string(), |n| format!("{n} flutes"));
         out.push(format!(
-            "T{}  {}, feed {:.0} mm/min, plunge {:.0} mm/min, {:.0} rpm",
+            "T{}  {}, {flutes}, flute length {:.1} mm",
             tp.tool_number(i),
             t.describe(),
-            t.feed,
-            t.plunge,
-            t.spindle
+            t.flute_length,
+        ));
+        out.push(format!(
+            "    feed {:.0} mm/min, plunge {:.0} mm/min, {:.0} rpm; from {from}",
+            t.feed, t.plunge, t.spindle
         ));
     }
     out.push(String::new());

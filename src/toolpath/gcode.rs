@@ -301,7 +301,8 @@ pub fn tool_table(tp: &Toolpath) -> String {
 }
 
 /// A LinuxCNC tool table of the tools, by their numbers (a library's, else from 1 in order);
-/// a number listed twice (one tool at two feeds) is written once.
+/// a number listed twice (one tool at two feeds) is written once. Each line carries the
+/// tool's shape in `[mgr …]` fields, so `mgr sim --tools` reads the table back as these tools.
 pub fn tool_table_of(tools: &[super::ir::Tool]) -> String {
     let mut out = String::new();
     let mut seen = Vec::new();
@@ -311,7 +312,13 @@ pub fn tool_table_of(tools: &[super::ir::Tool]) -> String {
             continue;
         }
         seen.push(n);
-        let _ = writeln!(out, "T{n} P{n} D{:.6} ;{}", t.diameter / 25.4, t.describe(),);
+        out.push_str(&super::table::line(
+            n,
+            t.diameter,
+            true,
+            &super::table::comment_of(t),
+            &super::table::shape_fields(t),
+        ));
     }
     out
 }

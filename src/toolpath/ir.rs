@@ -239,6 +239,19 @@ pub struct Toolpath {
     /// Height of every rapid move across the work.
     pub safe_z: f64,
     pub blocks: Vec<Block>,
+    /// What the setup sheet tells of each tool besides its shape and feeds, parallel to
+    /// `tools`: empty for a toolpath that was not planned from a program (G-code read back).
+    pub sheets: Vec<ToolSheet>,
+}
+
+/// What a job's setup sheet says of one of its tools: its flutes, when the program or its
+/// library gave them, and where each of its feeds and its speed came from.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ToolSheet {
+    pub flutes: Option<u32>,
+    /// E.g. "the library's marble feeds" or "feed: the program; plunge, spindle: mgr's
+    /// marble table".
+    pub cutting_data: String,
 }
 
 impl Toolpath {
@@ -267,6 +280,11 @@ impl Toolpath {
         match &self.stock {
             Stock::Block { depth, .. } => *depth,
         }
+    }
+
+    /// What the setup sheet says of tool `index`, when the job was planned from a program.
+    pub fn sheet(&self, index: usize) -> Option<&ToolSheet> {
+        self.sheets.get(index)
     }
 
     /// The number tool `index` has in the G-code (`T`), the tool table and the setup sheet.

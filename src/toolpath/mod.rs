@@ -8,4 +8,5 @@ pub mod ir;
 pub mod read;
 pub mod rotary;
 pub mod table;
+pub mod table_units;
 pub mod time;

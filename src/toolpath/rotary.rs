@@ -499,6 +499,7 @@ pub fn development(tp: &RotaryToolpath) -> super::ir::Toolpath {
             material: format!("the development of a {}", tp.column.describe()),
         },
         tools: tp.tools.clone(),
+        sheets: Vec::new(),
         safe_z: tp.safe_z - r,
         blocks: tp
             .blocks

@@ -226,6 +226,40 @@ pub fn line(
     s
 }
 
+/// A number as the table writes it: the shortest text that reads back as the same number.
+pub fn num(x: f64) -> String {
+    format!("{x}")
+}
+
+/// An angle in degrees, rid of the last bit of the radians' rounding.
+pub fn degrees(radians: f64) -> String {
+    num((radians.to_degrees() * 1e9).round() / 1e9)
+}
+
+/// The `[mgr …]` fields of a tool's shape: its exact diameter in mm (which marks the table as
+/// mgr's, in inches: `table_units`), kind, the kind's angle, tip, corner or point, and flute
+/// length. [`tool_of`] reads them back.
+pub fn shape_fields(tool: &super::ir::Tool) -> Vec<(String, String)> {
+    use super::ir::ToolKind;
+    let mut f = vec![("diameter".to_string(), num(tool.diameter))];
+    let (kind, extra): (&str, Vec<(&str, String)>) = match tool.kind {
+        ToolKind::Flat => ("flat", vec![]),
+        ToolKind::Ball => ("ball", vec![]),
+        ToolKind::V { angle, tip } => ("v", vec![("angle", degrees(angle)), ("tip", num(tip))]),
+        ToolKind::Bull { corner } => ("bull", vec![("corner", num(corner))]),
+        ToolKind::Drill { point } => ("drill", vec![("point", degrees(point))]),
+    };
+    f.push(("kind".into(), kind.into()));
+    f.extend(extra.into_iter().map(|(k, v)| (k.to_string(), v)));
+    f.push(("flute".into(), num(tool.flute_length)));
+    f
+}
+
+/// A tool's description as a table's comment: plain ASCII, as G-code comments have it.
+pub fn comment_of(tool: &super::ir::Tool) -> String {
+    tool.describe().replace('°', "deg")
+}
+
 /// The field `key` of an entry as a number, when it is there.
 pub fn field(e: &Entry, key: &str) -> Result<Option<f64>, String> {
     match e.fields.iter().find(|(k, _, _)| k == key) {

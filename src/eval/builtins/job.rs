@@ -14,7 +14,7 @@ use crate::eval::value::{Number, Value};
 use crate::making::carve::{self, Cut, Entry};
 use crate::making::materials::Material;
 use crate::making::{materials, Given, Making, Operation};
-use crate::toolpath::ir::{Block, Stock, Tool, ToolKind, Toolpath};
+use crate::toolpath::ir::{Block, Stock, Tool, ToolKind, ToolSheet, Toolpath};
 
 /// `phase(number, name, operations)`: operations with one tool, numbered as the thesis numbers
 /// the phases of a carving. `operations` may be a function of the stone as the earlier phases
@@ -97,6 +97,8 @@ struct JobSoFar {
     tools: Vec<Tool>,
     /// The call of the first operation that used each tool, for diagnostics about the tools.
     first_use: Vec<Option<crate::diag::Span>>,
+    /// What the setup sheet says of each tool, parallel to `tools`.
+    sheets: Vec<ToolSheet>,
     blocks: Vec<Block>,
     at: DVec2,
     stone: Option<crate::stone::Stone>,
@@ -135,6 +137,7 @@ pub(super) fn carve_job(i: &mut Interp, a: &Args) -> R {
     let mut job = JobSoFar {
         tools: Vec::new(),
         first_use: Vec::new(),
+        sheets: Vec::new(),
         blocks: Vec::new(),
         at: DVec2::ZERO,
         stone: None,
@@ -174,6 +177,8 @@ pub(super) fn carve_job(i: &mut Interp, a: &Args) -> R {
             None => {
                 job.tools.push(tool.clone());
                 job.first_use.push(ops.first().and_then(|o| o.at));
+                job.sheets
+                    .extend(ops.first().map(|o| tool_sheet(o, set.material)));
                 job.tools.len() - 1
             }
         };
@@ -201,6 +206,7 @@ pub(super) fn carve_job(i: &mut Interp, a: &Args) -> R {
         tools: job.tools,
         safe_z: set.safe,
         blocks: job.blocks,
+        sheets: job.sheets,
     };
     let machine = machine_arg(a)?;
     check_machine(i, a, &toolpath, &machine);
@@ -422,6 +428,46 @@ fn settle(o: &Operation, material: Option<&Material>) -> Result<(Tool, Cut), Dia
         ));
     }
     Ok((tool, cut))
+}
+
+/// What the setup sheet says of an operation's tool: the flutes the program or the library
+/// gave, and where its feed, plunge and spindle speed came from, in the order `settle` takes
+/// them: the program, the library's feeds for the material, the material table, mgr's defaults.
+fn tool_sheet(o: &Operation, material: Option<&Material>) -> ToolSheet {
+    let library = material.map_or(Given::default(), |m| {
+        crate::making::feeds_for(&o.feeds, m.name)
+    });
+    let source = |program: Option<f64>, lib: Option<f64>| match (program, lib, material) {
+        (Some(_), _, _) => "the program".to_string(),
+        (None, Some(_), Some(m)) => format!("the library's {} feeds", m.name),
+        (None, None, Some(m)) => format!("mgr's {} table", m.name),
+        _ => "mgr's defaults".to_string(),
+    };
+    let parts = [
+        ("feed", source(o.given.feed, library.feed)),
+        ("plunge", source(o.given.plunge, library.plunge)),
+        ("spindle", source(o.given.spindle, library.spindle)),
+    ];
+    // One source for all three is said once; else each source with what it gave.
+    let mut groups: Vec<(Vec<&str>, &str)> = Vec::new();
+    for (what, from) in &parts {
+        match groups.iter_mut().find(|(_, f)| f == from) {
+            Some((whats, _)) => whats.push(what),
+            None => groups.push((vec![what], from)),
+        }
+    }
+    let cutting_data = match groups.as_slice() {
+        [(_, from)] => from.to_string(),
+        _ => groups
+            .iter()
+            .map(|(whats, from)| format!("{}: {from}", whats.join(", ")))
+            .collect::<Vec<_>>()
+            .join("; "),
+    };
+    ToolSheet {
+        flutes: o.given.or(library).flutes,
+        cutting_data,
+    }
 }
 
 /// The ramp of an entry the program asks for on a stone of no known material.

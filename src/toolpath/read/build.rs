@@ -422,6 +422,7 @@ impl Builder {
                 tools,
                 safe_z,
                 blocks,
+                sheets: Vec::new(),
             },
             lines,
         }
