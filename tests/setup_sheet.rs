@@ -73,7 +73,7 @@ fn a_setup_sheet_shows_the_library_tools_flutes_and_where_their_feeds_came_from(
     let rows = [
         "<tr><td>T1</td><td>flat end mill 6.000 mm</td><td>2</td><td>20.0 mm</td><td>420 mm/min</td><td>120 mm/min</td><td>12000 rpm</td><td>the library&apos;s marble feeds</td></tr>",
         "<td>T3</td><td>V-bit 6.000 mm, 60° with tip 0.000 mm</td><td>—</td><td>12.0 mm</td><td>300 mm/min</td>",
-        "<td>feed: the library&apos;s marble feeds; plunge, spindle: mgr&apos;s marble table</td>",
+        "<td>the library&apos;s marble feeds for the feed, mgr&apos;s marble table for the plunge and spindle</td>",
         "<tr><td>T2</td><td>flat end mill 2.000 mm</td><td>3</td>",
         "<td>mgr&apos;s marble table</td></tr>",
     ];
@@ -87,7 +87,7 @@ fn a_setup_sheet_shows_the_library_tools_flutes_and_where_their_feeds_came_from(
     for want in [
         "flutes\\tflute length\\tfeed\\tplunge\\tspindle\\tcutting data from",
         "T1\\tflat end mill 6.000 mm\\t2\\t20.0 mm\\t420 mm/min\\t120 mm/min\\t12000 rpm\\tthe library's marble feeds",
-        "feed: the library's marble feeds; plunge, spindle: mgr's marble table",
+        "the library's marble feeds for the feed, mgr's marble table for the plunge and spindle",
         "T2\\tflat end mill 2.000 mm\\t3\\t",
     ] {
         assert!(seen.contains(want), "the sheet shows {want}: {seen}");

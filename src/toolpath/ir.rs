@@ -249,8 +249,8 @@ pub struct Toolpath {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ToolSheet {
     pub flutes: Option<u32>,
-    /// E.g. "the library's marble feeds" or "feed: the program; plunge, spindle: mgr's
-    /// marble table".
+    /// E.g. "the library's marble feeds", or "the program for the feed, mgr's marble table
+    /// for the plunge and spindle".
     pub cutting_data: String,
 }
 

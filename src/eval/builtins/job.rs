@@ -448,7 +448,8 @@ fn tool_sheet(o: &Operation, material: Option<&Material>) -> ToolSheet {
         ("plunge", source(o.given.plunge, library.plunge)),
         ("spindle", source(o.given.spindle, library.spindle)),
     ];
-    // One source for all three is said once; else each source with what it gave.
+    // One source for all three is said once; else each source with what it gave ("the
+    // library's marble feeds for the feed, mgr's marble table for the plunge and spindle").
     let mut groups: Vec<(Vec<&str>, &str)> = Vec::new();
     for (what, from) in &parts {
         match groups.iter_mut().find(|(_, f)| f == from) {
@@ -460,9 +461,9 @@ fn tool_sheet(o: &Operation, material: Option<&Material>) -> ToolSheet {
         [(_, from)] => from.to_string(),
         _ => groups
             .iter()
-            .map(|(whats, from)| format!("{}: {from}", whats.join(", ")))
+            .map(|(whats, from)| format!("{from} for the {}", whats.join(" and ")))
             .collect::<Vec<_>>()
-            .join("; "),
+            .join(", "),
     };
     ToolSheet {
         flutes: o.given.or(library).flutes,
