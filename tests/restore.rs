@@ -338,6 +338,23 @@ fn a_noisy_v_grid_comes_back() {
     assert!((g.radius - 20.0).abs() <= 0.25, "radius {}", g.radius);
 }
 
+/// A height map from another program may name no material of mgr's table (`mgr sim` writes
+/// "unnamed material"): the restored block has none, and its program still runs.
+#[test]
+fn a_surface_of_no_known_material_is_restored_on_a_plain_block() {
+    let (_, job) = original(V_GRID);
+    let mut seen = carved(&job, 0.5);
+    seen.material = "unnamed material".into();
+    let r = mgr::eval::restored::restore(seen, "a test surface", MEMORY).expect("restores");
+    assert!(
+        r.program
+            .contains("let stone = block(100mm, 100mm, 10mm)\n"),
+        "{}",
+        r.program
+    );
+    assert!(r.program.contains("\"unnamed material\""), "{}", r.program);
+}
+
 /// Carving rule 9 (§4.3, §5.1): a triangle and a line across it engraved at m = 2.5 mm on both
 /// sides with a 2 mm flat end mill; the inner passes meet short of the corners, the outer ones
 /// turn round them.

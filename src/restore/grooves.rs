@@ -235,9 +235,7 @@ pub fn centres(stone: &Stone, hm: &HeightMap, z: f64, widest: f64) -> Vec<Centre
             }
         }
     }
-    acc.into_iter()
-        .map(|(c, _)| super::refine::refit(hm, c, z))
-        .collect()
+    acc.into_iter().map(|(c, _)| c).collect()
 }
 
 /// The carrier's parameters on the map: a line clipped to it, a circle whole.

@@ -141,11 +141,12 @@ pub fn restore(
             .max(5.0 * noise)
             .max(0.1 * d)
             .min(0.45 * (d - next));
-        found.push((
-            d,
-            grooves::centres(&stone, &seen, -(d - delta), 30.0),
-            tol_d,
-        ));
+        let z = -(d - delta);
+        let centres = grooves::centres(&stone, &seen, z, 30.0)
+            .into_iter()
+            .map(|c| refine::refit(&seen, c, z))
+            .collect();
+        found.push((d, centres, tol_d));
     }
     drop(stone);
     let first_pieces = |d: f64, cs: &[grooves::Centre], tol_d: f64, overrun: f64| -> Vec<Piece> {

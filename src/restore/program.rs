@@ -83,14 +83,24 @@ pub fn write(source: &str, stock: (f64, f64, f64, &str), groups: &[Group], res: 
     let mut s = String::new();
     let _ = writeln!(s, "// Restored by `mgr restore` from {source}.");
     s.push_str("// Each phase is one level of the stone and one tool; its layout is the grooves' centre lines,\n// and the lines between two passes at a distance m (carving rule 9).\n\n");
-    let _ = writeln!(
-        s,
-        "let stone = block({}mm, {}mm, {}mm, \"{}\")",
-        num(stock.0),
-        num(stock.1),
-        num(stock.2),
-        stock.3.replace(['"', '\\'], "")
-    );
+    let size = format!("{}mm, {}mm, {}mm", num(stock.0), num(stock.1), num(stock.2));
+    match crate::making::materials::find(stock.3) {
+        Some(_) => {
+            let name = stock.3.replace(['"', '\\'], "");
+            let _ = writeln!(s, "let stone = block({size}, \"{name}\")");
+        }
+        None => {
+            // A surface from another program may name no material mgr knows (`mgr sim` writes
+            // "unnamed material"): the block is left without one, so the job takes mgr's
+            // default feeds, and the program says so.
+            let _ = writeln!(
+                s,
+                "// The surface names no material of mgr's table ({:?}): name one to take its feeds.",
+                stock.3.replace(['\n', '\r'], " ")
+            );
+            let _ = writeln!(s, "let stone = block({size})");
+        }
+    }
     let mut phases = Vec::new();
     let mut layouts = Vec::new();
     for g in groups {

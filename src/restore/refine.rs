@@ -68,7 +68,7 @@ fn middles(hm: &HeightMap, c: &Centre, z: f64) -> Vec<(DVec2, f64)> {
     for k in 0..=n {
         let t = t0 + k as f64 * step;
         let q = c.carrier.at(t);
-        if !(hm.z_at(q) < z) {
+        if hm.z_at(q).partial_cmp(&z) != Some(std::cmp::Ordering::Less) {
             continue;
         }
         let nrm = c.carrier.normal(t);
