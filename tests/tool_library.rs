@@ -253,7 +253,8 @@ fn mgr_sim_asks_the_unit_of_a_table_mgr_did_not_write() {
     )
     .unwrap();
     let mill = "tests/data/linuxcnc-mill_mm.tbl";
-    let sim = |extra: &[&str]| {
+    // The slot simulated with its tool taken from `tools` (a table, or `--tool N=...`).
+    let sim_with = |tools: &[&str], extra: &[&str]| {
         let mut args = vec![
             "sim",
             ngc.to_str().unwrap(),
@@ -262,12 +263,12 @@ fn mgr_sim_asks_the_unit_of_a_table_mgr_did_not_write() {
             "--resolution",
             "0.5",
             "--json",
-            "--tools",
-            mill,
         ];
+        args.extend(tools);
         args.extend(extra);
         mgr(&args)
     };
+    let sim = |extra: &[&str]| sim_with(&["--tools", mill], extra);
     // LinuxCNC's metric sample table says nothing of its unit: refused, the flag named.
     let (code, _, err) = sim(&[]);
     assert_eq!(code, 1, "{err}");
@@ -276,17 +277,7 @@ fn mgr_sim_asks_the_unit_of_a_table_mgr_did_not_write() {
     let (code, in_mm, err) = sim(&["--tools-units", "mm"]);
     assert_eq!(code, 0, "{err}");
     assert!(err.is_empty(), "{err}");
-    let (_, by_hand, _) = mgr(&[
-        "sim",
-        ngc.to_str().unwrap(),
-        "--stock",
-        "50x20x10",
-        "--resolution",
-        "0.5",
-        "--json",
-        "--tool",
-        "3=flat:6",
-    ]);
+    let (_, by_hand, _) = sim_with(&["--tool", "3=flat:6"], &[]);
     assert_eq!(in_mm, by_hand);
     // Read in inches, its tools are 50.8 to 635 mm across: the large ones are warned about.
     let (code, in_inch, err) = sim(&["--tools-units", "inch"]);
@@ -318,21 +309,7 @@ fn mgr_sim_asks_the_unit_of_a_table_mgr_did_not_write() {
     let (_, table, _) = mgr(&["tools", "tests/data/workshop.mgr", "--linuxcnc"]);
     let tbl = dir.join("workshop.tbl");
     std::fs::write(&tbl, &table).unwrap();
-    let own = |extra: &[&str]| {
-        let mut args = vec![
-            "sim",
-            ngc.to_str().unwrap(),
-            "--stock",
-            "50x20x10",
-            "--resolution",
-            "0.5",
-            "--json",
-            "--tools",
-            tbl.to_str().unwrap(),
-        ];
-        args.extend(extra);
-        mgr(&args)
-    };
+    let own = |extra: &[&str]| sim_with(&["--tools", tbl.to_str().unwrap()], extra);
     let (code, plain, err) = own(&[]);
     assert_eq!(code, 0, "{err}");
     assert!(err.is_empty(), "{err}");
