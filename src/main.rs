@@ -274,12 +274,14 @@ enum Command {
     /// and the G-code that remakes it.
     Restore {
         /// The surface: a height map `.npy` (with its `.json` beside it, as `mgr sim
-        /// --heightmap` writes; NaN where missing) or a binary `.stl` of a flat stone.
+        /// --heightmap` writes; NaN where missing), a float TIFF DEM `.tif` (a scan's
+        /// absolute heights; its GeoTIFF pixel scale in mm, GDAL no-data missing) or a binary
+        /// `.stl` of a flat stone.
         surface: PathBuf,
         /// The folder to write into (created if missing).
         #[arg(long, short, default_value = "restored")]
         out: PathBuf,
-        /// Column width for an STL, in mm.
+        /// Column width for an STL, or a TIFF without a pixel scale, in mm.
         #[arg(long, default_value_t = 0.2, allow_hyphen_values = true, value_parser = positive_mm)]
         resolution: f64,
     },

@@ -750,3 +750,80 @@ fn the_restore_builtin_reports_bad_surfaces() {
         "mgr::eval::type-mismatch",
     );
 }
+
+/// A one-band float TIFF of a height map as a scanner would give it: absolute heights (the top
+/// at `top`), the first row the top edge, the column width in the GeoTIFF pixel scale.
+fn dem(hm: &HeightMap, top: f32) -> Vec<u8> {
+    use tiff::encoder::{colortype::Gray32Float, TiffEncoder};
+    let mut rows: Vec<f32> = Vec::with_capacity(hm.z.len());
+    for iy in (0..hm.ny).rev() {
+        rows.extend(hm.z[iy * hm.nx..(iy + 1) * hm.nx].iter().map(|z| z + top));
+    }
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    let mut enc = TiffEncoder::new(&mut bytes).expect("an encoder");
+    let mut image = enc
+        .new_image::<Gray32Float>(hm.nx as u32, hm.ny as u32)
+        .expect("an image");
+    image
+        .encoder()
+        .write_tag(
+            tiff::tags::Tag::ModelPixelScaleTag,
+            &[hm.res, hm.res, 0.0][..],
+        )
+        .expect("the pixel scale");
+    image.write_data(&rows).expect("the rows");
+    bytes.into_inner()
+}
+
+/// A DEM from a scan: absolute heights, a missing blob (NaN), rows from the top edge; read with
+/// its own pixel scale (the resolution asked for differs) and restored as the `.npy` would be.
+#[test]
+fn a_float_tiff_dem_is_restored_as_its_height_map() {
+    let (_, job) = original(V_GRID);
+    let clean = carved(&job, 0.5);
+    let mut seen = clean.clone();
+    blob(DVec2::new(70.0, 35.0), 0.1)(&mut seen);
+    let dir = scratch("dem");
+    let path = dir.join("scan.tif");
+    std::fs::write(&path, dem(&seen, 112.5)).expect("the DEM is written");
+    let read = mgr::restore::input::read(&path, 0.2).expect("the DEM reads");
+    assert_eq!((read.nx, read.ny, read.res), (seen.nx, seen.ny, 0.5));
+    for (a, b) in read.z.iter().zip(&seen.z) {
+        assert!(
+            a.is_nan() == b.is_nan() && (a.is_nan() || (a - b).abs() < 1e-4),
+            "{a} {b}"
+        );
+    }
+    let r = mgr::eval::restored::restore(read, "a DEM", MEMORY).expect("restores");
+    assert_tools(&job, &r);
+    assert!(
+        r.program.contains("let stone = block(100mm, 100mm,"),
+        "{}",
+        r.program
+    );
+    let rms = rms_against(&clean, &remade(&r));
+    assert!(rms <= 0.5, "RMS {rms} mm");
+}
+
+#[test]
+fn tiffs_that_are_no_dem_are_diagnostics() {
+    use tiff::encoder::{colortype::Gray8, TiffEncoder};
+    let mut gray = std::io::Cursor::new(Vec::new());
+    TiffEncoder::new(&mut gray)
+        .and_then(|mut e| e.write_image::<Gray8>(4, 4, &[0u8; 16]))
+        .expect("an 8-bit TIFF");
+    let gray = gray.into_inner();
+    let (_, job) = original(V_GRID);
+    let good = dem(&carved(&job, 1.0), 0.0);
+    let cases: &[(&str, &[u8])] = &[
+        ("tiff-not", b"II*\0 not a tiff at all"),
+        ("tiff-short", &good[..good.len() / 2]),
+        ("tiff-gray8", &gray),
+    ];
+    for (name, bytes) in cases {
+        assert_diagnostic(
+            restore_file(name, "scan.tif", bytes, None),
+            "mgr::restore::input",
+        );
+    }
+}

@@ -1,5 +1,6 @@
-//! The surface to restore: a height map (`.npy` with the `.json` sidecar `mgr sim` writes) or
-//! the binary STL of a carved flat stone, rasterised onto columns. Missing parts are NaN.
+//! The surface to restore: a height map (`.npy` with the `.json` sidecar `mgr sim` writes, or a
+//! float TIFF DEM: `tiff`) or the binary STL of a carved flat stone, rasterised onto columns.
+//! Missing parts are NaN.
 
 use std::path::Path;
 
@@ -27,7 +28,7 @@ pub struct HeightMap {
 
 fn bad(what: String) -> Diagnostic {
     Diagnostic::error("mgr::restore::input", what).with_help(
-        "give a height map (.npy with its .json, as `mgr sim --heightmap` writes) or a binary STL",
+        "give a height map (.npy with its .json, as `mgr sim --heightmap` writes), a float TIFF DEM or a binary STL",
     )
 }
 
@@ -145,7 +146,8 @@ impl HeightMap {
     }
 }
 
-/// Read a surface: `.npy` (with its `.json` beside it) or `.stl` (rasterised at `res`).
+/// Read a surface: `.npy` (with its `.json` beside it), `.tif` (its pixel scale, else `res`) or
+/// `.stl` (rasterised at `res`).
 pub fn read(path: &Path, res: f64) -> Result<HeightMap, Diagnostic> {
     let bytes =
         std::fs::read(path).map_err(|e| bad(format!("cannot read `{}`: {e}", path.display())))?;
@@ -166,8 +168,19 @@ pub fn read(path: &Path, res: f64) -> Result<HeightMap, Diagnostic> {
             from_npy(&bytes, &json)
         }
         "stl" => from_stl(&bytes, res),
+        "tif" | "tiff" => {
+            let d = super::tiff::from_tiff(&bytes, res)?;
+            Ok(HeightMap {
+                nx: d.nx,
+                ny: d.ny,
+                res: d.res,
+                thickness: d.thickness,
+                material: "stone".into(),
+                z: d.z,
+            })
+        }
         _ => Err(bad(format!(
-            "`{}` is neither a .npy height map nor an .stl mesh",
+            "`{}` is neither a .npy height map, a float TIFF DEM nor an .stl mesh",
             path.display()
         ))),
     }

@@ -1,8 +1,8 @@
 //! Restoration: from a carved surface back to its making, and the job that remakes it.
 //!
 //! The passes, in order (each its own file):
-//! 1. `input`: the surface as a height map (an `.npy` with its sidecar, or an STL rasterised);
-//!    missing parts are NaN.
+//! 1. `input`: the surface as a height map (an `.npy` with its sidecar, a float TIFF DEM read by
+//!    `tiff`, or an STL rasterised); missing parts are NaN.
 //! 2. `levels`: the noise, and the depths of the groove bottoms (the lowest points, clustered).
 //! 3. `grooves`: per level, a section just above its bottom; the grooves' walls in it paired
 //!    into centre carriers (`refine`: each line refitted to the groove's middles along it), and
@@ -35,6 +35,7 @@ pub mod program;
 pub mod refine;
 pub mod report;
 pub mod symmetry;
+pub mod tiff;
 pub mod tools;
 
 use glam::DVec2;

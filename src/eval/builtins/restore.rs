@@ -55,7 +55,7 @@ fn surface(it: &Interp, a: &Args, res: f64) -> Result<(HeightMap, String), Diagn
                 ),
             )
             .with_help(
-                "give a `.npy` height map (with its `.json`), an `.stl`, or `simulate(job)`",
+                "give a `.npy` height map (with its `.json`), a float `.tif` DEM, an `.stl`, or `simulate(job)`",
             )),
         None => Err(a.error(0, TYPE, "a surface is needed")),
     }
@@ -137,5 +137,5 @@ fn restore(it: &mut Interp, a: &Args) -> R {
 
 #[rustfmt::skip]
 pub static BUILTINS: &[Builtin] = &[
-    Builtin { name: "restore", params: &[req("surface", Ty::Any), opt("missing", Ty::Any), opt("resolution", Ty::Length)], variadic: false, ret: Ty::List, doc: "a carved surface back to its making: `[layout, tools, job, depths, distances, deviation, found]` — the layout (lines engraved on and at a distance), the tools, depths and distances m one per phase, the job that remakes the stone, the remade stone's `[RMS, max]` deviation from the surface, and the stone as found (missing parts cut away); `surface` a height map (`.npy` with its `.json`, or an `.stl` read at `resolution`) or a carved stone, `missing` a region of it that is broken off", run: restore },
+    Builtin { name: "restore", params: &[req("surface", Ty::Any), opt("missing", Ty::Any), opt("resolution", Ty::Length)], variadic: false, ret: Ty::List, doc: "a carved surface back to its making: `[layout, tools, job, depths, distances, deviation, found]` — the layout (lines engraved on and at a distance), the tools, depths and distances m one per phase, the job that remakes the stone, the remade stone's `[RMS, max]` deviation from the surface, and the stone as found (missing parts cut away); `surface` a height map (`.npy` with its `.json`, a float TIFF DEM, or an `.stl` read at `resolution`) or a carved stone, `missing` a region of it that is broken off", run: restore },
 ];
