@@ -722,6 +722,13 @@ fn restore_inner(surface: &Path, out: &Path, res: f64) -> Result<(), Diagnostic>
         "restore-residual.png",
         &restore::report::residual_png(&r.seen, &r.remade, scale)?,
     )?;
+    // Where parts are missing: the G-code that completes the stone as found.
+    if let Some(tp) = restore::complete::completion(&r.job, &r.seen, 1.0) {
+        use crate::toolpath::gcode::{self, Dialect};
+        for (suffix, text) in gcode::write(&tp, Dialect::LinuxCnc) {
+            write(&format!("completion{suffix}.ngc"), text.as_bytes())?;
+        }
+    }
     // The program's own emits: the layout's pictures and the job's G-code.
     let file = SourceFile::new("restored.mgr", r.program.clone());
     let outcome = eval::run_source(&file, Loader::default());

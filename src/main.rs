@@ -271,7 +271,8 @@ enum Command {
     /// Restore a carved stone's making from its surface: levels, grooves and their tools,
     /// depths, the layout (on a circular grid when one fits, completed by its symmetry where
     /// parts are missing), the cut order; writes `restored.mgr`, a report, a residual picture
-    /// and the G-code that remakes it.
+    /// and the G-code that remakes it, and where parts are missing `completion.ngc`: the moves
+    /// that carve them on the stone as found.
     Restore {
         /// The surface: a height map `.npy` (with its `.json` beside it, as `mgr sim
         /// --heightmap` writes; NaN where missing), a float TIFF DEM `.tif` (a scan's

@@ -827,3 +827,52 @@ fn tiffs_that_are_no_dem_are_diagnostics() {
         );
     }
 }
+
+/// The completion of a broken stone: on the stone as found with a new piece where it broke
+/// (the missing columns uncut), the completion's moves alone carve it to the original; it
+/// makes fewer moves than the whole job and leaves the kept stone as it was.
+#[test]
+fn the_completion_carves_only_the_broken_part_back() {
+    let (_, job) = original(V_GRID);
+    let clean = carved(&job, 0.25);
+    let mut seen = clean.clone();
+    blob(DVec2::new(70.0, 35.0), 0.1)(&mut seen);
+    let r = mgr::eval::restored::restore(seen.clone(), "a test surface", MEMORY).expect("restores");
+    let done = mgr::restore::complete::completion(&r.job, &r.seen, 1.0).expect("a completion");
+    let moves = |tp: &Toolpath| tp.blocks.iter().map(|b| b.moves.len()).sum::<usize>();
+    // The grid's circles are whole arcs: those that reach the blob are kept whole.
+    assert!(
+        moves(&done) < moves(&r.job),
+        "{} of {} moves",
+        moves(&done),
+        moves(&r.job)
+    );
+    let mut patched = seen.clone();
+    for z in patched.z.iter_mut().filter(|z| z.is_nan()) {
+        *z = 0.0;
+    }
+    let mut stone = patched.to_stone(MEMORY).expect("a stone");
+    simulate(&mut stone, &done, &SimOptions::quiet()).expect("the completion simulates");
+    let after = HeightMap::of_stone(&stone, "MDF");
+    assert!(
+        rms_against(&clean, &after.z) <= 0.25,
+        "RMS {}",
+        rms_against(&clean, &after.z)
+    );
+    // The kept stone is not cut again where the completion does not reach.
+    let (mut kept, mut moved) = (0, 0);
+    for i in 0..seen.z.len() {
+        if seen.z[i].is_finite() {
+            kept += 1;
+            if (after.z[i] - seen.z[i]).abs() > 0.3 {
+                moved += 1;
+            }
+        }
+    }
+    assert!(
+        moved * 100 <= kept,
+        "{moved} of {kept} kept columns cut again"
+    );
+    // Nothing missing, nothing to complete.
+    assert!(mgr::restore::complete::completion(&r.job, &clean, 1.0).is_none());
+}

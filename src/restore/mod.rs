@@ -19,10 +19,12 @@
 //!    and deepest and widest first.
 //! 8. `program`: the `.mgr` program; it is run and simulated (the simulator in the loop), each
 //!    phase's depth corrected by what its bottom misses, and run again.
-//! 9. `report`: RMS and maximum deviation, per phase, and the residual picture.
+//! 9. `report`: RMS and maximum deviation, per phase, and the residual picture; `complete`: the
+//!    job's moves that reach the missing parts, to complete the stone as found.
 //!
 //! Tolerances are in columns of the map: what the surface can tell.
 
+pub mod complete;
 pub mod ends;
 pub mod grid;
 pub mod grooves;
