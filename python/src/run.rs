@@ -101,7 +101,7 @@ pub fn value_to_py(py: Python<'_>, v: &Value) -> PyResult<Py<PyAny>> {
         Value::Derivation(d) => d
             .shapes()
             .into_iter()
-            .map(|s| Py::new(py, Shape { inner: s }))
+            .map(|d| value_to_py(py, &d.value()))
             .collect::<PyResult<Vec<_>>>()?
             .into_pyobject(py)?
             .into_any()
