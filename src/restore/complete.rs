@@ -19,9 +19,16 @@ pub fn completion(job: &Toolpath, seen: &HeightMap, margin: f64) -> Option<Toolp
     }
     let mut blocks = Vec::new();
     let mut at = DVec3::new(0.0, 0.0, job.safe_z);
+    // One mask per tool: a job's blocks mostly share a few.
+    let mut masks: Vec<(usize, Vec<bool>)> = Vec::new();
     for b in &job.blocks {
-        let radius = job.tools.get(b.tool).map_or(0.0, |t| 0.5 * t.diameter);
-        let near = grown(seen, radius + margin);
+        if !masks.iter().any(|(t, _)| *t == b.tool) {
+            let radius = job.tools.get(b.tool).map_or(0.0, |t| 0.5 * t.diameter);
+            masks.push((b.tool, grown(seen, radius + margin)));
+        }
+        let Some((_, near)) = masks.iter().find(|(t, _)| *t == b.tool) else {
+            continue;
+        };
         let reaches = |p: DVec3| {
             seen.column_at(p.truncate())
                 .is_some_and(|(ix, iy)| near[seen.index(ix, iy)])
@@ -72,51 +79,35 @@ pub fn completion(job: &Toolpath, seen: &HeightMap, margin: f64) -> Option<Toolp
 fn grown(seen: &HeightMap, reach: f64) -> Vec<bool> {
     let k = (reach / seen.res).ceil() as usize;
     let (nx, ny) = (seen.nx, seen.ny);
-    let missing: Vec<bool> = seen.z.iter().map(|z| z.is_nan()).collect();
-    // Separable: along rows, then along columns.
-    let mut rows = vec![false; nx * ny];
+    let mut mask: Vec<bool> = seen.z.iter().map(|z| z.is_nan()).collect();
+    // Separable: every row, then every column.
     for iy in 0..ny {
-        let mut last: Option<usize> = None;
-        for ix in 0..nx {
-            if missing[iy * nx + ix] {
-                last = Some(ix);
-            }
-            if last.is_some_and(|l| ix - l <= k) {
-                rows[iy * nx + ix] = true;
-            }
-        }
-        let mut next: Option<usize> = None;
-        for ix in (0..nx).rev() {
-            if missing[iy * nx + ix] {
-                next = Some(ix);
-            }
-            if next.is_some_and(|n| n - ix <= k) {
-                rows[iy * nx + ix] = true;
-            }
-        }
+        dilate(&mut mask, iy * nx, 1, nx, k);
     }
-    let mut out = vec![false; nx * ny];
     for ix in 0..nx {
-        let mut last: Option<usize> = None;
-        for iy in 0..ny {
-            if rows[iy * nx + ix] {
-                last = Some(iy);
-            }
-            if last.is_some_and(|l| iy - l <= k) {
-                out[iy * nx + ix] = true;
-            }
-        }
-        let mut next: Option<usize> = None;
-        for iy in (0..ny).rev() {
-            if rows[iy * nx + ix] {
-                next = Some(iy);
-            }
-            if next.is_some_and(|n| n - iy <= k) {
-                out[iy * nx + ix] = true;
-            }
-        }
+        dilate(&mut mask, ix, nx, ny, k);
     }
-    out
+    mask
+}
+
+/// Grow the set cells of the line of `n` cells from `start`, `stride` apart, by `k` each way.
+fn dilate(mask: &mut [bool], start: usize, stride: usize, n: usize, k: usize) {
+    let line: Vec<bool> = (0..n).map(|i| mask[start + i * stride]).collect();
+    let (mut last, mut next) = (None::<usize>, vec![None::<usize>; n]);
+    for i in (0..n).rev() {
+        next[i] = if line[i] {
+            Some(i)
+        } else {
+            next.get(i + 1).copied().flatten()
+        };
+    }
+    for i in 0..n {
+        if line[i] {
+            last = Some(i);
+        }
+        let near = last.is_some_and(|l| i - l <= k) || next[i].is_some_and(|x| x - i <= k);
+        mask[start + i * stride] = near;
+    }
 }
 
 #[cfg(test)]

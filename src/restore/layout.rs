@@ -41,7 +41,7 @@ pub fn add_piece(pieces: &mut Vec<Piece>, pc: Piece, tol: f64) {
 }
 
 /// The range of `pc` in the parameters of `carrier` (the same carrier within a tolerance).
-fn range_on(carrier: &Carrier, pc: &Piece) -> (f64, f64) {
+pub(super) fn range_on(carrier: &Carrier, pc: &Piece) -> (f64, f64) {
     match (*carrier, pc.carrier) {
         (Carrier::Line { .. }, Carrier::Line { .. }) => {
             let (a, b) = (

@@ -147,7 +147,7 @@ fn pair(
             if m < near || m > far {
                 return None;
             }
-            let (u, v) = line_range(&a.carrier, b);
+            let (u, v) = super::layout::range_on(&a.carrier, b);
             let (lo, hi) = (a.lo.max(u), a.hi.min(v));
             if hi - lo < 2.0 * m.max(tol) {
                 return None;
@@ -193,15 +193,6 @@ fn pair(
     }
 }
 
-/// The range of line piece `b` in the parameters of the parallel line `carrier`.
-fn line_range(carrier: &Carrier, b: &Piece) -> (f64, f64) {
-    let (u, v) = (
-        carrier.param(b.carrier.at(b.lo)),
-        carrier.param(b.carrier.at(b.hi)),
-    );
-    (u.min(v), u.max(v))
-}
-
 /// Whether most of the known surface along `carrier` from `lo` to `hi` is the uncut top.
 fn uncut_along(hm: &HeightMap, carrier: &Carrier, lo: f64, hi: f64) -> bool {
     let step = hm.res / carrier.speed();
@@ -222,7 +213,7 @@ fn uncut_along(hm: &HeightMap, carrier: &Carrier, lo: f64, hi: f64) -> bool {
 /// The range of `more`, a piece on the same carrier as `line`, in `line`'s parameters.
 fn range_on(line: &Carrier, more: &Piece) -> (f64, f64) {
     match line {
-        Carrier::Line { .. } => line_range(line, more),
+        Carrier::Line { .. } => super::layout::range_on(line, more),
         Carrier::Circle { .. } => (more.lo, more.hi),
     }
 }
