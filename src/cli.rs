@@ -723,7 +723,7 @@ fn restore_inner(surface: &Path, out: &Path, res: f64) -> Result<(), Diagnostic>
         &restore::report::residual_png(&r.seen, &r.remade, scale)?,
     )?;
     // Where parts are missing: the G-code that completes the stone as found.
-    if let Some(tp) = restore::complete::completion(&r.job, &r.seen, 1.0) {
+    if let Some(tp) = restore::complete::completion(&r.job, &r.seen, restore::complete::MARGIN) {
         use crate::toolpath::gcode::{self, Dialect};
         for (suffix, text) in gcode::write(&tp, Dialect::LinuxCnc) {
             write(&format!("completion{suffix}.ngc"), text.as_bytes())?;

@@ -876,3 +876,126 @@ fn the_completion_carves_only_the_broken_part_back() {
     // Nothing missing, nothing to complete.
     assert!(mgr::restore::complete::completion(&r.job, &clean, 1.0).is_none());
 }
+
+/// The simulator in the loop: a restoration whose tool size or distance m is put off by several
+/// columns is brought back by fitting against the simulated stone, and the remade stone comes
+/// closer; a fit started from the right values changes nothing that matters.
+fn retuned(
+    src: &str,
+    res: f64,
+    spoil: impl Fn(&mut mgr::restore::Group),
+) -> (
+    Restoration,
+    Vec<mgr::restore::Group>,
+    mgr::restore::tune::Tuned,
+) {
+    let (_, job) = original(src);
+    let seen = carved(&job, res);
+    let r = mgr::eval::restored::restore(seen, "a test surface", MEMORY).expect("restores");
+    let mut groups = r.groups.clone();
+    for g in &mut groups {
+        spoil(g);
+    }
+    let ctx = mgr::restore::tune::Context {
+        seen: &r.seen,
+        source: "a test surface",
+        stock: (
+            r.seen.width(),
+            r.seen.depth(),
+            r.seen.thickness,
+            r.seen.material.as_str(),
+        ),
+        noise: r.noise,
+        memory: MEMORY,
+        job_of: &mgr::eval::restored::job_of,
+    };
+    let tuned = mgr::restore::tune::tune(&ctx, &mut groups).expect("the fit runs");
+    (r, groups, tuned)
+}
+
+fn final_rms(r: &Restoration, t: &mgr::restore::tune::Tuned) -> f64 {
+    let known = r.seen.z.iter().filter(|z| z.is_finite()).count();
+    (t.made.sse / known as f64).sqrt()
+}
+
+#[test]
+fn the_fit_brings_a_flat_mills_diameter_back() {
+    let (r, groups, t) = retuned(FLAT_SQUARES, 0.25, |g| {
+        if let ToolFit::Flat { diameter } = &mut g.tool {
+            *diameter += 1.0;
+        }
+    });
+    let (ToolFit::Flat { diameter: was }, ToolFit::Flat { diameter: now }) =
+        (r.groups[0].tool, groups[0].tool)
+    else {
+        panic!("a flat mill: {:?}", groups[0].tool);
+    };
+    assert!(
+        (now - was).abs() <= 0.25,
+        "{was} mm read, {now} mm after the fit"
+    );
+    assert!(
+        t.first_rms > 2.0 * final_rms(&r, &t),
+        "{} → {}",
+        t.first_rms,
+        final_rms(&r, &t)
+    );
+    assert!(final_rms(&r, &t) <= r.deviation.rms + 1e-3);
+    assert!(t
+        .changes
+        .iter()
+        .any(|c| c.param == mgr::restore::tune::Param::Diameter));
+}
+
+#[test]
+fn the_fit_brings_a_v_bits_angle_back() {
+    let (r, groups, t) = retuned(V_GRID, 0.25, |g| {
+        if let ToolFit::V { angle } = &mut g.tool {
+            *angle += 8f64.to_radians();
+        }
+    });
+    let (ToolFit::V { angle: was }, ToolFit::V { angle: now }) = (r.groups[0].tool, groups[0].tool)
+    else {
+        panic!("a V-bit: {:?}", groups[0].tool);
+    };
+    assert!(
+        (now - was).abs().to_degrees() <= 2.0,
+        "{}° read, {}° after the fit",
+        was.to_degrees(),
+        now.to_degrees()
+    );
+    assert!(
+        t.first_rms > 2.0 * final_rms(&r, &t),
+        "{} → {}",
+        t.first_rms,
+        final_rms(&r, &t)
+    );
+}
+
+#[test]
+fn the_fit_brings_the_distance_m_back() {
+    let (r, groups, t) = retuned(AT_DISTANCE, 0.25, |g| g.distance += 0.75);
+    assert!(
+        (groups[0].distance - 2.5).abs() <= 0.25,
+        "m {} after the fit",
+        groups[0].distance
+    );
+    assert!(
+        t.first_rms > 2.0 * final_rms(&r, &t),
+        "{} → {}",
+        t.first_rms,
+        final_rms(&r, &t)
+    );
+}
+
+#[test]
+fn the_fit_from_the_right_values_keeps_them() {
+    let (r, groups, t) = retuned(FLAT_SQUARES, 0.25, |_| {});
+    let (ToolFit::Flat { diameter: was }, ToolFit::Flat { diameter: now }) =
+        (r.groups[0].tool, groups[0].tool)
+    else {
+        panic!("a flat mill");
+    };
+    assert!((now - was).abs() <= 0.25);
+    assert!(final_rms(&r, &t) <= t.first_rms);
+}

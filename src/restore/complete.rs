@@ -4,12 +4,17 @@
 //! good by a new piece, what is left to cut is where the job reaches the missing columns: any
 //! other move of the same making runs where the stone is already carved and cuts air. So the
 //! completion is the job's cutting moves that pass within the tool's radius (and a margin) of a
-//! missing column, each run of them entered from and left to the safe height.
+//! missing column, straight ones cut back to their stretches that do, each run of them entered
+//! from and left to the safe height.
 
 use glam::DVec3;
 
 use super::input::HeightMap;
 use crate::toolpath::ir::{Block, Move, Toolpath};
+
+/// How far beyond a tool's reach of a missing column its moves are kept (mm): the new piece is
+/// set in by hand, so its joint is cut over.
+pub const MARGIN: f64 = 1.0;
 
 /// The completion of `job` over the missing columns of `seen`, `margin` mm beyond the tool's
 /// reach; `None` when nothing is missing or no move reaches it.
@@ -24,7 +29,8 @@ pub fn completion(job: &Toolpath, seen: &HeightMap, margin: f64) -> Option<Toolp
     for b in &job.blocks {
         if !masks.iter().any(|(t, _)| *t == b.tool) {
             let radius = job.tools.get(b.tool).map_or(0.0, |t| 0.5 * t.diameter);
-            masks.push((b.tool, grown(seen, radius + margin)));
+            let missing = seen.z.iter().map(|z| z.is_nan()).collect();
+            masks.push((b.tool, super::mask::grown(seen, missing, radius + margin)));
         }
         let Some((_, near)) = masks.iter().find(|(t, _)| *t == b.tool) else {
             continue;
@@ -33,33 +39,49 @@ pub fn completion(job: &Toolpath, seen: &HeightMap, margin: f64) -> Option<Toolp
             seen.column_at(p.truncate())
                 .is_some_and(|(ix, iy)| near[seen.index(ix, iy)])
         };
-        let mut moves = Vec::new();
-        let mut open = false;
+        let mut pen = Pen {
+            moves: Vec::new(),
+            open: false,
+            safe_z: job.safe_z,
+        };
+        let step = 0.5 * seen.res;
         for m in &b.moves {
             let from = at;
             at = m.end();
             let cuts = !matches!(m, Move::Rapid(_)) && (from.z < 0.0 || at.z < 0.0);
-            let step = 0.5 * seen.res;
-            let keep = cuts
-                && m.points_from(from, |p| (p.length() / step).ceil() as usize)
-                    .into_iter()
-                    .any(reaches);
-            if keep && !open {
-                // Over the run's start at the safe height, then down to it.
-                moves.push(Move::Rapid(DVec3::new(from.x, from.y, job.safe_z)));
-                moves.push(Move::Linear(from));
-                open = true;
+            let kept = match m {
+                _ if !cuts => Vec::new(),
+                // A straight move is cut back to the stretches that reach the missing part.
+                Move::Linear(to) => stretches(from, *to, step, &reaches),
+                _ => {
+                    let near = m
+                        .points_from(from, |p| (p.length() / step).ceil() as usize)
+                        .into_iter()
+                        .any(reaches);
+                    if near {
+                        vec![(0.0, 1.0)]
+                    } else {
+                        Vec::new()
+                    }
+                }
+            };
+            for &(s, e) in &kept {
+                let (a, b) = (from.lerp(at, s), from.lerp(at, e));
+                if !(pen.open && s == 0.0) {
+                    pen.lift(from);
+                    pen.enter(a);
+                }
+                pen.moves.push(if (s, e) == (0.0, 1.0) { *m } else { Move::Linear(b) });
+                if e < 1.0 {
+                    pen.lift(b);
+                }
             }
-            if keep {
-                moves.push(*m);
-            } else if open {
-                moves.push(Move::Rapid(DVec3::new(from.x, from.y, job.safe_z)));
-                open = false;
+            if kept.is_empty() {
+                pen.lift(from);
             }
         }
-        if open {
-            moves.push(Move::Rapid(DVec3::new(at.x, at.y, job.safe_z)));
-        }
+        pen.lift(at);
+        let moves = pen.moves;
         if !moves.is_empty() {
             blocks.push(Block {
                 moves,
@@ -74,60 +96,45 @@ pub fn completion(job: &Toolpath, seen: &HeightMap, margin: f64) -> Option<Toolp
     })
 }
 
-/// The columns within `reach` of a missing one (a square about each: a little more than the
-/// disc, which errs on the side of cutting).
-fn grown(seen: &HeightMap, reach: f64) -> Vec<bool> {
-    let k = (reach / seen.res).ceil() as usize;
-    let (nx, ny) = (seen.nx, seen.ny);
-    let mut mask: Vec<bool> = seen.z.iter().map(|z| z.is_nan()).collect();
-    // Separable: every row, then every column.
-    for iy in 0..ny {
-        dilate(&mut mask, iy * nx, 1, nx, k);
-    }
-    for ix in 0..nx {
-        dilate(&mut mask, ix, nx, ny, k);
-    }
-    mask
+/// The completion's moves as they are written: each run entered from the safe height and left
+/// to it.
+struct Pen {
+    moves: Vec<Move>,
+    open: bool,
+    safe_z: f64,
 }
 
-/// Grow the set cells of the line of `n` cells from `start`, `stride` apart, by `k` each way.
-fn dilate(mask: &mut [bool], start: usize, stride: usize, n: usize, k: usize) {
-    let line: Vec<bool> = (0..n).map(|i| mask[start + i * stride]).collect();
-    let (mut last, mut next) = (None::<usize>, vec![None::<usize>; n]);
-    for i in (0..n).rev() {
-        next[i] = if line[i] {
-            Some(i)
-        } else {
-            next.get(i + 1).copied().flatten()
-        };
+impl Pen {
+    /// Over `p` at the safe height, then down to it.
+    fn enter(&mut self, p: DVec3) {
+        self.moves.push(Move::Rapid(DVec3::new(p.x, p.y, self.safe_z)));
+        self.moves.push(Move::Linear(p));
+        self.open = true;
     }
-    for i in 0..n {
-        if line[i] {
-            last = Some(i);
+
+    /// Up from `p` to the safe height, if a run is open.
+    fn lift(&mut self, p: DVec3) {
+        if self.open {
+            self.moves.push(Move::Rapid(DVec3::new(p.x, p.y, self.safe_z)));
+            self.open = false;
         }
-        let near = last.is_some_and(|l| i - l <= k) || next[i].is_some_and(|x| x - i <= k);
-        mask[start + i * stride] = near;
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_missing_column_grows_by_its_reach() {
-        let mut z = vec![0.0f32; 100];
-        z[55] = f32::NAN;
-        let hm = HeightMap {
-            nx: 10,
-            ny: 10,
-            res: 1.0,
-            thickness: 10.0,
-            material: "mdf".into(),
-            z,
-        };
-        let g = grown(&hm, 2.0);
-        assert_eq!(g.iter().filter(|b| **b).count(), 25);
-        assert!(g[33] && g[77] && !g[32] && !g[88]);
+/// The stretches of the straight move `a`→`b` (as fractions of it) with a point within reach,
+/// sampled `step` apart: each sample's reach keeps the steps on both sides of it.
+fn stretches(a: DVec3, b: DVec3, step: f64, reaches: &dyn Fn(DVec3) -> bool) -> Vec<(f64, f64)> {
+    let n = ((b - a).truncate().length() / step).ceil().clamp(1.0, 1e7) as usize;
+    let near: Vec<bool> = (0..=n).map(|k| reaches(a.lerp(b, k as f64 / n as f64))).collect();
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for k in 0..n {
+        if near[k] || near[k + 1] {
+            let (s, e) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
+            match out.last_mut() {
+                Some(last) if last.1 == s => last.1 = e,
+                _ => out.push((s, e)),
+            }
+        }
     }
+    out
 }

@@ -17,8 +17,8 @@
 //! 7. `order`: the phases, from which groups' grooves cross which and whose floor runs through
 //!    (the surface cannot tell more: removal commutes); the rest free, by fewest tool changes
 //!    and deepest and widest first.
-//! 8. `program`: the `.mgr` program; it is run and simulated (the simulator in the loop), each
-//!    phase's depth corrected by what its bottom misses, and run again.
+//! 8. `program`: the `.mgr` program; `tune` runs and simulates it (the simulator in the loop)
+//!    and fits each phase's depth, tool size and distance m to what the remade stone misses.
 //! 9. `report`: RMS and maximum deviation, per phase, and the residual picture; `complete`: the
 //!    job's moves that reach the missing parts, to complete the stone as found.
 //!
@@ -31,6 +31,7 @@ pub mod grooves;
 pub mod input;
 pub mod layout;
 pub mod levels;
+pub mod mask;
 pub mod order;
 pub mod passes;
 pub mod program;
@@ -39,6 +40,7 @@ pub mod report;
 pub mod symmetry;
 pub mod tiff;
 pub mod tools;
+pub mod tune;
 
 use glam::DVec2;
 
@@ -80,8 +82,10 @@ pub struct Restoration {
     pub remade: Vec<f32>,
     pub deviation: Deviation,
     pub per_phase: Vec<(u32, Deviation)>,
+    /// The simulations the fit ran, the first program's RMS deviation, and what it changed.
     pub simulations: usize,
-    pub corrections: Vec<f64>,
+    pub first_rms: f64,
+    pub changes: Vec<tune::Change>,
     /// The cut order's evidence, by index into `groups`.
     pub order: order::Evidence,
 }
@@ -272,51 +276,23 @@ pub fn restore(
         seen.thickness,
         seen.material.as_str(),
     );
-    // The simulator in the loop: each phase's depth corrected by what its bottom misses.
-    let mut simulations = 0;
-    let mut corrections = vec![0.0; groups.len()];
-    let mut program = program::write(source, stock, &groups, res);
-    let (mut job, mut remade, mut phase_of) = remake(&program, &seen, memory, job_of)?;
-    simulations += 1;
-    let mut changed = false;
-    for (g, corr) in groups.iter_mut().zip(corrections.iter_mut()) {
-        let (mut s, mut n) = (0.0, 0usize);
-        for (i, &z) in seen.z.iter().enumerate() {
-            if z.is_finite()
-                && phase_of[i] == g.number
-                && ((-remade[i] as f64) - g.depth).abs() < 0.05
-                // Where the seen floor is near it too: not where a width error cuts the top.
-                && ((z - remade[i]) as f64).abs() < (0.25f64).max(5.0 * noise)
-            {
-                s += (-z as f64) - (-remade[i] as f64);
-                n += 1;
-            }
-        }
-        if n > 20 {
-            let c = s / n as f64;
-            if c.abs() > 0.005 {
-                g.depth += c;
-                *corr = c;
-                changed = true;
-            }
-        }
-    }
-    if changed {
-        // Kept only when the remade stone comes closer.
-        let rms = |r: &[f32]| report::deviations(&seen, r, &phase_of, &[]).0.rms;
-        let before = rms(&remade);
-        let text = program::write(source, stock, &groups, res);
-        let (j2, r2, p2) = remake(&text, &seen, memory, job_of)?;
-        simulations += 1;
-        if rms(&r2) < before {
-            (program, job, remade, phase_of) = (text, j2, r2, p2);
-        } else {
-            for (g, c) in groups.iter_mut().zip(corrections.iter_mut()) {
-                g.depth -= *c;
-                *c = 0.0;
-            }
-        }
-    }
+    // The simulator in the loop: depths, tool sizes and distances fitted to the surface.
+    let ctx = tune::Context {
+        seen: &seen,
+        source,
+        stock,
+        noise,
+        memory,
+        job_of,
+    };
+    let tuned = tune::tune(&ctx, &mut groups)?;
+    let tune::Made {
+        program,
+        job,
+        remade,
+        phase_of,
+        ..
+    } = tuned.made;
     let phases: Vec<u32> = groups.iter().map(|g| g.number).collect();
     let (deviation, per_phase) = report::deviations(&seen, &remade, &phase_of, &phases);
     Ok(Restoration {
@@ -330,8 +306,9 @@ pub fn restore(
         remade,
         deviation,
         per_phase,
-        simulations,
-        corrections,
+        simulations: tuned.simulations,
+        first_rms: tuned.first_rms,
+        changes: tuned.changes,
         order: evidence,
     })
 }

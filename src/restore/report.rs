@@ -182,14 +182,18 @@ pub fn text(r: &super::Restoration) -> String {
     s.push_str(&super::order::report(&r.groups, &r.order, hm.res));
     let _ = writeln!(
         s,
-        "refinement: {} simulation(s), depths corrected by {}",
+        "refinement: {} simulation(s), RMS {:.4} mm before the fit{}",
         r.simulations,
-        r.corrections
-            .iter()
-            .map(|c| format!("{c:+.3}"))
-            .collect::<Vec<_>>()
-            .join(", ")
+        r.first_rms,
+        if r.changes.is_empty() {
+            "; nothing changed"
+        } else {
+            ""
+        }
     );
+    for c in &r.changes {
+        let _ = writeln!(s, "  {}", c.describe());
+    }
     let _ = writeln!(s, "deviation: {}", r.deviation.line());
     for (p, d) in &r.per_phase {
         if *p == 0 {

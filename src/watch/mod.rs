@@ -68,10 +68,13 @@ pub fn watch(o: &Options) -> ExitCode {
                 }
             }
         }
-        let state = run.once(o);
+        let (state, summary) = run.once(o);
+        // The page's state first, then the line saying the run is done: whoever reads the
+        // line (a person, a test) finds the page already showing it.
         if let Some(s) = &server {
             s.publish(state);
         }
+        eprintln!("{summary}");
         eprintln!("watching {} file(s) for changes", files.len());
         loop {
             match rx.recv() {
@@ -119,8 +122,9 @@ struct Run {
 }
 
 impl Run {
-    /// Run the program once, write its outputs, and say what the page should show.
-    fn once(&mut self, o: &Options) -> State {
+    /// Run the program once, write its outputs, and say what the page should show and the
+    /// line that sums the run up.
+    fn once(&mut self, o: &Options) -> (State, String) {
         self.version += 1;
         let mut state = State {
             version: self.version,
@@ -138,7 +142,7 @@ impl Run {
         report(&diags, o.color);
         state.diagnostics = diags.iter().map(Diagnostic::render_plain).collect();
         let errors = diags.iter().filter(|d| d.is_error()).count();
-        eprintln!(
+        let summary = format!(
             "run {}: {}",
             self.version,
             if errors > 0 {
@@ -147,7 +151,7 @@ impl Run {
                 format!("{} picture(s) changed", state.changed.len())
             }
         );
-        state
+        (state, summary)
     }
 
     /// The diagnostics and the pictures that changed, or the diagnostics of a failed run.

@@ -62,10 +62,11 @@ fn surface(it: &Interp, a: &Args, res: f64) -> Result<(HeightMap, String), Diagn
 }
 
 /// `restore(surface, missing, resolution)`: `[layout, tools, job, depths, distances, deviation,
-/// found]` — the layout as one shape, the tools and the depths and distances m one per phase,
-/// the job that remakes the stone, the remade stone's `[RMS, max]` deviation from the surface,
-/// and the stone as it was found (its missing parts cut away, to be drawn); `missing` (a
-/// region) marks a broken part as unknown before restoring.
+/// found, completion]` — the layout as one shape, the tools and the depths and distances m one
+/// per phase, the job that remakes the stone, the remade stone's `[RMS, max]` deviation from
+/// the surface, the stone as it was found (its missing parts cut away, to be drawn), and the
+/// job that completes it (`none` when nothing is missing); `missing` (a region) marks a broken
+/// part as unknown before restoring.
 fn restore(it: &mut Interp, a: &Args) -> R {
     let res_slot = a.slot("resolution");
     let res = if a.has(res_slot) {
@@ -123,6 +124,16 @@ fn restore(it: &mut Interp, a: &Args) -> R {
     let depths = r.groups.iter().map(|g| length(g.depth)).collect();
     let distances = r.groups.iter().map(|g| length(g.distance)).collect();
     let deviation = vec![length(r.deviation.rms), length(r.deviation.max)];
+    // What is left to cut on the stone as found, its broken part made good: `none` when
+    // nothing is missing (as `mgr restore` writes completion.ngc).
+    let completion = match crate::restore::complete::completion(
+        &r.job,
+        &r.seen,
+        crate::restore::complete::MARGIN,
+    ) {
+        Some(tp) => Value::Making(Rc::new(Making::Job(tp, Box::default()))),
+        None => Value::None,
+    };
     let machine = Box::default();
     Ok(Value::list(vec![
         Value::shape(r.layout()),
@@ -132,10 +143,11 @@ fn restore(it: &mut Interp, a: &Args) -> R {
         Value::list(distances),
         Value::list(deviation),
         Value::Making(Rc::new(Making::Carved(found))),
+        completion,
     ]))
 }
 
 #[rustfmt::skip]
 pub static BUILTINS: &[Builtin] = &[
-    Builtin { name: "restore", params: &[req("surface", Ty::Any), opt("missing", Ty::Any), opt("resolution", Ty::Length)], variadic: false, ret: Ty::List, doc: "a carved surface back to its making: `[layout, tools, job, depths, distances, deviation, found]` — the layout (lines engraved on and at a distance), the tools, depths and distances m one per phase, the job that remakes the stone, the remade stone's `[RMS, max]` deviation from the surface, and the stone as found (missing parts cut away); `surface` a height map (`.npy` with its `.json`, a float TIFF DEM, or an `.stl` read at `resolution`) or a carved stone, `missing` a region of it that is broken off", run: restore },
+    Builtin { name: "restore", params: &[req("surface", Ty::Any), opt("missing", Ty::Any), opt("resolution", Ty::Length)], variadic: false, ret: Ty::List, doc: "a carved surface back to its making: `[layout, tools, job, depths, distances, deviation, found, completion]` — the layout (lines engraved on and at a distance), the tools, depths and distances m one per phase, the job that remakes the stone, the remade stone's `[RMS, max]` deviation from the surface, the stone as found (missing parts cut away), and the job that completes it where parts are missing (`none` when none is); `surface` a height map (`.npy` with its `.json`, a float TIFF DEM, or an `.stl` read at `resolution`) or a carved stone, `missing` a region of it that is broken off", run: restore },
 ];
