@@ -2,7 +2,7 @@
 //! each must load as an image with the size it declares. A malformed SVG (bad XML, a bad
 //! attribute value, NaN in a path) fails to load in a browser even where our own reader is lenient.
 
-mod common;
+use crate::common;
 
 use common::browser;
 

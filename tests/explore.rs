@@ -1,7 +1,7 @@
 //! Parameters, metrics and sweeps: `param`/`metric` in programs, `mgr run --set`, and
 //! `mgr explore` (its database, resume, exports, contact sheet and page).
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

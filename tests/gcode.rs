@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-mod common;
+use crate::common;
 
 use glam::DVec3;
 use mgr::diag::SourceFile;

@@ -534,7 +534,7 @@ fn stock_specs_read_and_bad_ones_say_why() {
 // ---------------------------------------------------------------------------------------------
 // Other programs' G-code: LinuxCNC's samples through both readers, post-processors' styles.
 
-mod common;
+use crate::common;
 
 use mgr::stone::{sim, Stone};
 use mgr::toolpath::read::{read_with, ReadBy, Reader, Tools};

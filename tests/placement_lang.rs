@@ -6,7 +6,7 @@
 
 use std::f64::consts::PI;
 
-mod common;
+use crate::common;
 
 use common::program::{numbers, ok, run};
 use mgr::eval::Value;

@@ -4,7 +4,7 @@
 //! within 2°) and its layout (every point of each within the tolerance of the other). Bad
 //! surfaces are diagnostics with a code and exit status 1.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::TAU;
 
@@ -146,14 +146,15 @@ fn one_way(a: &Shape, b: &Shape) -> f64 {
 /// The restored tools against the job's: kind exact, diameter within a column, angle within 2°.
 fn assert_tools(job: &Toolpath, r: &Restoration) {
     let res = r.seen.res;
+    // The tools the job's blocks use (a job cut down to some phases keeps its whole table).
+    let used: Vec<_> = (0..job.tools.len())
+        .filter(|i| job.blocks.iter().any(|b| b.tool == *i))
+        .map(|i| job.tools[i].clone())
+        .collect();
     let mut found: Vec<ToolFit> = r.groups.iter().map(|g| g.tool).collect();
     found.dedup();
-    assert_eq!(
-        found.len(),
-        job.tools.len(),
-        "one tool per original: {found:?}"
-    );
-    for t in &job.tools {
+    assert_eq!(found.len(), used.len(), "one tool per original: {found:?}");
+    for t in &used {
         let hit = found.iter().any(|f| match (t.kind, *f) {
             (ToolKind::Flat, ToolFit::Flat { diameter }) => (diameter - t.diameter).abs() <= res,
             (ToolKind::Ball, ToolFit::Ball { radius }) => (2.0 * radius - t.diameter).abs() <= res,
@@ -998,4 +999,130 @@ fn the_fit_from_the_right_values_keeps_them() {
     };
     assert!((now - was).abs() <= 0.25);
     assert!(final_rms(&r, &t) <= t.first_rms);
+}
+
+/// An example's emits: its job named `job` (only the blocks of phase `phase` when given) and
+/// its layout named `layout`, the file run from `examples/` so that its `use` is found.
+fn example(file: &str, job: &str, layout: &str, phase: Option<u32>) -> (Shape, Toolpath) {
+    let (shape, tp) = example_emits(file, job, Some(layout), phase);
+    (shape.unwrap_or_else(|| panic!("{file} emits {layout}")), tp)
+}
+
+fn example_emits(
+    file: &str,
+    job: &str,
+    layout: Option<&str>,
+    phase: Option<u32>,
+) -> (Option<Shape>, Toolpath) {
+    let path = format!("examples/{file}");
+    let text = std::fs::read_to_string(&path).expect("the example is readable");
+    let out = mgr::eval::run_source(
+        &mgr::diag::SourceFile::new(path.clone(), text),
+        mgr::eval::Loader::default(),
+    );
+    assert!(!out.has_errors(), "{path} runs");
+    let mut found = (None, None);
+    for e in &out.emits {
+        match &e.value {
+            Value::Shape(s) if Some(&e.name[..]) == layout => found.0 = Some(Shape::clone(s)),
+            Value::Making(m) if e.name == job => {
+                if let Making::Job(tp, _) = m.as_ref() {
+                    let mut tp = tp.clone();
+                    if let Some(p) = phase {
+                        tp.blocks.retain(|b| b.phase == p);
+                    }
+                    found.1 = Some(tp);
+                }
+            }
+            _ => {}
+        }
+    }
+    (
+        found.0,
+        found.1.unwrap_or_else(|| panic!("{path} emits {job}")),
+    )
+}
+
+/// The issue's round trip on a CNC example: its surface restored (clean, or damaged), the
+/// remade stone within the resolution of the undamaged one, the tools the job's, the layout
+/// the drawn one both ways within `tol`.
+fn example_round_trip(
+    (layout, job): &(Shape, Toolpath),
+    res: f64,
+    tol: f64,
+    damage: impl Fn(&mut HeightMap),
+) -> Restoration {
+    let clean = carved(job, res);
+    let mut seen = clean.clone();
+    damage(&mut seen);
+    let r = mgr::eval::restored::restore(seen, "an example", MEMORY).expect("restores");
+    let report = mgr::restore::report::text(&r);
+    let rms = rms_against(&clean, &remade(&r));
+    assert!(rms <= res, "RMS {rms} mm\n{report}{}", r.program);
+    assert_tools(job, &r);
+    let back = r.layout();
+    let (to, from) = (one_way(layout, &back), one_way(&back, layout));
+    assert!(
+        to <= tol,
+        "a drawn line is {to} mm from the restored layout\n{report}"
+    );
+    assert!(
+        from <= tol,
+        "a restored line is {from} mm off the drawing\n{report}"
+    );
+    r
+}
+
+#[test]
+fn the_v_grid_example_comes_back_clean_and_noisy() {
+    let ex = example("cnc-v-grid.mgr", "cnc-v-grid", "cnc-v-grid-layout", None);
+    example_round_trip(&ex, 0.25, 0.5, |_| {});
+    example_round_trip(&ex, 0.25, 0.5, noise(0.05));
+}
+
+#[test]
+#[ignore = "fails today: with a fifth missing the example's 5 mm deep grid is remade at RMS 0.67 mm"]
+fn the_v_grid_example_with_a_fifth_missing_comes_back() {
+    let ex = example("cnc-v-grid.mgr", "cnc-v-grid", "cnc-v-grid-layout", None);
+    let r = example_round_trip(&ex, 0.25, 0.5, blob(DVec2::new(70.0, 35.0), 0.2));
+    assert_eq!(r.symmetry.map(|s| s.n), Some(6));
+}
+
+#[test]
+#[ignore = "fails today: a line of the workshop's layout near (105, 155) is read up to 2.9 mm off"]
+fn the_workshop_example_comes_back_clean_noisy_and_broken() {
+    let ex = example(
+        "cnc-workshop-1.mgr",
+        "cnc-workshop-1",
+        "cnc-workshop-1-layout",
+        None,
+    );
+    example_round_trip(&ex, 0.25, 0.5, |_| {});
+    example_round_trip(&ex, 0.25, 0.5, noise(0.05));
+    example_round_trip(&ex, 0.25, 0.5, blob(DVec2::new(140.0, 70.0), 0.2));
+}
+
+/// Pattern II's first phase (carving rule 11, §4.3, §5.1): every line V-engraved at m on both
+/// sides; the stars' curved surfaces of its second phase are no grooves and are left out.
+#[test]
+#[ignore = "fails today: some lines come back as their two V passes, 1.25 mm off the line"]
+fn pattern_iis_v_engraving_at_a_distance_comes_back() {
+    let (_, job) = example_emits("cnc-pattern-2.mgr", "cnc-pattern-2", None, Some(1));
+    // The example's layout, as it makes it.
+    let out = common::program::ok(
+        "use \"examples/pattern-1-2-process-a.mgr\"\n\
+         emit translate(scale(final, 2.5), vec(150, 150)) as \"layout\"\n",
+    );
+    let layout = match &out.emits[0].value {
+        Value::Shape(s) => Shape::clone(s),
+        other => panic!("a shape: {other:?}"),
+    };
+    let r = example_round_trip(&(layout, job), 0.25, 0.5, |_| {});
+    let g = &r.groups[0];
+    assert!(
+        (g.distance - 1.25).abs() <= 0.25,
+        "m read as {}",
+        g.distance
+    );
+    assert!((g.depth - 1.5).abs() <= 0.1, "depth read as {}", g.depth);
 }

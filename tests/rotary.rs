@@ -15,7 +15,7 @@ use mgr::toolpath::gcode::Dialect;
 use mgr::toolpath::ir::{Tool, ToolKind};
 use mgr::toolpath::rotary::{self, ASense, Axes, RotaryMove, RotaryToolpath};
 
-mod common;
+use crate::common;
 
 fn vbit() -> Tool {
     Tool {

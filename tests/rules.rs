@@ -245,7 +245,7 @@ fn vector_and_list_helpers() {
     }
 }
 
-mod common;
+use crate::common;
 
 /// A unit square (10 wide) with `x` at one corner, and a square with `x` at every corner.
 const LABELLED: &str = r#"

@@ -2,7 +2,7 @@
 //! the stock and its zero, the tools by number with feeds, the phases in cut order with their
 //! times, and the toolpath picture loaded beside it.
 
-mod common;
+use crate::common;
 
 use common::browser;
 

@@ -2,7 +2,7 @@
 //! archstone; the voxel stone along their normals read back unfolded; the 5-axis cutter
 //! locations and the archstone's G-code; every diagnostic (snapshotted as the user sees it).
 
-mod common;
+use crate::common;
 
 use common::program::{numbers, ok, run};
 use mgr::eval::Value;

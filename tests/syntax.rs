@@ -9,7 +9,7 @@
 //! Before a snapshot is compared, every span in the tree is checked: inside the source, on
 //! character boundaries, and covering the spans of its children.
 //!
-//! Update snapshots with `INSTA_UPDATE=always cargo test --test syntax` and read the diff.
+//! Update snapshots with `INSTA_UPDATE=always cargo test --test all syntax::` and read the diff.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

@@ -2,7 +2,7 @@
 //! and read back; LinuxCNC's own sample table; a job whose T words, tool table and feeds come
 //! from the library, read by LinuxCNC's interpreter; the library's diagnostics.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

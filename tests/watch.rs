@@ -2,7 +2,7 @@
 //! broken edit prints a diagnostic while the preview keeps serving, and the page in headless
 //! Chromium shows the new picture.
 
-mod common;
+use crate::common;
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;

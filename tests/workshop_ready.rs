@@ -1,7 +1,7 @@
 //! Workshop-ready carving: a pocket's stepover from the stone's material (an operation's own
 //! still wins), and a V-bit asked to cut deeper than its cone refused with the largest depth.
 
-mod common;
+use crate::common;
 
 use mgr::eval::Value;
 use mgr::making::Making;

@@ -71,7 +71,11 @@ pub fn completion(job: &Toolpath, seen: &HeightMap, margin: f64) -> Option<Toolp
                     pen.lift(from);
                     pen.enter(a);
                 }
-                pen.moves.push(if (s, e) == (0.0, 1.0) { *m } else { Move::Linear(b) });
+                pen.moves.push(if (s, e) == (0.0, 1.0) {
+                    *m
+                } else {
+                    Move::Linear(b)
+                });
                 if e < 1.0 {
                     pen.lift(b);
                 }
@@ -105,17 +109,27 @@ struct Pen {
 }
 
 impl Pen {
-    /// Over `p` at the safe height, then down to it.
+    /// Over `p` at the safe height, then down to it (a plunge from the safe height is its own
+    /// first move).
     fn enter(&mut self, p: DVec3) {
-        self.moves.push(Move::Rapid(DVec3::new(p.x, p.y, self.safe_z)));
-        self.moves.push(Move::Linear(p));
+        let over = DVec3::new(p.x, p.y, self.safe_z);
+        // Not again where the last lift left it (a ramp that leaves the reach and comes back).
+        if self.moves.last().map(Move::end) != Some(over) {
+            self.moves.push(Move::Rapid(over));
+        }
+        if p != over {
+            self.moves.push(Move::Linear(p));
+        }
         self.open = true;
     }
 
-    /// Up from `p` to the safe height, if a run is open.
+    /// Up from `p` to the safe height, if a run is open and below it.
     fn lift(&mut self, p: DVec3) {
         if self.open {
-            self.moves.push(Move::Rapid(DVec3::new(p.x, p.y, self.safe_z)));
+            if p.z < self.safe_z {
+                self.moves
+                    .push(Move::Rapid(DVec3::new(p.x, p.y, self.safe_z)));
+            }
             self.open = false;
         }
     }
@@ -125,7 +139,9 @@ impl Pen {
 /// sampled `step` apart: each sample's reach keeps the steps on both sides of it.
 fn stretches(a: DVec3, b: DVec3, step: f64, reaches: &dyn Fn(DVec3) -> bool) -> Vec<(f64, f64)> {
     let n = ((b - a).truncate().length() / step).ceil().clamp(1.0, 1e7) as usize;
-    let near: Vec<bool> = (0..=n).map(|k| reaches(a.lerp(b, k as f64 / n as f64))).collect();
+    let near: Vec<bool> = (0..=n)
+        .map(|k| reaches(a.lerp(b, k as f64 / n as f64)))
+        .collect();
     let mut out: Vec<(f64, f64)> = Vec::new();
     for k in 0..n {
         if near[k] || near[k + 1] {
