@@ -47,8 +47,11 @@ fn main() {
     let r = mgr::eval::restored::restore(seen, "the bench", memory).expect("restores");
     println!(
         "{:<58} {:>9.1} s",
-        "restore it (2 simulations inside)",
+        format!("restore it ({} simulations inside)", r.simulations),
         start.elapsed().as_secs_f64()
     );
     println!("{}", r.deviation.line());
+    for c in &r.changes {
+        println!("fitted: {}", c.describe());
+    }
 }

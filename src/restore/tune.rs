@@ -130,19 +130,7 @@ pub fn tune(ctx: &Context, groups: &mut [Group]) -> Result<Tuned, Diagnostic> {
     let first_rms = ctx.rms(&best);
     let mut simulations = 1;
     let mut changes = Vec::new();
-    if let Some((moved, made)) = correct_depths(ctx, groups, &best)? {
-        simulations += 1;
-        if made.sse < best.sse {
-            best = made;
-            changes.extend(moved);
-        } else {
-            for c in &moved {
-                if let Some(g) = groups.iter_mut().find(|g| g.number == c.phase) {
-                    g.depth = c.from;
-                }
-            }
-        }
-    }
+    simulations += depths(ctx, groups, &mut best, &mut changes)?;
     for i in 0..groups.len() {
         // The distance first: passes put apart wrongly would pull the tool wider to cover
         // both; a second sweep where the first moved anything, as the two numbers interact.
@@ -164,6 +152,10 @@ pub fn tune(ctx: &Context, groups: &mut [Group]) -> Result<Tuned, Diagnostic> {
             }
         }
     }
+    // A tool read too wide or too narrow had its floor read off as well: the depths again.
+    if changes.iter().any(|c| c.param != Param::Depth) {
+        simulations += depths(ctx, groups, &mut best, &mut changes)?;
+    }
     merge_changes(&mut changes);
     Ok(Tuned {
         made: best,
@@ -171,6 +163,30 @@ pub fn tune(ctx: &Context, groups: &mut [Group]) -> Result<Tuned, Diagnostic> {
         simulations,
         first_rms,
     })
+}
+
+/// Correct the depths by what the floors miss, kept only where the stone comes closer; gives
+/// the simulations run.
+fn depths(
+    ctx: &Context,
+    groups: &mut [Group],
+    best: &mut Made,
+    changes: &mut Vec<Change>,
+) -> Result<usize, Diagnostic> {
+    let Some((moved, made)) = correct_depths(ctx, groups, best)? else {
+        return Ok(0);
+    };
+    if made.sse < best.sse {
+        *best = made;
+        changes.extend(moved);
+    } else {
+        for c in &moved {
+            if let Some(g) = groups.iter_mut().find(|g| g.number == c.phase) {
+                g.depth = c.from;
+            }
+        }
+    }
+    Ok(1)
 }
 
 /// One change per phase and number, from its first value to its last.
