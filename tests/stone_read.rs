@@ -736,3 +736,48 @@ fn pins_below_the_resolution_are_not_islands() {
         "the pin three columns across stands"
     );
 }
+
+/// Found by restoring Pattern II's first phase (tests/restore.rs): a 60° V pass 1.5 mm deep on
+/// the diagonal through Pattern I's layout, sectioned at 0.7158 mm, must show both its walls,
+/// 2·0.7842·tan 30° ≈ 0.905 mm apart, about its axis 2.5 mm off the other pass; the section
+/// gives one line on the axis there (it gives both walls at 0.75 mm, and for the other pass).
+#[test]
+#[ignore = "fails today: the section gives this pass as one line on its axis, not two walls"]
+fn a_v_pass_sectioned_near_its_middle_shows_both_walls() {
+    let out = crate::common::program::ok(
+        "use \"examples/pattern-1-2-process-a.mgr\"\n\
+         let layout = translate(scale(final, 2.5), vec(150, 150))\n\
+         let job = carve(block(300mm, 300mm, 18mm, \"MDF\"), [phase(1, \"v\", \
+         [engrave(layout, vbit(60deg, 6mm), 1.5mm, distance: 1.25mm)])], resolution: 0.25mm)\n\
+         section(simulate(job, resolution: 0.25mm), 0.7158mm)\n",
+    );
+    let Some(mgr::eval::Value::Shape(s)) = out.value else {
+        panic!("a section");
+    };
+    // Offsets from the first pass's axis of the walls parallel to the diagonal near (110, 58).
+    let (o, d) = (
+        DVec2::new(104.4916, 45.5829),
+        DVec2::new(0.5, 0.75f64.sqrt()),
+    );
+    let n = d.perp();
+    let mut offsets: Vec<f64> = s
+        .elements()
+        .iter()
+        .filter_map(|e| match e.geometry {
+            Geometry::Segment { a, b }
+                if (b - a).normalize().perp_dot(d).abs() < 0.01
+                    && (0.5 * (a + b) - DVec2::new(110.0, 58.0)).length() < 10.0 =>
+            {
+                Some(n.dot(a - o))
+            }
+            _ => None,
+        })
+        .collect();
+    offsets.sort_by(f64::total_cmp);
+    offsets.dedup_by(|a, b| (*a - *b).abs() < 0.05);
+    let near = |x: f64| offsets.iter().any(|o| (o - x).abs() < 0.1);
+    assert!(
+        near(2.5 - 0.4527) && near(2.5 + 0.4527),
+        "walls at {offsets:?}"
+    );
+}
