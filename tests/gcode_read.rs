@@ -557,7 +557,7 @@ const SAMPLES: &[&str] = &[
 
 /// Where linuxcnc-uspace puts its sample programs; `None` (the test skipped) when rs274 or
 /// they are missing, a failure when CI requires them.
-fn samples_dir() -> Option<std::path::PathBuf> {
+pub(crate) fn samples_dir() -> Option<std::path::PathBuf> {
     common::rs274::find()?;
     let dir = std::path::PathBuf::from("/usr/share/linuxcnc/ncfiles");
     if SAMPLES

@@ -23,23 +23,37 @@ const MEMORY: u64 = 1 << 30;
 
 /// The program's `layout` and `job` emits.
 fn original(src: &str) -> (Shape, Toolpath) {
-    let out = common::program::ok(src);
-    let mut layout = None;
-    let mut job = None;
+    let (layout, job) = emits(&common::program::ok(src), "job", Some("layout"), None);
+    (layout.expect("the program emits its layout"), job)
+}
+
+/// A run's job named `job` (only the blocks of phase `phase` when given) and its shape named
+/// `layout`.
+fn emits(
+    out: &mgr::eval::Outcome,
+    job: &str,
+    layout: Option<&str>,
+    phase: Option<u32>,
+) -> (Option<Shape>, Toolpath) {
+    let mut found = (None, None);
     for e in &out.emits {
-        match (&e.name[..], &e.value) {
-            ("layout", Value::Shape(s)) => layout = Some(Shape::clone(s)),
-            ("job", Value::Making(m)) => {
+        match &e.value {
+            Value::Shape(s) if Some(&e.name[..]) == layout => found.0 = Some(Shape::clone(s)),
+            Value::Making(m) if e.name == job => {
                 if let Making::Job(tp, _) = m.as_ref() {
-                    job = Some(tp.clone());
+                    let mut tp = tp.clone();
+                    if let Some(p) = phase {
+                        tp.blocks.retain(|b| b.phase == p);
+                    }
+                    found.1 = Some(tp);
                 }
             }
             _ => {}
         }
     }
     (
-        layout.expect("the program emits its layout"),
-        job.expect("the program emits its job"),
+        found.0,
+        found.1.unwrap_or_else(|| panic!("the run emits {job}")),
     )
 }
 
@@ -181,8 +195,19 @@ fn damaged_round_trip(
     tol: f64,
     damage: impl Fn(&mut HeightMap),
 ) -> Restoration {
-    let (layout, job) = original(src);
-    let clean = carved(&job, res);
+    restored_round_trip(&original(src), res, tol, damage)
+}
+
+/// The round trip of a layout and the job that carves it: the job's surface damaged by
+/// `damage` and restored; the remade stone within the resolution of the undamaged one, the
+/// tools the job's, the layout the drawn one both ways within `tol`.
+fn restored_round_trip(
+    (layout, job): &(Shape, Toolpath),
+    res: f64,
+    tol: f64,
+    damage: impl Fn(&mut HeightMap),
+) -> Restoration {
+    let clean = carved(job, res);
     let mut seen = clean.clone();
     damage(&mut seen);
     let r = mgr::eval::restored::restore(seen, "a test surface", MEMORY).expect("restores");
@@ -193,16 +218,16 @@ fn damaged_round_trip(
         "RMS {rms} mm above the resolution {res} mm\n{report}{}",
         r.program
     );
-    assert_tools(&job, &r);
+    assert_tools(job, &r);
     let back = r.layout();
-    let (to, from) = (one_way(&layout, &back), one_way(&back, &layout));
+    let (to, from) = (one_way(layout, &back), one_way(&back, layout));
     assert!(
         to <= tol,
-        "an original line is {to} mm from the restored layout"
+        "an original line is {to} mm from the restored layout\n{report}"
     );
     assert!(
         from <= tol,
-        "a restored line is {from} mm from the original layout\n{}",
+        "a restored line is {from} mm from the original layout\n{report}{}",
         r.program
     );
     r
@@ -900,17 +925,22 @@ fn retuned(
     let ctx = mgr::restore::tune::Context {
         seen: &r.seen,
         source: "a test surface",
-        stock: (
-            r.seen.width(),
-            r.seen.depth(),
-            r.seen.thickness,
-            r.seen.material.as_str(),
-        ),
         noise: r.noise,
         memory: MEMORY,
         job_of: &mgr::eval::restored::job_of,
     };
+    let start = std::time::Instant::now();
     let tuned = mgr::restore::tune::tune(&ctx, &mut groups).expect("the fit runs");
+    // The figures BENCHMARKS.md gives (`-- --nocapture`).
+    let changes: Vec<String> = tuned.changes.iter().map(|c| c.describe()).collect();
+    println!(
+        "fit: [{}], {} simulations, RMS {:.3} → {:.3} mm, {:.2} s",
+        changes.join("; "),
+        tuned.simulations,
+        tuned.first_rms,
+        final_rms(&r, &tuned),
+        start.elapsed().as_secs_f64()
+    );
     (r, groups, tuned)
 }
 
@@ -1021,70 +1051,21 @@ fn example_emits(
         mgr::eval::Loader::default(),
     );
     assert!(!out.has_errors(), "{path} runs");
-    let mut found = (None, None);
-    for e in &out.emits {
-        match &e.value {
-            Value::Shape(s) if Some(&e.name[..]) == layout => found.0 = Some(Shape::clone(s)),
-            Value::Making(m) if e.name == job => {
-                if let Making::Job(tp, _) = m.as_ref() {
-                    let mut tp = tp.clone();
-                    if let Some(p) = phase {
-                        tp.blocks.retain(|b| b.phase == p);
-                    }
-                    found.1 = Some(tp);
-                }
-            }
-            _ => {}
-        }
-    }
-    (
-        found.0,
-        found.1.unwrap_or_else(|| panic!("{path} emits {job}")),
-    )
-}
-
-/// The round trip on a CNC example: its surface restored (clean, or damaged), the
-/// remade stone within the resolution of the undamaged one, the tools the job's, the layout
-/// the drawn one both ways within `tol`.
-fn example_round_trip(
-    (layout, job): &(Shape, Toolpath),
-    res: f64,
-    tol: f64,
-    damage: impl Fn(&mut HeightMap),
-) -> Restoration {
-    let clean = carved(job, res);
-    let mut seen = clean.clone();
-    damage(&mut seen);
-    let r = mgr::eval::restored::restore(seen, "an example", MEMORY).expect("restores");
-    let report = mgr::restore::report::text(&r);
-    let rms = rms_against(&clean, &remade(&r));
-    assert!(rms <= res, "RMS {rms} mm\n{report}{}", r.program);
-    assert_tools(job, &r);
-    let back = r.layout();
-    let (to, from) = (one_way(layout, &back), one_way(&back, layout));
-    assert!(
-        to <= tol,
-        "a drawn line is {to} mm from the restored layout\n{report}"
-    );
-    assert!(
-        from <= tol,
-        "a restored line is {from} mm off the drawing\n{report}"
-    );
-    r
+    emits(&out, job, layout, phase)
 }
 
 #[test]
 fn the_v_grid_example_comes_back_clean_and_noisy() {
     let ex = example("cnc-v-grid.mgr", "cnc-v-grid", "cnc-v-grid-layout", None);
-    example_round_trip(&ex, 0.25, 0.5, |_| {});
-    example_round_trip(&ex, 0.25, 0.5, noise(0.05));
+    restored_round_trip(&ex, 0.25, 0.5, |_| {});
+    restored_round_trip(&ex, 0.25, 0.5, noise(0.05));
 }
 
 #[test]
 #[ignore = "fails today: with a fifth missing the example's 5 mm deep grid is remade at RMS 0.67 mm"]
 fn the_v_grid_example_with_a_fifth_missing_comes_back() {
     let ex = example("cnc-v-grid.mgr", "cnc-v-grid", "cnc-v-grid-layout", None);
-    let r = example_round_trip(&ex, 0.25, 0.5, blob(DVec2::new(70.0, 35.0), 0.2));
+    let r = restored_round_trip(&ex, 0.25, 0.5, blob(DVec2::new(70.0, 35.0), 0.2));
     assert_eq!(r.symmetry.map(|s| s.n), Some(6));
 }
 
@@ -1097,9 +1078,9 @@ fn the_workshop_example_comes_back_clean_noisy_and_broken() {
         "cnc-workshop-1-layout",
         None,
     );
-    example_round_trip(&ex, 0.25, 0.5, |_| {});
-    example_round_trip(&ex, 0.25, 0.5, noise(0.05));
-    example_round_trip(&ex, 0.25, 0.5, blob(DVec2::new(140.0, 70.0), 0.2));
+    restored_round_trip(&ex, 0.25, 0.5, |_| {});
+    restored_round_trip(&ex, 0.25, 0.5, noise(0.05));
+    restored_round_trip(&ex, 0.25, 0.5, blob(DVec2::new(140.0, 70.0), 0.2));
 }
 
 /// Pattern II's first phase (carving rule 11, §4.3, §5.1): every line V-engraved at m on both
@@ -1117,7 +1098,7 @@ fn pattern_iis_v_engraving_at_a_distance_comes_back() {
         Value::Shape(s) => Shape::clone(s),
         other => panic!("a shape: {other:?}"),
     };
-    let r = example_round_trip(&(layout, job), 0.25, 0.5, |_| {});
+    let r = restored_round_trip(&(layout, job), 0.25, 0.5, |_| {});
     let g = &r.groups[0];
     assert!(
         (g.distance - 1.25).abs() <= 0.25,
@@ -1125,4 +1106,53 @@ fn pattern_iis_v_engraving_at_a_distance_comes_back() {
         g.distance
     );
     assert!((g.depth - 1.5).abs() <= 0.1, "depth read as {}", g.depth);
+}
+
+/// Another program's G-code: LinuxCNC's `arcspiral.ngc` (a spiral of arcs, 0.1 in deep) cut
+/// with a 60° V-bit, simulated by `mgr sim` and restored. Its layout is not read well (turns
+/// of the spiral pair as passes at a distance), and the fit must not make the stone worse for
+/// it: a wider bit fills the band's walls better and cuts more where the layout is wrong.
+#[test]
+fn another_programs_spiral_is_restored_no_worse_by_the_fit() {
+    let Some(dir) = crate::gcode_read::samples_dir() else {
+        return;
+    };
+    let scratch = scratch("arcspiral");
+    let map = scratch.join("arcspiral.npy");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mgr"))
+        .args([
+            "sim",
+            "--stock",
+            "auto",
+            "--tool",
+            "*=v:6:60",
+            "--resolution",
+            "0.25",
+        ])
+        .arg(dir.join("arcspiral.ngc"))
+        .arg("--heightmap")
+        .arg(&map)
+        .output()
+        .expect("mgr runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let seen = mgr::restore::input::read(&map, 0.25).expect("the map reads");
+    let r = mgr::eval::restored::restore(seen, "arcspiral", MEMORY).expect("restores");
+    let report = mgr::restore::report::text(&r);
+    assert!(r.deviation.rms <= r.first_rms, "{report}");
+    let angles: Vec<f64> = r
+        .groups
+        .iter()
+        .filter_map(|g| match g.tool {
+            ToolFit::V { angle } => Some(angle.to_degrees()),
+            _ => None,
+        })
+        .collect();
+    assert!(
+        !angles.is_empty() && angles.iter().all(|a| (a - 60.0).abs() <= 2.0),
+        "{report}"
+    );
 }

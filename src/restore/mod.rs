@@ -270,17 +270,10 @@ pub fn restore(
     for i in 0..groups.len() {
         groups[i].note = order::phase_note(&groups, &evidence, i);
     }
-    let stock = (
-        seen.width(),
-        seen.depth(),
-        seen.thickness,
-        seen.material.as_str(),
-    );
     // The simulator in the loop: depths, tool sizes and distances fitted to the surface.
     let ctx = tune::Context {
         seen: &seen,
         source,
-        stock,
         noise,
         memory,
         job_of,

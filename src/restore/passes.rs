@@ -18,6 +18,7 @@ use glam::DVec2;
 
 use super::grooves::Carrier;
 use super::input::HeightMap;
+use super::layout::range_on;
 use super::levels::median;
 use super::tools::Piece;
 
@@ -147,7 +148,7 @@ fn pair(
             if m < near || m > far {
                 return None;
             }
-            let (u, v) = super::layout::range_on(&a.carrier, b);
+            let (u, v) = range_on(&a.carrier, b);
             let (lo, hi) = (a.lo.max(u), a.hi.min(v));
             if hi - lo < 2.0 * m.max(tol) {
                 return None;
@@ -208,14 +209,6 @@ fn uncut_along(hm: &HeightMap, carrier: &Carrier, lo: f64, hi: f64) -> bool {
         }
     }
     known > 0 && top as f64 >= UNCUT_SHARE * known as f64
-}
-
-/// The range of `more`, a piece on the same carrier as `line`, in `line`'s parameters.
-fn range_on(line: &Carrier, more: &Piece) -> (f64, f64) {
-    match line {
-        Carrier::Line { .. } => super::layout::range_on(line, more),
-        Carrier::Circle { .. } => (more.lo, more.hi),
-    }
 }
 
 /// Widen `line` to cover `more`, a piece on the same carrier.

@@ -7,8 +7,8 @@
 //!   phase's distance m are fitted one at a time by a parabola through the deviation at three
 //!   values a column of width apart, moved on while the least lies at an end.
 //!
-//! A change is kept only where the remade stone comes closer: the fit cannot make the
-//! restoration worse than what the surface's reading gave.
+//! A change is kept only where the walls it is fitted on come closer and the whole remade stone
+//! no farther: the fit cannot make the restoration worse than what the surface's reading gave.
 
 use super::input::HeightMap;
 use glam::DVec2;
@@ -22,7 +22,6 @@ use crate::toolpath::ir::Toolpath;
 pub struct Context<'a> {
     pub seen: &'a HeightMap,
     pub source: &'a str,
-    pub stock: (f64, f64, f64, &'a str),
     pub noise: f64,
     pub memory: u64,
     pub job_of: JobOf<'a>,
@@ -99,16 +98,16 @@ pub struct Tuned {
 impl Context<'_> {
     /// Write, run and simulate the program of `groups`.
     pub fn make(&self, groups: &[Group]) -> Result<Made, Diagnostic> {
-        let text = program::write(self.source, self.stock, groups, self.seen.res);
-        let (job, remade, phase_of) = remake(&text, self.seen, self.memory, self.job_of)?;
-        let sse = self
-            .seen
-            .z
-            .iter()
-            .zip(&remade)
-            .filter(|(s, _)| s.is_finite())
-            .map(|(s, r)| ((s - r) as f64).powi(2))
-            .sum();
+        let seen = self.seen;
+        let stock = (
+            seen.width(),
+            seen.depth(),
+            seen.thickness,
+            &seen.material[..],
+        );
+        let text = program::write(self.source, stock, groups, seen.res);
+        let (job, remade, phase_of) = remake(&text, seen, self.memory, self.job_of)?;
+        let sse = sse_where(seen, &remade, |_| true);
         Ok(Made {
             program: text,
             job,
@@ -346,14 +345,14 @@ fn mark(seen: &HeightMap, pc: &Piece, reach: f64, count: &mut [u8], inner: Optio
     }
 }
 
-/// The sum of squared deviations over the known columns of `band`.
-fn sse_in(seen: &HeightMap, remade: &[f32], band: &[bool]) -> f64 {
+/// The sum of squared deviations over the known columns `keep` takes.
+fn sse_where(seen: &HeightMap, remade: &[f32], keep: impl Fn(usize) -> bool) -> f64 {
     seen.z
         .iter()
         .zip(remade)
-        .zip(band)
-        .filter(|((s, _), b)| **b && s.is_finite())
-        .map(|((s, r), _)| ((s - r) as f64).powi(2))
+        .enumerate()
+        .filter(|&(i, (s, _))| s.is_finite() && keep(i))
+        .map(|(_, (s, r))| ((s - r) as f64).powi(2))
         .sum()
 }
 
@@ -383,7 +382,7 @@ fn fit_one(
     }
     let mut sims = 0;
     let mut at = start;
-    let mut f0 = sse_in(seen, &best.remade, &within);
+    let mut f0 = sse_where(seen, &best.remade, |i| within[i]);
     let mut h = h0;
     let try_at = |groups: &mut [Group],
                   v: f64,
@@ -395,7 +394,11 @@ fn fit_one(
         set(&mut groups[i], p, v);
         let made = ctx.make(groups)?;
         *sims += 1;
-        Ok(Some((v, sse_in(seen, &made.remade, &within), made)))
+        Ok(Some((
+            v,
+            sse_where(seen, &made.remade, |i| within[i]),
+            made,
+        )))
     };
     // Out while the least lies past the bracket's end, doubling it; then in, halving it, down
     // to a column's step where the stone moves by whole columns (flat walls, passes), and to a
@@ -419,9 +422,11 @@ fn fit_one(
                 candidates.extend(try_at(groups, at + x, &mut sims)?);
             }
         }
+        // Closer on the band's walls, and no farther over the whole stone: a wider tool can
+        // fill the band better and cut more where the layout is wrong outside it.
         let closest = candidates
             .into_iter()
-            .filter(|c| c.1 < f0)
+            .filter(|c| c.1 < f0 && c.2.sse <= best.sse)
             .min_by(|a, b| a.1.total_cmp(&b.1));
         if let Some((v, f, made)) = closest {
             let at_end = (v - at).abs() >= 0.99 * h;
@@ -455,21 +460,25 @@ fn correct_depths(
     made: &Made,
 ) -> Result<Option<(Vec<Change>, Made)>, Diagnostic> {
     let seen = ctx.seen;
-    let mut moved = Vec::new();
-    for g in groups.iter_mut() {
-        let (mut s, mut n) = (0.0, 0usize);
-        for (i, &z) in seen.z.iter().enumerate() {
-            let r = made.remade[i];
-            if z.is_finite()
-                && made.phase_of[i] == g.number
-                && ((-r as f64) - g.depth).abs() < 0.05
-                // Where the seen floor is near it too: not where a width error cuts the top.
-                && ((z - r) as f64).abs() < (0.25f64).max(5.0 * ctx.noise)
-            {
-                s += (r - z) as f64;
-                n += 1;
-            }
+    // The gap summed per phase in one pass over the columns: (sum, count) by group.
+    let mut gaps = vec![(0.0f64, 0usize); groups.len()];
+    let near = (0.25f64).max(5.0 * ctx.noise);
+    for (i, &z) in seen.z.iter().enumerate() {
+        let (r, p) = (made.remade[i], made.phase_of[i]);
+        let Some(k) = groups.iter().position(|g| g.number == p) else {
+            continue;
+        };
+        if z.is_finite()
+            && ((-r as f64) - groups[k].depth).abs() < 0.05
+            // Where the seen floor is near it too: not where a width error cuts the top.
+            && ((z - r) as f64).abs() < near
+        {
+            gaps[k].0 += (r - z) as f64;
+            gaps[k].1 += 1;
         }
+    }
+    let mut moved = Vec::new();
+    for (g, &(s, n)) in groups.iter_mut().zip(&gaps) {
         if n > 20 {
             let c = s / n as f64;
             if c.abs() > 0.005 {
