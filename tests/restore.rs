@@ -1086,7 +1086,6 @@ fn the_workshop_example_comes_back_clean_noisy_and_broken() {
 /// Pattern II's first phase (carving rule 11, §4.3, §5.1): every line V-engraved at m on both
 /// sides; the stars' curved surfaces of its second phase are no grooves and are left out.
 #[test]
-#[ignore = "fails today: the section at z = -0.716 mm gives a diagonal's pass as one line, not its two walls"]
 fn pattern_iis_v_engraving_at_a_distance_comes_back() {
     let (_, job) = example_emits("cnc-pattern-2.mgr", "cnc-pattern-2", None, Some(1));
     // The example's layout, as it makes it.

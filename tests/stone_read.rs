@@ -739,10 +739,10 @@ fn pins_below_the_resolution_are_not_islands() {
 
 /// Found by restoring Pattern II's first phase (tests/restore.rs): a 60° V pass 1.5 mm deep on
 /// the diagonal through Pattern I's layout, sectioned at 0.7158 mm, must show both its walls,
-/// 2·0.7842·tan 30° ≈ 0.905 mm apart, about its axis 2.5 mm off the other pass; the section
-/// gives one line on the axis there (it gives both walls at 0.75 mm, and for the other pass).
+/// 2·0.7842·tan 30° ≈ 0.905 mm apart, about its axis 2.5 mm off the other pass. Runs far apart
+/// along the long wall, each a little tilted, once chained the two walls into one line on the
+/// axis (stone::fit::merge now tests a run against its cluster as a whole).
 #[test]
-#[ignore = "fails today: the section gives this pass as one line on its axis, not two walls"]
 fn a_v_pass_sectioned_near_its_middle_shows_both_walls() {
     let out = crate::common::program::ok(
         "use \"examples/pattern-1-2-process-a.mgr\"\n\

@@ -85,46 +85,93 @@ fn items_of(loops: &[Loop]) -> Vec<Item> {
     items
 }
 
-/// Lines whose ends lie within `tol` of each other's carrier joined, found by direction angle
-/// in [0, π) (directions near π meet those near 0).
+/// A cluster of lines while they are joined: its common carrier, the sum of its members'
+/// moments, their ends and its first member.
+struct LineCluster {
+    carrier: Curve,
+    moments: Moments,
+    ends: Vec<DVec2>,
+    first: usize,
+}
+
+/// How far the farthest of `ends` lies from a curve.
+fn farthest(curve: &Curve, ends: impl IntoIterator<Item = DVec2>) -> f64 {
+    ends.into_iter()
+        .map(|q| distance(curve, q))
+        .fold(0.0, f64::max)
+}
+
+/// Direction angle of a line in [0, π), and its bin of [`MERGE_ANGLE`].
+fn direction_bin(d: DVec2, bins: usize) -> usize {
+    let t = d.y.atan2(d.x).rem_euclid(PI);
+    ((t / MERGE_ANGLE) as usize).min(bins - 1)
+}
+
+/// Lines joined into clusters, the heaviest first: a line joins the cluster whose direction is
+/// within [`MERGE_ANGLE`] of its own and whose common carrier, refitted with it, keeps its ends
+/// and the ends of every member within `tol` (of those, the one that keeps them nearest; ties
+/// to the earlier cluster); else it founds one. The test is against the cluster as a whole,
+/// not pair by pair: two runs far apart along a long groove, each a little tilted, can have
+/// carriers that each pass within `tol` of the other's ends although one is on the groove's
+/// near wall and one on its far wall, and pairs like that would chain the two walls into one.
 fn union_lines(items: &[Item], parent: &mut [usize], ft: &FitTol) {
-    let mut lines: Vec<(f64, usize)> = items
+    let mut order: Vec<usize> = items
         .iter()
         .enumerate()
-        .filter_map(|(i, it)| match it.curve {
-            Curve::Line { d, .. } => Some((d.y.atan2(d.x).rem_euclid(PI), i)),
-            _ => None,
-        })
+        .filter(|(_, it)| matches!(it.curve, Curve::Line { .. }))
+        .map(|(i, _)| i)
         .collect();
-    lines.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    let same_line = |x: &Item, y: &Item| match (x.curve, y.curve) {
-        (Curve::Line { d: dx, .. }, Curve::Line { d: dy, .. }) => {
-            dx.perp_dot(dy).abs() <= MERGE_ANGLE.sin()
-                && distance(&x.curve, y.a) <= ft.tol
-                && distance(&x.curve, y.b) <= ft.tol
-                && distance(&y.curve, x.a) <= ft.tol
-                && distance(&y.curve, x.b) <= ft.tol
-        }
-        _ => false,
-    };
-    for s in 0..lines.len() {
-        let (ts, i) = lines[s];
-        for &(tt, j) in &lines[s + 1..] {
-            if tt - ts > MERGE_ANGLE {
-                break;
-            }
-            if same_line(&items[i], &items[j]) {
-                union(parent, i, j);
-            }
-        }
-        if ts > PI - MERGE_ANGLE {
-            for &(tt, j) in &lines[..s] {
-                if tt + PI - ts > MERGE_ANGLE {
-                    break;
+    order.sort_by(|&x, &y| items[y].weight.total_cmp(&items[x].weight).then(x.cmp(&y)));
+    let bins = (PI / MERGE_ANGLE).ceil() as usize;
+    let mut by_bin: Vec<Vec<usize>> = vec![Vec::new(); bins];
+    let mut clusters: Vec<LineCluster> = Vec::new();
+    for i in order {
+        let it = &items[i];
+        let Curve::Line { d, .. } = it.curve else {
+            continue;
+        };
+        let bin = direction_bin(d, bins);
+        let mut best: Option<(f64, usize)> = None;
+        for b in [bin + bins - 1, bin, bin + 1] {
+            for &k in &by_bin[b % bins] {
+                let c = &clusters[k];
+                let Curve::Line { d: dc, .. } = c.carrier else {
+                    continue;
+                };
+                if dc.perp_dot(d).abs() > MERGE_ANGLE.sin()
+                    || farthest(&c.carrier, [it.a, it.b]) > ft.tol
+                {
+                    continue;
                 }
-                if same_line(&items[i], &items[j]) {
-                    union(parent, i, j);
+                let mut m = c.moments;
+                m.add(&it.moments);
+                let Some(joined) = m.line() else {
+                    continue;
+                };
+                let off = farthest(&joined, c.ends.iter().copied().chain([it.a, it.b]));
+                if off <= ft.tol && best.is_none_or(|(o, kb)| off < o || (off == o && k < kb)) {
+                    best = Some((off, k));
                 }
+            }
+        }
+        match best {
+            Some((_, k)) => {
+                let c = &mut clusters[k];
+                c.moments.add(&it.moments);
+                if let Some(line) = c.moments.line() {
+                    c.carrier = line;
+                }
+                c.ends.extend([it.a, it.b]);
+                union(parent, c.first, i);
+            }
+            None => {
+                by_bin[bin].push(clusters.len());
+                clusters.push(LineCluster {
+                    carrier: it.curve,
+                    moments: it.moments,
+                    ends: vec![it.a, it.b],
+                    first: i,
+                });
             }
         }
     }
