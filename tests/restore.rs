@@ -8,7 +8,7 @@ use crate::common;
 
 use std::f64::consts::TAU;
 
-use glam::DVec2;
+use glam::{DVec2, DVec3};
 use mgr::eval::Value;
 use mgr::making::Making;
 use mgr::restore::input::HeightMap;
@@ -17,7 +17,7 @@ use mgr::restore::Restoration;
 use mgr::shape::{Geometry, Shape};
 use mgr::stone::sim::{simulate, SimOptions};
 use mgr::stone::Stone;
-use mgr::toolpath::ir::{ToolKind, Toolpath};
+use mgr::toolpath::ir::{Move, ToolKind, Toolpath};
 
 const MEMORY: u64 = 1 << 30;
 
@@ -157,6 +157,62 @@ fn one_way(a: &Shape, b: &Shape) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Whether the cut along `p` left no mark: moves of the job pass over `p` (within half a
+/// column) and the surface there lies deeper than every one of them by more than 0.1 mm. A
+/// later, shallower cut across an earlier, deeper groove takes nothing there, so no reading of
+/// the surface can see that part of its line.
+fn hidden(job: &Toolpath, surface: &HeightMap, p: DVec2) -> bool {
+    let near = 0.5 * surface.res;
+    let mut deepest = f64::INFINITY;
+    for block in &job.blocks {
+        let mut at: Option<DVec3> = None;
+        for m in &block.moves {
+            let to = m.end();
+            if let (Some(from), Move::Linear(_)) = (at, m) {
+                let (a, b) = (from.truncate(), to.truncate());
+                let l2 = (b - a).length_squared();
+                let t = if l2 > 0.0 {
+                    ((p - a).dot(b - a) / l2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                if (a.lerp(b, t) - p).length() <= near {
+                    deepest = deepest.min(from.z + (to.z - from.z) * t);
+                }
+            }
+            if let (Some(from), Move::Arc { center, ccw, .. }) = (at, m) {
+                let (qa, qb, q) = (
+                    from.truncate() - *center,
+                    to.truncate() - *center,
+                    p - *center,
+                );
+                let ang = |v: DVec2| v.y.atan2(v.x);
+                let sense = if *ccw { 1.0 } else { -1.0 };
+                let mut sweep = (sense * (ang(qb) - ang(qa))).rem_euclid(TAU);
+                if sweep == 0.0 {
+                    sweep = TAU;
+                }
+                let t = (sense * (ang(q) - ang(qa))).rem_euclid(TAU);
+                if t <= sweep && (q.length() - qa.length()).abs() <= near {
+                    deepest = deepest.min(from.z + (to.z - from.z) * t / sweep);
+                }
+            }
+            at = Some(to);
+        }
+    }
+    deepest.is_finite() && surface.z_at(p) < deepest - 0.1
+}
+
+/// The largest distance from a point of `layout` whose cut left a mark (see [`hidden`]) to
+/// `back`.
+fn one_way_seen(layout: &Shape, back: &Shape, job: &Toolpath, surface: &HeightMap) -> f64 {
+    samples(layout, 0.5)
+        .into_iter()
+        .filter(|&p| !hidden(job, surface, p))
+        .map(|p| distance(back, p))
+        .fold(0.0, f64::max)
+}
+
 /// The restored tools against the job's: kind exact, diameter within a column, angle within 2°.
 fn assert_tools(job: &Toolpath, r: &Restoration) {
     let res = r.seen.res;
@@ -200,7 +256,8 @@ fn damaged_round_trip(
 
 /// The round trip of a layout and the job that carves it: the job's surface damaged by
 /// `damage` and restored; the remade stone within the resolution of the undamaged one, the
-/// tools the job's, the layout the drawn one both ways within `tol`.
+/// tools the job's, the layout the drawn one both ways within `tol` (where the drawn one left a mark:
+/// see [`hidden`]).
 fn restored_round_trip(
     (layout, job): &(Shape, Toolpath),
     res: f64,
@@ -220,7 +277,10 @@ fn restored_round_trip(
     );
     assert_tools(job, &r);
     let back = r.layout();
-    let (to, from) = (one_way(layout, &back), one_way(&back, layout));
+    let (to, from) = (
+        one_way_seen(layout, &back, job, &clean),
+        one_way(&back, layout),
+    );
     assert!(
         to <= tol,
         "an original line is {to} mm from the restored layout\n{report}"
@@ -1062,7 +1122,6 @@ fn the_v_grid_example_comes_back_clean_and_noisy() {
 }
 
 #[test]
-#[ignore = "fails today: with a fifth missing the example's 5 mm deep grid is remade at RMS 0.67 mm"]
 fn the_v_grid_example_with_a_fifth_missing_comes_back() {
     let ex = example("cnc-v-grid.mgr", "cnc-v-grid", "cnc-v-grid-layout", None);
     let r = restored_round_trip(&ex, 0.25, 0.5, blob(DVec2::new(70.0, 35.0), 0.2));
@@ -1070,7 +1129,6 @@ fn the_v_grid_example_with_a_fifth_missing_comes_back() {
 }
 
 #[test]
-#[ignore = "fails today: a line of the workshop's layout near (105, 155) is read up to 2.9 mm off"]
 fn the_workshop_example_comes_back_clean_noisy_and_broken() {
     let ex = example(
         "cnc-workshop-1.mgr",

@@ -260,18 +260,51 @@ pub fn clipped(hm: &HeightMap, carrier: &Carrier) -> Option<(f64, f64)> {
     }
 }
 
-/// Where the surface along a carrier is at a level, as parameter runs `(lo, hi)`; a circle
-/// carved all round is one run of `(0, 2π)`. `depth_ok(depth)` says a depth is the level's;
-/// deeper stretches (crossings with deeper grooves) and missing ones between two runs are
-/// bridged; a run's end that stops on shallower stone is pulled back by `overrun` (the length
-/// over which the tool's round end stays at the level).
+/// Whether a stretch of a centre's carrier (its parameters `ts`, points `step` apart) is its
+/// groove's own: walls on both sides, two columns past the groove's half width (shallower than
+/// the level by more than `tol`), at least half of the points where the stone is there on both
+/// sides and along at least the groove's width. A crossing or a corner of other grooves of the
+/// same level is at the level along the carrier too, but without walls beside it (or with
+/// them only at its tip), so a line's run is not bridged across a missing part to a floor
+/// that is another groove's.
+fn walled(
+    hm: &HeightMap,
+    centre: &Centre,
+    level: f64,
+    tol: f64,
+    step: f64,
+    ts: impl Iterator<Item = f64>,
+) -> bool {
+    let off = centre.half + 2.0 * hm.res;
+    let (mut seen, mut walls) = (0usize, 0usize);
+    for t in ts {
+        let p = centre.carrier.at(t);
+        let n = centre.carrier.tangent(p).perp();
+        let (a, b) = (-hm.z_at(p + off * n), -hm.z_at(p - off * n));
+        if a.is_finite() && b.is_finite() {
+            seen += 1;
+            if a < level - tol && b < level - tol {
+                walls += 1;
+            }
+        }
+    }
+    2 * walls >= seen && walls as f64 * step >= 2.0 * centre.half
+}
+
+/// Where the surface along a centre's carrier is at a level, as parameter runs `(lo, hi)`; a
+/// circle carved all round is one run of `(0, 2π)`. Depths within `tol` of `level` are the
+/// level's; deeper stretches (crossings with deeper grooves) between two runs are bridged, and
+/// missing ones where the runs on both sides are the groove's own (see [`walled`]); a run's
+/// end that stops on shallower stone is pulled back by `overrun` (the length over which the
+/// tool's round end stays at the level).
 pub fn extents(
     hm: &HeightMap,
-    carrier: &Carrier,
+    centre: &Centre,
     level: f64,
     tol: f64,
     overrun: f64,
 ) -> Vec<(f64, f64)> {
+    let carrier = &centre.carrier;
     #[derive(Clone, Copy, PartialEq)]
     enum S {
         On,
@@ -345,10 +378,17 @@ pub fn extents(
         }
         k = end + 1;
     }
+    let own = |(s, e): (usize, usize)| {
+        walled(hm, centre, level, tol, step, (s..=e).map(|k| t0 + k as f64 * dt))
+    };
     let mut runs: Vec<(usize, usize)> = Vec::new();
     for (s, e) in on_runs {
         match runs.last_mut() {
-            Some(last) if (last.1 + 1..s).all(|i| matches!(states[i], S::Deeper | S::Missing)) => {
+            Some(last)
+                if (last.1 + 1..s).all(|i| matches!(states[i], S::Deeper | S::Missing))
+                    && ((last.1 + 1..s).all(|i| states[i] == S::Deeper)
+                        || (own(*last) && own((s, e)))) =>
+            {
                 last.1 = e
             }
             _ => runs.push((s, e)),

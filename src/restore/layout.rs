@@ -40,6 +40,22 @@ pub fn add_piece(pieces: &mut Vec<Piece>, pc: Piece, tol: f64) {
     pieces.push(pc);
 }
 
+/// The pieces with every two on one carrier whose ranges meet made one: adding a piece can
+/// widen one so far that it meets another already there.
+pub fn merged(pieces: Vec<Piece>, tol: f64) -> Vec<Piece> {
+    let mut cur = pieces;
+    loop {
+        let mut out = Vec::with_capacity(cur.len());
+        for pc in &cur {
+            add_piece(&mut out, *pc, tol);
+        }
+        if out.len() == cur.len() {
+            return out;
+        }
+        cur = out;
+    }
+}
+
 /// The range of `pc` in the parameters of `carrier` (the same carrier within a tolerance).
 pub(super) fn range_on(carrier: &Carrier, pc: &Piece) -> (f64, f64) {
     match (*carrier, pc.carrier) {

@@ -159,7 +159,7 @@ pub fn restore(
     let first_pieces = |d: f64, cs: &[grooves::Centre], tol_d: f64, overrun: f64| -> Vec<Piece> {
         let mut out = Vec::new();
         for c in cs {
-            for (lo, hi) in grooves::extents(&seen, &c.carrier, d, tol_d, overrun) {
+            for (lo, hi) in grooves::extents(&seen, c, d, tol_d, overrun) {
                 layout::add_piece(
                     &mut out,
                     Piece {
@@ -249,6 +249,7 @@ pub fn restore(
         }
         if let (Some(sy), true) = (symmetry, seen.missing_fraction() > 0.0) {
             g.pieces = symmetry::complete(&g.pieces, &sy, tol);
+            symmetry::close_gaps(&mut g.pieces, &seen, &sy, tol);
             g.paired = symmetry::complete(&g.paired, &sy, tol);
             passes::snap_corners(&mut g.paired, g.distance, tol);
         }

@@ -127,5 +127,54 @@ pub fn complete(pieces: &[Piece], sym: &Symmetry, tol: f64) -> Vec<Piece> {
             super::layout::add_piece(&mut out, r, tol);
         }
     }
-    out
+    super::layout::merged(out, tol)
+}
+
+/// Pieces on one line carrier joined across a gap that the stone does not show anywhere: the
+/// gap's points and their turned copies under the symmetry all missing. Completion brings the
+/// two sides of a line up to the edge of a missing part from its turned copies; where the
+/// missing part covers the same stretch in every copy (the centre of the rotation, say), no
+/// copy tells whether the line runs on, and a line that reaches it from both sides does.
+pub fn close_gaps(pieces: &mut Vec<Piece>, hm: &HeightMap, sym: &Symmetry, tol: f64) {
+    let unseen = |q: DVec2| {
+        (0..sym.n).all(|k| {
+            let r = sym.centre + rotate(q - sym.centre, TAU * k as f64 / sym.n as f64);
+            hm.missing_near(r)
+        })
+    };
+    let mut k = 0;
+    while k < pieces.len() {
+        let mut joined = false;
+        for j in 0..pieces.len() {
+            if j == k || !matches!(pieces[k].carrier, Carrier::Line { .. }) {
+                continue;
+            }
+            if !pieces[k].carrier.same(&pieces[j].carrier, tol) {
+                continue;
+            }
+            let (a, b) = super::layout::range_on(&pieces[k].carrier, &pieces[j]);
+            let (lo, hi) = (pieces[k].lo, pieces[k].hi);
+            // The gap from k's end to j's start (j after k along the carrier).
+            if a <= hi {
+                continue;
+            }
+            let speed = pieces[k].carrier.speed();
+            let (g0, g1) = (hi + tol / speed, a - tol / speed);
+            let n = (((g1 - g0) * speed / (0.5 * hm.res)).ceil().max(1.0)) as usize;
+            let gap_unseen = g1 <= g0
+                || (0..=n).all(|i| unseen(pieces[k].carrier.at(g0 + (g1 - g0) * i as f64 / n as f64)));
+            if gap_unseen {
+                pieces[k].lo = lo.min(a);
+                pieces[k].hi = hi.max(b);
+                pieces.remove(j);
+                joined = true;
+                break;
+            }
+        }
+        if joined {
+            k = 0;
+        } else {
+            k += 1;
+        }
+    }
 }

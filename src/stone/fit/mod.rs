@@ -104,6 +104,9 @@ const TURN_SCALE: f64 = 4.0;
 const POLISH_POINTS: usize = 400;
 /// How many failing vertices a run may look past for a farther one that fits.
 const LOOKAHEAD: usize = 3;
+/// A step between two simplified vertices up to this many fit tolerances long is a corner's
+/// chamfer as the columns cut it (see [`runs`]' line cost).
+const CHAMFER: f64 = 3.0;
 /// Directions within this (radians) may be one carrier, when their ends agree.
 const MERGE_ANGLE: f64 = 0.05;
 

@@ -233,6 +233,19 @@ fn arc_ends(lp: &Loop, k: usize, floor: usize, ft: &FitTol, rmax: f64) -> Vec<(u
     ends
 }
 
+/// What a line from vertex `k` to vertex `j` costs in [`fewest_runs`]: 1, or 0.6 for a step
+/// of at most [`CHAMFER`] fit tolerances — the staircase cutting a sharp corner, which the
+/// refinement gives to its neighbours. At full price, two such steps at the ends of a wall
+/// between two cusps made the arc that reads the wall (1.01) cost as much as the three lines
+/// that cover it chord by chord within the tolerance.
+fn line_cost(lp: &Loop, k: usize, j: usize, ft: &FitTol) -> f64 {
+    if j == k + 1 && (lp.pt(lp.vert(j)) - lp.pt(lp.vert(k))).length() <= CHAMFER * ft.tol {
+        0.6
+    } else {
+        1.0
+    }
+}
+
 /// Pass 2: the fewest runs from vertex 0 round to vertex m, as `(from, to, is_arc)` vertex
 /// ranges. A line costs 1; an arc costs a little more, so lines win a tie, unless it leaves and
 /// ends the way the loop runs on either side (a tool's round corner, which at the tolerance two
@@ -253,9 +266,10 @@ fn fewest_runs(lp: &Loop, line_to: &[usize], ft: &FitTol, rmax: f64) -> Vec<(usi
         if !here.is_finite() {
             continue;
         }
-        for slot in &mut best[k + 1..=line_to[k]] {
-            if here + 1.0 < slot.0 {
-                *slot = (here + 1.0, k, false);
+        for (j, slot) in best.iter_mut().enumerate().take(line_to[k] + 1).skip(k + 1) {
+            let cost = here + line_cost(lp, k, j, ft);
+            if cost < slot.0 {
+                *slot = (cost, k, false);
             }
         }
         let floor = match cover {
@@ -380,3 +394,4 @@ pub(super) fn smoothed(pts: &[DVec2]) -> Vec<DVec2> {
         })
         .collect()
 }
+
