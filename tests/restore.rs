@@ -214,7 +214,7 @@ fn one_way_seen(layout: &Shape, back: &Shape, job: &Toolpath, surface: &HeightMa
 }
 
 /// The restored tools against the job's: kind exact, diameter within a column, angle within 2°.
-fn assert_tools(job: &Toolpath, r: &Restoration) {
+fn assert_tools(job: &Toolpath, r: &Restoration, report: &str) {
     let res = r.seen.res;
     // The tools the job's blocks use (a job cut down to some phases keeps its whole table).
     let used: Vec<_> = (0..job.tools.len())
@@ -233,7 +233,7 @@ fn assert_tools(job: &Toolpath, r: &Restoration) {
             }
             _ => false,
         });
-        assert!(hit, "the original {t:?} is not among {found:?}");
+        assert!(hit, "the original {t:?} is not among {found:?}\n{report}");
     }
 }
 
@@ -275,7 +275,7 @@ fn restored_round_trip(
         "RMS {rms} mm above the resolution {res} mm\n{report}{}",
         r.program
     );
-    assert_tools(job, &r);
+    assert_tools(job, &r, &report);
     let back = r.layout();
     let (to, from) = (
         one_way_seen(layout, &back, job, &clean),
@@ -525,7 +525,7 @@ fn a_thin_tool_across_a_wide_ones_islands_comes_back() {
     let report = mgr::restore::report::text(&r);
     let rms = rms_against(&seen, &remade(&r));
     assert!(rms <= res, "RMS {rms} mm\n{report}{}", r.program);
-    assert_tools(&job, &r);
+    assert_tools(&job, &r, "");
     let from = one_way(&r.layout(), &layout);
     assert!(
         from <= 0.5,
@@ -881,14 +881,19 @@ fn a_float_tiff_dem_is_restored_as_its_height_map() {
         );
     }
     let r = mgr::eval::restored::restore(read, "a DEM", MEMORY).expect("restores");
-    assert_tools(&job, &r);
+    assert_tools(&job, &r, "");
     assert!(
         r.program.contains("let stone = block(100mm, 100mm,"),
         "{}",
         r.program
     );
     let rms = rms_against(&clean, &remade(&r));
-    assert!(rms <= 0.5, "RMS {rms} mm");
+    assert!(
+        rms <= 0.5,
+        "RMS {rms} mm\n{}{}",
+        mgr::restore::report::text(&r),
+        r.program
+    );
 }
 
 #[test]
@@ -1155,14 +1160,24 @@ fn pattern_iis_v_engraving_at_a_distance_comes_back() {
         Value::Shape(s) => Shape::clone(s),
         other => panic!("a shape: {other:?}"),
     };
-    let r = restored_round_trip(&(layout, job), 0.25, 0.5, |_| {});
-    let g = &r.groups[0];
-    assert!(
-        (g.distance - 1.25).abs() <= 0.25,
-        "m read as {}",
-        g.distance
-    );
-    assert!((g.depth - 1.5).abs() <= 0.1, "depth read as {}", g.depth);
+    let ex = (layout, job);
+    let read = |r: &Restoration| {
+        let g = &r.groups[0];
+        assert!(
+            (g.distance - 1.25).abs() <= 0.25,
+            "m read as {}",
+            g.distance
+        );
+        assert!((g.depth - 1.5).abs() <= 0.1, "depth read as {}", g.depth);
+    };
+    read(&restored_round_trip(&ex, 0.25, 0.5, |_| {}));
+    read(&restored_round_trip(&ex, 0.25, 0.5, noise(0.05)));
+    read(&restored_round_trip(
+        &ex,
+        0.25,
+        0.5,
+        blob(DVec2::new(220.0, 200.0), 0.2),
+    ));
 }
 
 /// Another program's G-code: LinuxCNC's `arcspiral.ngc` (a spiral of arcs, 0.1 in deep) cut

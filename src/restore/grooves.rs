@@ -260,51 +260,21 @@ pub fn clipped(hm: &HeightMap, carrier: &Carrier) -> Option<(f64, f64)> {
     }
 }
 
-/// Whether a stretch of a centre's carrier (its parameters `ts`, points `step` apart) is its
-/// groove's own: walls on both sides, two columns past the groove's half width (shallower than
-/// the level by more than `tol`), at least half of the points where the stone is there on both
-/// sides and along at least the groove's width. A crossing or a corner of other grooves of the
-/// same level is at the level along the carrier too, but without walls beside it (or with
-/// them only at its tip), so a line's run is not bridged across a missing part to a floor
-/// that is another groove's.
-fn walled(
-    hm: &HeightMap,
-    centre: &Centre,
-    level: f64,
-    tol: f64,
-    step: f64,
-    ts: impl Iterator<Item = f64>,
-) -> bool {
-    let off = centre.half + 2.0 * hm.res;
-    let (mut seen, mut walls) = (0usize, 0usize);
-    for t in ts {
-        let p = centre.carrier.at(t);
-        let n = centre.carrier.tangent(p).perp();
-        let (a, b) = (-hm.z_at(p + off * n), -hm.z_at(p - off * n));
-        if a.is_finite() && b.is_finite() {
-            seen += 1;
-            if a < level - tol && b < level - tol {
-                walls += 1;
-            }
-        }
-    }
-    2 * walls >= seen && walls as f64 * step >= 2.0 * centre.half
-}
-
-/// Where the surface along a centre's carrier is at a level, as parameter runs `(lo, hi)`; a
-/// circle carved all round is one run of `(0, 2π)`. Depths within `tol` of `level` are the
-/// level's; deeper stretches (crossings with deeper grooves) between two runs are bridged, and
-/// missing ones where the runs on both sides are the groove's own (see [`walled`]); a run's
-/// end that stops on shallower stone is pulled back by `overrun` (the length over which the
-/// tool's round end stays at the level).
+/// Where the surface along a carrier is at a level, as parameter runs `(lo, hi)`; a circle
+/// carved all round is one run of `(0, 2π)`. Depths within `tol` of `level` are the level's;
+/// deeper stretches (crossings with deeper grooves) between two runs are bridged. Missing
+/// stretches are not: what runs on across a missing part is the layout's to say, by its
+/// symmetry, once it is read (see [`super::symmetry::close_gaps`]); bridged here, a line ran
+/// on to whatever floor of the level lay beyond — another groove's corner, or the next of a
+/// row of collinear lines. A run's end that stops on shallower stone is pulled back by
+/// `overrun` (the length over which the tool's round end stays at the level).
 pub fn extents(
     hm: &HeightMap,
-    centre: &Centre,
+    carrier: &Carrier,
     level: f64,
     tol: f64,
     overrun: f64,
 ) -> Vec<(f64, f64)> {
-    let carrier = &centre.carrier;
     #[derive(Clone, Copy, PartialEq)]
     enum S {
         On,
@@ -350,7 +320,7 @@ pub fn extents(
         })
         .collect();
     // Runs of On (over up to two Off samples), each at least a millimetre long; then joined
-    // across Deeper and Missing stretches between two of them.
+    // across Deeper stretches between two of them.
     let least = ((4.0 * hm.res).max(1.0) / step).ceil() as usize;
     let mut on_runs: Vec<(usize, usize)> = Vec::new();
     let mut k = 0;
@@ -378,19 +348,10 @@ pub fn extents(
         }
         k = end + 1;
     }
-    let own = |(s, e): (usize, usize)| {
-        walled(hm, centre, level, tol, step, (s..=e).map(|k| t0 + k as f64 * dt))
-    };
     let mut runs: Vec<(usize, usize)> = Vec::new();
     for (s, e) in on_runs {
         match runs.last_mut() {
-            Some(last)
-                if (last.1 + 1..s).all(|i| matches!(states[i], S::Deeper | S::Missing))
-                    && ((last.1 + 1..s).all(|i| states[i] == S::Deeper)
-                        || (own(*last) && own((s, e)))) =>
-            {
-                last.1 = e
-            }
+            Some(last) if (last.1 + 1..s).all(|i| states[i] == S::Deeper) => last.1 = e,
             _ => runs.push((s, e)),
         }
     }

@@ -159,7 +159,7 @@ pub fn restore(
     let first_pieces = |d: f64, cs: &[grooves::Centre], tol_d: f64, overrun: f64| -> Vec<Piece> {
         let mut out = Vec::new();
         for c in cs {
-            for (lo, hi) in grooves::extents(&seen, c, d, tol_d, overrun) {
+            for (lo, hi) in grooves::extents(&seen, &c.carrier, d, tol_d, overrun) {
                 layout::add_piece(
                     &mut out,
                     Piece {
@@ -203,7 +203,9 @@ pub fn restore(
         if depth < 0.05 || (depth - d).abs() > *tol_d {
             continue;
         }
-        let mut pieces = first_pieces(depth, cs, *tol_d, tool.read_overrun(*tol_d, res));
+        // Along the axis the columns see the level, not the tool's depth (a V's sharp bottom lies
+        // between their centres).
+        let mut pieces = first_pieces(*d, cs, *tol_d, tool.read_overrun(*tol_d, res));
         ends::snap_corners(&mut pieces, tool.overrun(*tol_d), res.max(0.25));
         groups.push(Group {
             number: 0,
@@ -247,11 +249,20 @@ pub fn restore(
             g.distance = found.m;
             g.pieces = found.rest;
         }
-        if let (Some(sy), true) = (symmetry, seen.missing_fraction() > 0.0) {
-            g.pieces = symmetry::complete(&g.pieces, &sy, tol);
-            symmetry::close_gaps(&mut g.pieces, &seen, &sy, tol);
-            g.paired = symmetry::complete(&g.paired, &sy, tol);
-            passes::snap_corners(&mut g.paired, g.distance, tol);
+        if seen.missing_fraction() > 0.0 {
+            if let Some(sy) = &symmetry {
+                g.pieces = symmetry::complete(&g.pieces, sy, tol);
+                g.paired = symmetry::complete(&g.paired, sy, tol);
+            }
+            // A line runs on across a missing part where no copy of it shows a gap.
+            symmetry::close_gaps(&mut g.pieces, &seen, symmetry.as_ref(), tol);
+            symmetry::close_gaps(&mut g.paired, &seen, symmetry.as_ref(), tol);
+            if symmetry.is_some() {
+                passes::snap_corners(&mut g.paired, g.distance, tol);
+            }
+            if !g.paired.is_empty() {
+                g.pieces = passes::not_passes(&g.pieces, &g.paired, g.distance, 0.5 * w, tol);
+            }
         }
         let (gr, rest) = grid::snap(&g.pieces, tol);
         g.grid = gr;

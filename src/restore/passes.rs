@@ -104,11 +104,11 @@ pub fn lines_between(
     }
     // Corners first: a turn is told by its centre on a line's end.
     snap_corners(&mut lines, m, tol);
-    let rest: Vec<Piece> = (0..pieces.len())
+    let unowned: Vec<Piece> = (0..pieces.len())
         .filter(|&p| owner[p].is_none())
         .map(|p| pieces[p])
-        .filter(|pc| !is_turn(pc, &lines, m, tol) && !on_passes(pc, &lines, m, half, tol))
         .collect();
+    let rest = not_passes(&unowned, &lines, m, half, tol);
     Passes { lines, m, rest }
 }
 
@@ -221,6 +221,17 @@ fn widen(line: &mut Piece, more: &Piece) {
 /// The ends of a line piece.
 fn ends(pc: &Piece) -> [DVec2; 2] {
     [pc.carrier.at(pc.lo), pc.carrier.at(pc.hi)]
+}
+
+/// The pieces that are not the passes of `lines` (turns round their corners, fragments on
+/// their passes): after completion, a pass whose partner was in a missing part, left over
+/// when the lines were read, lies on the passes of a line that a turned copy brought.
+pub fn not_passes(pieces: &[Piece], lines: &[Piece], m: f64, half: f64, tol: f64) -> Vec<Piece> {
+    pieces
+        .iter()
+        .copied()
+        .filter(|pc| !is_turn(pc, lines, m, tol) && !on_passes(pc, lines, m, half, tol))
+        .collect()
 }
 
 /// An outer pass turning round a corner: an arc of radius m about a line's end.

@@ -131,14 +131,17 @@ pub fn complete(pieces: &[Piece], sym: &Symmetry, tol: f64) -> Vec<Piece> {
 }
 
 /// Pieces on one line carrier joined across a gap that the stone does not show anywhere: the
-/// gap's points and their turned copies under the symmetry all missing. Completion brings the
-/// two sides of a line up to the edge of a missing part from its turned copies; where the
-/// missing part covers the same stretch in every copy (the centre of the rotation, say), no
-/// copy tells whether the line runs on, and a line that reaches it from both sides does.
-pub fn close_gaps(pieces: &mut Vec<Piece>, hm: &HeightMap, sym: &Symmetry, tol: f64) {
+/// gap's points missing, and so are their turned copies under the symmetry when there is one.
+/// Completion brings a line up to the edge of a missing part from its turned copies; where the
+/// missing part covers the same stretch in every copy (the centre of the rotation, say), or
+/// where there is no symmetry to tell, a line that reaches the missing part from both sides
+/// runs on across it. Where any copy of the gap shows, that copy says whether the line runs
+/// on (its piece is there) or stops (it is not).
+pub fn close_gaps(pieces: &mut Vec<Piece>, hm: &HeightMap, sym: Option<&Symmetry>, tol: f64) {
+    let (n, centre) = sym.map_or((1, DVec2::ZERO), |s| (s.n, s.centre));
     let unseen = |q: DVec2| {
-        (0..sym.n).all(|k| {
-            let r = sym.centre + rotate(q - sym.centre, TAU * k as f64 / sym.n as f64);
+        (0..n).all(|k| {
+            let r = centre + rotate(q - centre, TAU * k as f64 / n as f64);
             hm.missing_near(r)
         })
     };

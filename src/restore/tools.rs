@@ -255,17 +255,56 @@ pub fn fit_tool(samples: &[(f64, f64)], level: f64, res: f64) -> Option<(ToolFit
         // depth, a fit of depth against distance would flatten under noise).
         (Some(_), _) if slope > 0.0 => {
             let r0 = (sr - slope * sh) / nw;
-            let k = 1.0 / slope;
+            let (slope, depth) = v_by_distance(samples, slope, level + r0 / slope, level);
             Some((
                 ToolFit::V {
                     angle: 2.0 * slope.atan(),
                 },
-                level + r0 * k,
+                depth,
             ))
         }
         (_, Some((r, db, _))) => Some((ToolFit::Ball { radius: r }, db)),
         _ => None,
     }
+}
+
+/// A V's wall slope (distance out per depth up) and depth refitted with the depth as what is
+/// measured: the samples chosen by their distance from the centre, which the columns give
+/// exactly, between 15 % and 85 % of the way from the bottom to where the walls meet the top
+/// (by the estimate so far), and the depth fitted against the distance (trimmed of outliers),
+/// twice. Chosen by their
+/// measured depth, as the first estimate is, the walls of a shallow groove under noise lean: a
+/// 1.5 mm deep 60° groove with σ = 0.05 mm read 65°.
+fn v_by_distance(samples: &[(f64, f64)], slope: f64, depth: f64, level: f64) -> (f64, f64) {
+    let (mut slope, mut depth) = (slope, depth);
+    for _ in 0..2 {
+        let top = depth * slope;
+        let wall: Vec<(f64, f64)> = samples
+            .iter()
+            .copied()
+            .filter(|&(r, _)| r > 0.15 * top && r < 0.85 * top)
+            .collect();
+        let Some((d, k, _)) = line_fit(&wall).filter(|_| wall.len() >= 8) else {
+            break;
+        };
+        // Crossings and neighbouring grooves leave samples off the wall: those more than three
+        // robust deviations (at least 0.02 mm) from the first fit are left out.
+        let mut dev: Vec<f64> = wall.iter().map(|&(r, z)| (z - (d - k * r)).abs()).collect();
+        let cut = (3.0 * 1.4826 * median(&mut dev)).max(0.02);
+        let kept: Vec<(f64, f64)> = wall
+            .iter()
+            .copied()
+            .filter(|&(r, z)| (z - (d - k * r)).abs() <= cut)
+            .collect();
+        let Some((d, k, _)) = line_fit(&kept).filter(|_| kept.len() >= 8) else {
+            break;
+        };
+        if !(k > 0.0 && d > 0.5 * level && d < 2.0 * level) {
+            break;
+        }
+        (slope, depth) = (1.0 / k, d);
+    }
+    (slope, depth)
 }
 
 /// The mean of the middle 80 % of some values (0 for none). A flat groove's walls: where the
