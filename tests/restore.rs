@@ -290,6 +290,13 @@ fn restored_round_trip(
         "a restored line is {from} mm from the original layout\n{report}{}",
         r.program
     );
+    // The figures BENCHMARKS.md gives (`--nocapture` shows them).
+    println!(
+        "round trip: noise {:.3} mm, missing {:.1} %: RMS {rms:.4} mm, layout {to:.3} / {from:.3} mm, {} simulation(s)",
+        r.noise,
+        100.0 * r.seen.missing_fraction(),
+        r.simulations
+    );
     r
 }
 
@@ -1177,6 +1184,37 @@ fn pattern_iis_v_engraving_at_a_distance_comes_back() {
         0.25,
         0.5,
         blob(DVec2::new(220.0, 200.0), 0.2),
+    ));
+}
+
+/// Pattern I's first phase as `restore-pattern-1.mgr` carves it (carving rule 9, §5.1): every
+/// line engraved at m = 2 mm on both sides with the 2 mm flat tool, 1 mm deep; clean, noisy,
+/// and with a fifth of the stone missing in a blob off its centre. (The example itself asserts
+/// its broken corner.)
+#[test]
+fn pattern_is_flat_engraving_at_a_distance_comes_back() {
+    let out = common::program::ok(
+        "use \"examples/pattern-1-2-process-a.mgr\"\n\
+         let layout = translate(scale(final, 2.5), vec(150, 150))\n\
+         let job = carve(block(300mm, 300mm, 18mm, \"MDF\"), [phase(1, \"engrave\", \
+         [engrave(layout, flat(2mm, flute: 8mm), 1mm, distance: 2mm)])], resolution: 0.25mm)\n\
+         emit layout as \"layout\"\n\
+         emit job as \"job\"\n",
+    );
+    let (layout, job) = emits(&out, "job", Some("layout"), None);
+    let ex = (layout.expect("the layout"), job);
+    let read = |r: &Restoration| {
+        let g = &r.groups[0];
+        assert!((g.distance - 2.0).abs() <= 0.25, "m read as {}", g.distance);
+        assert!((g.depth - 1.0).abs() <= 0.1, "depth read as {}", g.depth);
+    };
+    read(&restored_round_trip(&ex, 0.25, 0.5, |_| {}));
+    read(&restored_round_trip(&ex, 0.25, 0.5, noise(0.05)));
+    read(&restored_round_trip(
+        &ex,
+        0.25,
+        0.5,
+        blob(DVec2::new(90.0, 100.0), 0.2),
     ));
 }
 
