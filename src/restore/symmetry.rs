@@ -165,7 +165,8 @@ pub fn close_gaps(pieces: &mut Vec<Piece>, hm: &HeightMap, sym: Option<&Symmetry
             let (g0, g1) = (hi + tol / speed, a - tol / speed);
             let n = (((g1 - g0) * speed / (0.5 * hm.res)).ceil().max(1.0)) as usize;
             let gap_unseen = g1 <= g0
-                || (0..=n).all(|i| unseen(pieces[k].carrier.at(g0 + (g1 - g0) * i as f64 / n as f64)));
+                || (0..=n)
+                    .all(|i| unseen(pieces[k].carrier.at(g0 + (g1 - g0) * i as f64 / n as f64)));
             if gap_unseen {
                 pieces[k].lo = lo.min(a);
                 pieces[k].hi = hi.max(b);

@@ -394,4 +394,3 @@ pub(super) fn smoothed(pts: &[DVec2]) -> Vec<DVec2> {
         })
         .collect()
 }
-
