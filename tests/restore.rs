@@ -975,6 +975,51 @@ fn the_completion_carves_only_the_broken_part_back() {
     assert!(mgr::restore::complete::completion(&r.job, &clean, 1.0).is_none());
 }
 
+/// A flat mill's completion goes down into the new piece the way the job does (a helix or a
+/// ramp at the job's angle, which its rule names), never straight down below the stone's top;
+/// and it still carves the broken part back.
+#[test]
+fn a_flat_mills_completion_ramps_into_the_new_piece() {
+    let (_, job) = original(FLAT_SQUARES);
+    let clean = carved(&job, 0.25);
+    let mut seen = clean.clone();
+    blob(DVec2::new(45.0, 30.0), 0.1)(&mut seen);
+    let r = mgr::eval::restored::restore(seen.clone(), "a test surface", MEMORY).expect("restores");
+    let done = mgr::restore::complete::completion(&r.job, &r.seen, 1.0).expect("a completion");
+    let rule = &done.blocks[0].rule;
+    assert!(rule.contains("entry at"), "{rule}");
+    let (mut at, mut entries, mut sloped) = (DVec3::new(0.0, 0.0, done.safe_z), 0, 0);
+    for m in done.blocks.iter().flat_map(|b| &b.moves) {
+        let to = m.end();
+        if let Move::Linear(_) = m {
+            let straight_down = (to.truncate() - at.truncate()).length() < 1e-9 && to.z < at.z;
+            assert!(
+                !(straight_down && to.z < -1e-9),
+                "a plunge from {at} to {to} below the top, rule {rule}"
+            );
+            if straight_down {
+                entries += 1;
+            } else if to.z < at.z - 1e-9 {
+                sloped += 1;
+            }
+        }
+        at = to;
+    }
+    assert!(
+        entries > 0 && sloped >= entries,
+        "{entries} entries, {sloped} sloped moves"
+    );
+    let mut patched = seen.clone();
+    for z in patched.z.iter_mut().filter(|z| z.is_nan()) {
+        *z = 0.0;
+    }
+    let mut stone = patched.to_stone(MEMORY).expect("a stone");
+    simulate(&mut stone, &done, &SimOptions::quiet()).expect("the completion simulates");
+    let after = HeightMap::of_stone(&stone, "MDF");
+    let rms = rms_against(&clean, &after.z);
+    assert!(rms <= 0.25, "RMS {rms}");
+}
+
 /// The simulator in the loop: a restoration whose tool size or distance m is put off by several
 /// columns is brought back by fitting against the simulated stone, and the remade stone comes
 /// closer; a fit started from the right values changes nothing that matters.

@@ -577,7 +577,7 @@ impl Along {
 /// The tool goes down into the material at the start of `steps`, from the level `top` the
 /// passes above left to `z`: straight down, or at the feed along the path (see [`Entry`]).
 /// It ends at the path's start at `z`.
-fn enter(out: &mut Vec<Move>, steps: &[(DVec2, f64)], top: f64, z: f64, entry: Entry) {
+pub(crate) fn enter(out: &mut Vec<Move>, steps: &[(DVec2, f64)], top: f64, z: f64, entry: Entry) {
     let Some(&(start, bulge)) = steps.first() else {
         return;
     };

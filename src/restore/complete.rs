@@ -5,11 +5,13 @@
 //! other move of the same making runs where the stone is already carved and cuts air. So the
 //! completion is the job's cutting moves that pass within the tool's radius (and a margin) of a
 //! missing column, straight ones cut back to their stretches that do, each run of them entered
-//! from and left to the safe height.
+//! from and left to the safe height, down into the new piece the way the job enters its cuts
+//! (a ramp or a helix at its angle, as the block's rule says; a plunge for V-bits and drills).
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
 use super::input::HeightMap;
+use crate::making::carve::{self, Entry};
 use crate::toolpath::ir::{Block, Move, Toolpath};
 
 /// How far beyond a tool's reach of a missing column its moves are kept (mm): the new piece is
@@ -43,6 +45,7 @@ pub fn completion(job: &Toolpath, seen: &HeightMap, margin: f64) -> Option<Toolp
             moves: Vec::new(),
             open: false,
             safe_z: job.safe_z,
+            entry: entry_of(&b.rule),
         };
         let step = 0.5 * seen.res;
         for m in &b.moves {
@@ -69,7 +72,13 @@ pub fn completion(job: &Toolpath, seen: &HeightMap, margin: f64) -> Option<Toolp
                 let (a, b) = (from.lerp(at, s), from.lerp(at, e));
                 if !(pen.open && s == 0.0) {
                     pen.lift(from);
-                    pen.enter(a);
+                    let bulge = match *m {
+                        Move::Arc { center, ccw, .. } if (s, e) == (0.0, 1.0) => {
+                            bulge_of(from.truncate(), at.truncate(), center, ccw)
+                        }
+                        _ => 0.0,
+                    };
+                    pen.enter(&[(a.truncate(), bulge), (b.truncate(), 0.0)], a.z);
                 }
                 pen.moves.push(if (s, e) == (0.0, 1.0) {
                     *m
@@ -100,25 +109,66 @@ pub fn completion(job: &Toolpath, seen: &HeightMap, margin: f64) -> Option<Toolp
     })
 }
 
+/// The entry a block's rule names (`carve` writes ", helix entry at 10°" into it), else a
+/// plunge.
+fn entry_of(rule: &str) -> Entry {
+    let at = |name: &str| -> Option<f64> {
+        let key = format!("{name} entry at ");
+        let rest = &rule[rule.find(&key)? + key.len()..];
+        let deg: String = rest
+            .chars()
+            .take_while(|c| c.is_ascii_digit() || *c == '.')
+            .collect();
+        deg.parse::<f64>()
+            .ok()
+            .filter(|d| *d > 0.0 && *d < 90.0)
+            .map(f64::to_radians)
+    };
+    if let Some(a) = at("helix") {
+        Entry::Helix(a)
+    } else if let Some(a) = at("ramp") {
+        Entry::Ramp(a)
+    } else {
+        Entry::Plunge
+    }
+}
+
+/// The bulge (tan of a quarter of the signed sweep) of the arc from `a` to `b` about `c`.
+fn bulge_of(a: DVec2, b: DVec2, c: DVec2, ccw: bool) -> f64 {
+    let (u, v) = (a - c, b - c);
+    let mut sweep = u.perp_dot(v).atan2(u.dot(v));
+    if ccw && sweep <= 0.0 {
+        sweep += std::f64::consts::TAU;
+    } else if !ccw && sweep >= 0.0 {
+        sweep -= std::f64::consts::TAU;
+    }
+    (0.25 * sweep).tan()
+}
+
 /// The completion's moves as they are written: each run entered from the safe height and left
 /// to it.
 struct Pen {
     moves: Vec<Move>,
     open: bool,
     safe_z: f64,
+    entry: Entry,
 }
 
 impl Pen {
-    /// Over `p` at the safe height, then down to it (a plunge from the safe height is its own
-    /// first move).
-    fn enter(&mut self, p: DVec3) {
-        let over = DVec3::new(p.x, p.y, self.safe_z);
+    /// Over the start of `steps` at the safe height, then down to `z` there: straight, or below
+    /// the top of the stone (z = 0, the new piece's face) by the block's entry along the steps
+    /// ahead (a plunge from the safe height is its own first move).
+    fn enter(&mut self, steps: &[(DVec2, f64)], z: f64) {
+        let start = steps[0].0;
+        let over = start.extend(self.safe_z);
         // Not again where the last lift left it (a ramp that leaves the reach and comes back).
         if self.moves.last().map(Move::end) != Some(over) {
             self.moves.push(Move::Rapid(over));
         }
-        if p != over {
-            self.moves.push(Move::Linear(p));
+        if z < 0.0 && self.entry != Entry::Plunge {
+            carve::enter(&mut self.moves, steps, 0.0, z, self.entry);
+        } else if z != self.safe_z {
+            self.moves.push(Move::Linear(start.extend(z)));
         }
         self.open = true;
     }
