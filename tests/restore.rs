@@ -926,17 +926,35 @@ fn tiffs_that_are_no_dem_are_diagnostics() {
     }
 }
 
+/// A program's job carved at 0.25 mm, a tenth of it broken off in a blob at `at`, restored and
+/// completed: the clean surface, the broken one, the restoration and the completion.
+fn broken_and_completed(src: &str, at: DVec2) -> (HeightMap, HeightMap, Restoration, Toolpath) {
+    let (_, job) = original(src);
+    let clean = carved(&job, 0.25);
+    let mut seen = clean.clone();
+    blob(at, 0.1)(&mut seen);
+    let r = mgr::eval::restored::restore(seen.clone(), "a test surface", MEMORY).expect("restores");
+    let done = mgr::restore::complete::completion(&r.job, &r.seen, 1.0).expect("a completion");
+    (clean, seen, r, done)
+}
+
+/// The broken stone with a new piece set in (its missing columns uncut), carved by `done`.
+fn patched_by(seen: &HeightMap, done: &Toolpath) -> HeightMap {
+    let mut patched = seen.clone();
+    for z in patched.z.iter_mut().filter(|z| z.is_nan()) {
+        *z = 0.0;
+    }
+    let mut stone = patched.to_stone(MEMORY).expect("a stone");
+    simulate(&mut stone, done, &SimOptions::quiet()).expect("the completion simulates");
+    HeightMap::of_stone(&stone, "MDF")
+}
+
 /// The completion of a broken stone: on the stone as found with a new piece where it broke
 /// (the missing columns uncut), the completion's moves alone carve it to the original; it
 /// makes fewer moves than the whole job and leaves the kept stone as it was.
 #[test]
 fn the_completion_carves_only_the_broken_part_back() {
-    let (_, job) = original(V_GRID);
-    let clean = carved(&job, 0.25);
-    let mut seen = clean.clone();
-    blob(DVec2::new(70.0, 35.0), 0.1)(&mut seen);
-    let r = mgr::eval::restored::restore(seen.clone(), "a test surface", MEMORY).expect("restores");
-    let done = mgr::restore::complete::completion(&r.job, &r.seen, 1.0).expect("a completion");
+    let (clean, seen, r, done) = broken_and_completed(V_GRID, DVec2::new(70.0, 35.0));
     let moves = |tp: &Toolpath| tp.blocks.iter().map(|b| b.moves.len()).sum::<usize>();
     // The grid's circles are whole arcs: those that reach the blob are kept whole.
     assert!(
@@ -945,13 +963,7 @@ fn the_completion_carves_only_the_broken_part_back() {
         moves(&done),
         moves(&r.job)
     );
-    let mut patched = seen.clone();
-    for z in patched.z.iter_mut().filter(|z| z.is_nan()) {
-        *z = 0.0;
-    }
-    let mut stone = patched.to_stone(MEMORY).expect("a stone");
-    simulate(&mut stone, &done, &SimOptions::quiet()).expect("the completion simulates");
-    let after = HeightMap::of_stone(&stone, "MDF");
+    let after = patched_by(&seen, &done);
     assert!(
         rms_against(&clean, &after.z) <= 0.25,
         "RMS {}",
@@ -980,12 +992,7 @@ fn the_completion_carves_only_the_broken_part_back() {
 /// and it still carves the broken part back.
 #[test]
 fn a_flat_mills_completion_ramps_into_the_new_piece() {
-    let (_, job) = original(FLAT_SQUARES);
-    let clean = carved(&job, 0.25);
-    let mut seen = clean.clone();
-    blob(DVec2::new(45.0, 30.0), 0.1)(&mut seen);
-    let r = mgr::eval::restored::restore(seen.clone(), "a test surface", MEMORY).expect("restores");
-    let done = mgr::restore::complete::completion(&r.job, &r.seen, 1.0).expect("a completion");
+    let (clean, seen, _, done) = broken_and_completed(FLAT_SQUARES, DVec2::new(45.0, 30.0));
     let rule = &done.blocks[0].rule;
     assert!(rule.contains("entry at"), "{rule}");
     let (mut at, mut entries, mut sloped) = (DVec3::new(0.0, 0.0, done.safe_z), 0, 0);
@@ -1009,13 +1016,7 @@ fn a_flat_mills_completion_ramps_into_the_new_piece() {
         entries > 0 && sloped >= entries,
         "{entries} entries, {sloped} sloped moves"
     );
-    let mut patched = seen.clone();
-    for z in patched.z.iter_mut().filter(|z| z.is_nan()) {
-        *z = 0.0;
-    }
-    let mut stone = patched.to_stone(MEMORY).expect("a stone");
-    simulate(&mut stone, &done, &SimOptions::quiet()).expect("the completion simulates");
-    let after = HeightMap::of_stone(&stone, "MDF");
+    let after = patched_by(&seen, &done);
     let rms = rms_against(&clean, &after.z);
     assert!(rms <= 0.25, "RMS {rms}");
 }
