@@ -2,7 +2,7 @@
 //! parallel lines (or concentric circles) with carved stone between them, and its centre is
 //! their midline. Then each carrier's extent: where the surface along it lies at the level.
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 
 use glam::DVec2;
 
@@ -387,6 +387,5 @@ pub fn extents(
     if closed && out.len() == 1 && out[0].1 - out[0].0 >= TAU - 6.0 * dt {
         return vec![(0.0, TAU)];
     }
-    let _ = PI;
     out
 }

@@ -66,11 +66,10 @@ pub(super) fn range_on(carrier: &Carrier, pc: &Piece) -> (f64, f64) {
             );
             (a.min(b), a.max(b))
         }
-        (Carrier::Circle { c, .. }, Carrier::Circle { c: k, r }) => {
+        (Carrier::Circle { .. }, Carrier::Circle { .. }) => {
             if pc.hi - pc.lo >= TAU - 1e-9 {
                 return (0.0, TAU);
             }
-            let _ = (c, k, r);
             let a = carrier.param(pc.carrier.at(pc.lo));
             (a, a + (pc.hi - pc.lo))
         }
