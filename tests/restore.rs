@@ -1213,24 +1213,20 @@ fn pattern_iis_v_engraving_at_a_distance_comes_back() {
         Value::Shape(s) => Shape::clone(s),
         other => panic!("a shape: {other:?}"),
     };
-    let ex = (layout, job);
+    engraved_at_a_distance_comes_back(&(layout, job), 1.25, 1.5, DVec2::new(220.0, 200.0));
+}
+
+/// The round trips of a job engraved at distance `m`, `depth` deep: clean, noisy, and with a
+/// fifth missing in a blob at `at`; each reads m and the depth back.
+fn engraved_at_a_distance_comes_back(ex: &(Shape, Toolpath), m: f64, depth: f64, at: DVec2) {
     let read = |r: &Restoration| {
         let g = &r.groups[0];
-        assert!(
-            (g.distance - 1.25).abs() <= 0.25,
-            "m read as {}",
-            g.distance
-        );
-        assert!((g.depth - 1.5).abs() <= 0.1, "depth read as {}", g.depth);
+        assert!((g.distance - m).abs() <= 0.25, "m read as {}", g.distance);
+        assert!((g.depth - depth).abs() <= 0.1, "depth read as {}", g.depth);
     };
-    read(&restored_round_trip(&ex, 0.25, 0.5, |_| {}));
-    read(&restored_round_trip(&ex, 0.25, 0.5, noise(0.05)));
-    read(&restored_round_trip(
-        &ex,
-        0.25,
-        0.5,
-        blob(DVec2::new(220.0, 200.0), 0.2),
-    ));
+    read(&restored_round_trip(ex, 0.25, 0.5, |_| {}));
+    read(&restored_round_trip(ex, 0.25, 0.5, noise(0.05)));
+    read(&restored_round_trip(ex, 0.25, 0.5, blob(at, 0.2)));
 }
 
 /// Pattern I's first phase as `restore-pattern-1.mgr` carves it (carving rule 9, §5.1): every
@@ -1249,19 +1245,7 @@ fn pattern_is_flat_engraving_at_a_distance_comes_back() {
     );
     let (layout, job) = emits(&out, "job", Some("layout"), None);
     let ex = (layout.expect("the layout"), job);
-    let read = |r: &Restoration| {
-        let g = &r.groups[0];
-        assert!((g.distance - 2.0).abs() <= 0.25, "m read as {}", g.distance);
-        assert!((g.depth - 1.0).abs() <= 0.1, "depth read as {}", g.depth);
-    };
-    read(&restored_round_trip(&ex, 0.25, 0.5, |_| {}));
-    read(&restored_round_trip(&ex, 0.25, 0.5, noise(0.05)));
-    read(&restored_round_trip(
-        &ex,
-        0.25,
-        0.5,
-        blob(DVec2::new(90.0, 100.0), 0.2),
-    ));
+    engraved_at_a_distance_comes_back(&ex, 2.0, 1.0, DVec2::new(90.0, 100.0));
 }
 
 /// Another program's G-code: LinuxCNC's `arcspiral.ngc` (a spiral of arcs, 0.1 in deep) cut
