@@ -292,10 +292,11 @@ fn restored_round_trip(
     );
     // The figures BENCHMARKS.md gives (`--nocapture` shows them).
     println!(
-        "round trip: noise {:.3} mm, missing {:.1} %: RMS {rms:.4} mm, layout {to:.3} / {from:.3} mm, {} simulation(s)",
+        "round trip: noise {:.3} mm, missing {:.1} %: RMS {rms:.4} mm, layout {to:.3} / {from:.3} mm, {} simulation(s), tools {:?}",
         r.noise,
         100.0 * r.seen.missing_fraction(),
-        r.simulations
+        r.simulations,
+        r.groups.iter().map(|g| g.tool).collect::<Vec<_>>()
     );
     r
 }

@@ -75,12 +75,40 @@ pub enum Entry {
     Helix(f64),
 }
 
+/// What joins an entry's name and its angle in a block's rule (see [`Entry::in_rule`]).
+pub const ENTRY_AT: &str = " entry at ";
+
 impl Entry {
     pub fn name(self) -> &'static str {
         match self {
             Entry::Plunge => "plunge",
             Entry::Ramp(_) => "ramp",
             Entry::Helix(_) => "helix",
+        }
+    }
+
+    /// The entry a block's rule names (", helix entry at 10°": the name, [`ENTRY_AT`], the
+    /// angle in degrees, as `carve` writes it), else a plunge: a toolpath keeps its blocks'
+    /// rules, not their entries.
+    pub fn in_rule(rule: &str) -> Entry {
+        let at = |name: &str| -> Option<f64> {
+            let key = format!("{name}{ENTRY_AT}");
+            let rest = &rule[rule.find(&key)? + key.len()..];
+            let deg: String = rest
+                .chars()
+                .take_while(|c| c.is_ascii_digit() || *c == '.')
+                .collect();
+            deg.parse::<f64>()
+                .ok()
+                .filter(|d| *d > 0.0 && *d < 90.0)
+                .map(f64::to_radians)
+        };
+        if let Some(a) = at("helix") {
+            Entry::Helix(a)
+        } else if let Some(a) = at("ramp") {
+            Entry::Ramp(a)
+        } else {
+            Entry::Plunge
         }
     }
 }

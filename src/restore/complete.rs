@@ -45,7 +45,7 @@ pub fn completion(job: &Toolpath, seen: &HeightMap, margin: f64) -> Option<Toolp
             moves: Vec::new(),
             open: false,
             safe_z: job.safe_z,
-            entry: entry_of(&b.rule),
+            entry: Entry::in_rule(&b.rule),
         };
         let step = 0.5 * seen.res;
         for m in &b.moves {
@@ -107,30 +107,6 @@ pub fn completion(job: &Toolpath, seen: &HeightMap, margin: f64) -> Option<Toolp
         blocks,
         ..job.clone()
     })
-}
-
-/// The entry a block's rule names (`carve` writes ", helix entry at 10°" into it), else a
-/// plunge.
-fn entry_of(rule: &str) -> Entry {
-    let at = |name: &str| -> Option<f64> {
-        let key = format!("{name} entry at ");
-        let rest = &rule[rule.find(&key)? + key.len()..];
-        let deg: String = rest
-            .chars()
-            .take_while(|c| c.is_ascii_digit() || *c == '.')
-            .collect();
-        deg.parse::<f64>()
-            .ok()
-            .filter(|d| *d > 0.0 && *d < 90.0)
-            .map(f64::to_radians)
-    };
-    if let Some(a) = at("helix") {
-        Entry::Helix(a)
-    } else if let Some(a) = at("ramp") {
-        Entry::Ramp(a)
-    } else {
-        Entry::Plunge
-    }
 }
 
 /// The bulge (tan of a quarter of the signed sweep) of the arc from `a` to `b` about `c`.

@@ -147,38 +147,38 @@ pub fn close_gaps(pieces: &mut Vec<Piece>, hm: &HeightMap, sym: Option<&Symmetry
     };
     let mut k = 0;
     while k < pieces.len() {
-        let mut joined = false;
-        for j in 0..pieces.len() {
-            if j == k || !matches!(pieces[k].carrier, Carrier::Line { .. }) {
-                continue;
-            }
-            if !pieces[k].carrier.same(&pieces[j].carrier, tol) {
-                continue;
-            }
-            let (a, b) = super::layout::range_on(&pieces[k].carrier, &pieces[j]);
-            let (lo, hi) = (pieces[k].lo, pieces[k].hi);
-            // The gap from k's end to j's start (j after k along the carrier).
-            if a <= hi {
-                continue;
-            }
-            let speed = pieces[k].carrier.speed();
-            let (g0, g1) = (hi + tol / speed, a - tol / speed);
-            let n = (((g1 - g0) * speed / (0.5 * hm.res)).ceil().max(1.0)) as usize;
-            let gap_unseen = g1 <= g0
-                || (0..=n)
-                    .all(|i| unseen(pieces[k].carrier.at(g0 + (g1 - g0) * i as f64 / n as f64)));
-            if gap_unseen {
-                pieces[k].lo = lo.min(a);
-                pieces[k].hi = hi.max(b);
-                pieces.remove(j);
-                joined = true;
-                break;
-            }
-        }
-        if joined {
-            k = 0;
-        } else {
+        if !matches!(pieces[k].carrier, Carrier::Line { .. }) {
             k += 1;
+            continue;
+        }
+        let carrier = pieces[k].carrier;
+        let speed = carrier.speed();
+        let hi = pieces[k].hi;
+        // A piece after k's end on its carrier, across a gap that no copy shows.
+        let next = (0..pieces.len()).find_map(|j| {
+            if j == k || !carrier.same(&pieces[j].carrier, tol) {
+                return None;
+            }
+            let (a, b) = super::layout::range_on(&carrier, &pieces[j]);
+            if a <= hi {
+                return None;
+            }
+            let (g0, g1) = (hi + tol / speed, a - tol / speed);
+            let n = ((g1 - g0) * speed / (0.5 * hm.res)).ceil().max(1.0) as usize;
+            let unseen_gap = g1 <= g0
+                || (0..=n).all(|i| unseen(carrier.at(g0 + (g1 - g0) * i as f64 / n as f64)));
+            unseen_gap.then_some((j, b))
+        });
+        match next {
+            // k runs on to j's end; k is tried again, for the piece after that.
+            Some((j, b)) => {
+                pieces[k].hi = b;
+                pieces.remove(j);
+                if j < k {
+                    k -= 1;
+                }
+            }
+            None => k += 1,
         }
     }
 }

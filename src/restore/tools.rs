@@ -272,9 +272,8 @@ pub fn fit_tool(samples: &[(f64, f64)], level: f64, res: f64) -> Option<(ToolFit
 /// measured: the samples chosen by their distance from the centre, which the columns give
 /// exactly, between 15 % and 85 % of the way from the bottom to where the walls meet the top
 /// (by the estimate so far), and the depth fitted against the distance (trimmed of outliers),
-/// twice. Chosen by their
-/// measured depth, as the first estimate is, the walls of a shallow groove under noise lean: a
-/// 1.5 mm deep 60° groove with σ = 0.05 mm read 65°.
+/// twice. Chosen by their measured depth, as the first estimate is, the walls of a shallow
+/// groove under noise lean: a 1.5 mm deep 60° groove with σ = 0.05 mm read 65°.
 fn v_by_distance(samples: &[(f64, f64)], slope: f64, depth: f64, level: f64) -> (f64, f64) {
     let (mut slope, mut depth) = (slope, depth);
     for _ in 0..2 {

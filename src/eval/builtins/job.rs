@@ -422,8 +422,9 @@ fn settle(o: &Operation, material: Option<&Material>) -> Result<(Tool, Cut), Dia
     };
     if cut.entry != Entry::Plunge && cut.points.is_empty() {
         cut.rule.push_str(&format!(
-            ", {} entry at {}°",
+            ", {}{}{}°",
             cut.entry.name(),
+            carve::ENTRY_AT,
             crate::eval::value::trim(ramp.to_degrees())
         ));
     }
